@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(dfmdem VERSION 0.1.0 LANGUAGES CXX)
+
+# dfmdem: coupled DEM + Dynamic Fluid Mesh simulator of suffusion.
+# One library (libdfmdem) and thin front ends: the CLI, the tests, the benchmarks.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DFMDEM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+option(DFMDEM_BUILD_TESTS "Build the test suite" ON)
+option(DFMDEM_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+# Debian's interpreter: python3-numpy/-matplotlib/-vtk9 install there.
+set(DFMDEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with numpy, matplotlib and vtk")
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CGAL REQUIRED)
+# After CGAL: its module path shadows Eigen's config (see shared/DEBIAN-NOTES.md).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(DFMDEM_NATIVE)
+  add_compile_options($<$<CONFIG:Release>:-march=native>)
+endif()
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(DFMDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DFMDEM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+file(GLOB DFMDEM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(DFMDEM_BENCH_SOURCES)
+  add_executable(dfmdem_microbench ${DFMDEM_BENCH_SOURCES})
+  target_link_libraries(dfmdem_microbench PRIVATE dfmdem benchmark::benchmark)
+endif()
