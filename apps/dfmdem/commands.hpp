@@ -1,0 +1,23 @@
+#pragma once
+// Each subcommand lives in its own cmd_*.cpp and registers itself here; main.cpp
+// calls every register function in this list (no static-initialiser magic).
+#include <CLI/CLI.hpp>
+
+namespace dfmdem::cli {
+
+// Exit codes (SPEC §15).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRuntime = 1;
+inline constexpr int kExitBadInput = 2;
+
+// Every register_* adds its subcommand(s) to app (or to the "bench" group) and
+// sets a callback that stores its exit code in *exit_code.
+void register_run(CLI::App& app, int* exit_code);          // cmd_run.cpp
+void register_bench_dem(CLI::App& bench, int* exit_code);  // cmd_bench_dem.cpp
+void register_bench_fluid(CLI::App& bench, int* exit_code);  // cmd_fluid.cpp
+
+// Runs a fluid-only scenario ([simulation] kind = "seepage", e.g. S1); called
+// by `dfmdem run`. Returns an exit code.                        // cmd_fluid.cpp
+int run_seepage_scenario(const std::string& scenario_path, const std::string& out_dir);
+
+}  // namespace dfmdem::cli
