@@ -1,0 +1,74 @@
+#pragma once
+// Linear spring-slider contact law (SPEC §3.2), shared by particle pairs and
+// walls. A pure function of the contact geometry, the relative velocity and
+// the stored tangential spring; no state outside its arguments.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "dem/material.hpp"
+#include "dem/vec3.hpp"
+
+namespace dfmdem {
+
+// Contact state bits stored beside each tangential spring.
+enum ContactState : std::uint8_t {
+  kTouching = 1,  // force was transmitted in the last evaluation
+  kBonded = 2,    // cohesive bond intact (tension down to -X_b, shear strength F_s0)
+};
+
+// Evaluates one contact between body A and body B.
+//   n      unit normal from A's centre towards B (for a wall: towards the wall)
+//   delta  overlap r_A + r_B - d [m] (> 0 in compression)
+//   vrel   velocity of B's contact point minus A's [m/s]
+//   m_eff  reduced mass [kg] (only read when the dashpot is on)
+//   ft     tangential spring = tangential force on B [N]; updated in place
+//   state  ContactState bits; updated in place
+// Returns true and the total force on B (fb) when the bodies interact; the
+// force on A is -fb, the torques are -r_A n x ft on A and -r_B n x ft on B.
+// On false, ft and state are reset (contact lost or bond broken in tension).
+inline bool linear_contact(const ContactParams& p, const Vec3& n, double delta, const Vec3& vrel,
+                           double m_eff, double dt, Vec3& ft, std::uint8_t& state, Vec3& fb) {
+  bool bonded = (state & kBonded) != 0;
+  if (bonded && delta < -p.xb) bonded = false;  // tensile break, for good
+  if (!bonded && delta <= 0.0) {
+    state = 0;
+    ft = Vec3{};
+    return false;
+  }
+  const double vn = dot(vrel, n);
+  const Vec3 vt = vrel - vn * n;
+  if (state & kTouching) {
+    // Rotate the stored spring into the current tangent plane, keeping |ft|.
+    const double f2 = norm2(ft);
+    const Vec3 proj = ft - dot(ft, n) * n;
+    const double p2 = norm2(proj);
+    ft = p2 > 0.0 ? proj * std::sqrt(f2 / p2) : Vec3{};
+  } else {
+    ft = Vec3{};
+  }
+  ft -= (p.kt * dt) * vt;
+  double fn = p.kn * delta;
+  if (p.zeta > 0.0) fn -= 2.0 * p.zeta * std::sqrt(m_eff * p.kn) * vn;
+  if (!bonded) fn = std::max(fn, 0.0);
+  double limit = p.mu * std::max(fn, 0.0) + (bonded ? p.fs0 : 0.0);
+  const double ft2 = norm2(ft);
+  if (ft2 > limit * limit) {
+    if (bonded) {  // shear failure breaks the bond; the contact slides cohesionless
+      bonded = false;
+      if (delta <= 0.0) {
+        state = 0;
+        ft = Vec3{};
+        return false;
+      }
+      fn = std::max(fn, 0.0);
+      limit = p.mu * fn;
+    }
+    ft *= ft2 > 0.0 ? limit / std::sqrt(ft2) : 0.0;
+  }
+  state = static_cast<std::uint8_t>(kTouching | (bonded ? kBonded : 0));
+  fb = fn * n + ft;
+  return true;
+}
+
+}  // namespace dfmdem

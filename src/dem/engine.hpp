@@ -1,0 +1,139 @@
+#pragma once
+// DemEngine: the DEM time loop (SPEC §3). Owns the particles, materials and
+// walls, keeps the Verlet lists with their tangential-spring history, and
+// advances everything by one semi-implicit (leapfrog) step at a time.
+//
+//   DemEngine e;
+//   e.materials = {...}; e.particles.add(...); e.walls = make_box(...);
+//   e.settings.dt = 1e-7; e.prepare();   // contact table, damping, dt check
+//   e.run(1000);
+//
+// Threads: settings.threads OpenMP threads. A run is bitwise reproducible for
+// a given thread count; different thread counts sum forces in a different
+// order and agree to round-off only.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dem/material.hpp"
+#include "dem/neighbor.hpp"
+#include "dem/particles.hpp"
+#include "dem/walls.hpp"
+
+namespace dfmdem {
+
+struct DemSettings {
+  double dt = 0.0;              // time step [s]; 0: automatic (0.1 x dt_crit)
+  Vec3 gravity{0, 0, -9.81};    // [m/s^2]
+  double skin = 6.5e-5;         // Verlet distance [m]
+  int threads = 1;              // OpenMP threads
+  double damping_fraction = 0;  // zeta_g: global damping as a fraction of optimal [-]
+  double model_volume = 0;      // V in eta_opt [m^3]; 0: bounding box of the particles
+  int sort_every = 8;           // spatially re-sort particles every N list builds (0: never)
+};
+
+// Stability limit of the time step (SPEC §3.6): min over pairs of particle
+// classes (material x kind) and class-wall pairs of 2 sqrt(m_light / k_n),
+// reduced for a normal dashpot. `pair` names the limiting pair.
+struct TimeStepLimit {
+  double dt_crit = 0;  // [s]
+  std::string pair;
+};
+
+// One touching contact, as seen by analysis code (forces as stored after the
+// last step; geometry at the current positions).
+struct ContactView {
+  std::uint32_t i;   // particle index
+  std::int64_t j;    // partner particle index, or -1 - wall index for a wall
+  Vec3 n;            // unit normal from i towards the partner
+  double delta;      // overlap [m]
+  double fn;         // normal force magnitude, compression positive [N]
+  Vec3 ft;           // tangential force on the partner [N]
+  const ContactParams* params;
+};
+
+class DemEngine {
+ public:
+  ParticleStore particles;
+  std::vector<Material> materials;
+  std::vector<Wall> walls;
+  DemSettings settings;
+
+  // Builds the contact table from `materials`, the damping coefficients, and
+  // checks/sets the time step. Throws std::invalid_argument with a message
+  // naming the limiting pair if settings.dt exceeds the stability limit.
+  void prepare();
+  // The per-pair contact parameters; editable after prepare() (e.g. the
+  // benchmark's "same stiffness everywhere" rule). Call refresh_time_step()
+  // after changing stiffnesses.
+  ContactTable& contact_table() { return table_; }
+  void refresh_time_step();
+  TimeStepLimit time_step_limit() const;
+
+  void step();
+  void run(std::uint64_t nsteps);
+  // Creates cohesive bonds on every currently touching pair whose materials
+  // have cohesion (call after prepare(), once the specimen is assembled).
+  std::size_t bond_touching_contacts();
+
+  // Call after adding, removing, resizing or moving particles by hand.
+  void invalidate_neighbors() { needs_rebuild_ = true; }
+  void remove_particle(std::size_t i);
+
+  double time() const { return time_; }
+  void set_time(double t) { time_ = t; }
+  std::uint64_t steps() const { return steps_; }
+  std::uint64_t list_builds() const { return builds_; }
+  std::size_t list_pairs() const { return pairs_.pairs(); }
+  std::size_t wall_list_entries() const { return wl_i_.size(); }
+  double dt() const { return settings.dt; }
+
+  // Analysis over touching contacts (pairs and walls).
+  void for_each_contact(const std::function<void(const ContactView&)>& f) const;
+  std::size_t pair_contacts() const;
+  std::size_t wall_contacts() const;
+  double kinetic_energy() const;  // translational + rotational [J]
+  // Mean |net force| on free particles over mean |contact force| [-].
+  double unbalanced_force_ratio() const;
+
+ private:
+  void rebuild();
+  void partition_rows();
+  void compute_forces();
+  void integrate();
+  template <bool kDashpot>
+  void pair_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq);
+  void wall_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq, Vec3* wall_force,
+                   std::size_t* wall_contacts);
+
+  ContactTable table_;
+  bool prepared_ = false;
+  bool needs_rebuild_ = true;
+  double time_ = 0;
+  std::uint64_t steps_ = 0, builds_ = 0;
+
+  // Pair list and history aligned with it.
+  PairList pairs_;
+  std::vector<Vec3> ft_;
+  std::vector<std::uint8_t> state_;
+  // Wall candidate list: (particle, wall) entries and their history.
+  std::vector<std::uint32_t> wl_i_;
+  std::vector<std::uint16_t> wl_w_;
+  std::vector<Vec3> wft_;
+  std::vector<std::uint8_t> wstate_;
+  // State at the last list build.
+  std::vector<std::int64_t> build_ids_;
+  std::vector<double> r_build_;
+  std::vector<Wall> walls_build_;
+  double max_disp_ = 0;  // bound on the largest displacement since the last build [m]
+  double list_extra_ = 0;
+  // Threading: row ranges per thread and per-thread force buffers.
+  std::vector<std::size_t> row_lo_, wall_lo_;
+  std::vector<std::vector<Vec3>> fbuf_, tbuf_;
+  std::vector<std::vector<Vec3>> wall_force_buf_;
+  std::vector<std::vector<std::size_t>> wall_count_buf_;
+  std::vector<double> disp_buf_;
+};
+
+}  // namespace dfmdem
