@@ -48,9 +48,10 @@ inline bool linear_contact(const ContactParams& p, const Vec3& n, double delta, 
     ft = Vec3{};
   }
   ft -= (p.kt * dt) * vt;
+  // The dashpot acts while the spheres overlap; it may pull slightly at the
+  // end of a collision, which is what makes the restitution exactly e.
   double fn = p.kn * delta;
   if (p.zeta > 0.0) fn -= 2.0 * p.zeta * std::sqrt(m_eff * p.kn) * vn;
-  if (!bonded) fn = std::max(fn, 0.0);
   double limit = p.mu * std::max(fn, 0.0) + (bonded ? p.fs0 : 0.0);
   const double ft2 = norm2(ft);
   if (ft2 > limit * limit) {
@@ -61,8 +62,7 @@ inline bool linear_contact(const ContactParams& p, const Vec3& n, double delta, 
         ft = Vec3{};
         return false;
       }
-      fn = std::max(fn, 0.0);
-      limit = p.mu * fn;
+      limit = p.mu * std::max(fn, 0.0);
     }
     ft *= ft2 > 0.0 ? limit / std::sqrt(ft2) : 0.0;
   }
