@@ -26,7 +26,9 @@ void DemEngine::prepare() {
       throw std::invalid_argument(fmt::format("wall '{}' uses material {}, but only {} are defined",
                                               w.name, w.material, materials.size()));
   if (settings.threads < 1) throw std::invalid_argument("threads must be >= 1");
-  if (!(settings.skin > 0)) throw std::invalid_argument("neighbour skin must be > 0 m");
+  if (!(settings.skin >= 0)) throw std::invalid_argument("neighbour skin must be >= 0 m (0: automatic)");
+  if (settings.skin == 0 && particles.size() > 0)  // automatic: 20 % of the smallest radius
+    settings.skin = 0.2 * *std::min_element(particles.r.begin(), particles.r.end());
   table_ = ContactTable(materials);
 
   // Global viscous damping, eta = zeta_g (d / V^(1/3)) sqrt(8 m k) (SPEC §3.5).

@@ -26,7 +26,7 @@ namespace dfmdem {
 struct DemSettings {
   double dt = 0.0;              // time step [s]; 0: automatic (0.1 x dt_crit)
   Vec3 gravity{0, 0, -9.81};    // [m/s^2]
-  double skin = 6.5e-5;         // Verlet distance [m]
+  double skin = 6.5e-5;         // Verlet distance [m]; 0: 20 % of the smallest radius
   int threads = 1;              // OpenMP threads
   double damping_fraction = 0;  // zeta_g: global damping as a fraction of optimal [-]
   double model_volume = 0;      // V in eta_opt [m^3]; 0: bounding box of the particles

@@ -101,6 +101,10 @@ const void* Section::node(const std::string& key) const {
 }
 
 bool Section::has(const std::string& key) const { return node(key) != nullptr; }
+bool Section::is_text(const std::string& key) const {
+  auto* n = static_cast<const toml::node*>(node(key));
+  return n && n->is_string();
+}
 
 static double node_number(const toml::node* n, const std::string& unit, const std::string& where) {
   if (auto i = n->as_integer()) return static_cast<double>(i->get());

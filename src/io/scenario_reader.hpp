@@ -45,6 +45,7 @@ class Section {
   inline static constexpr double kInf = std::numeric_limits<double>::infinity();
 
   bool has(const std::string& key) const;
+  bool is_text(const std::string& key) const;  // present and a string
   double number(const std::string& key, double def, const std::string& unit, double min = -kInf,
                 double max = kInf, const std::string& help = "");
   double number_required(const std::string& key, const std::string& unit, double min = -kInf,

@@ -1,0 +1,117 @@
+#include "specimen/placement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <fmt/format.h>
+
+namespace dfmdem {
+
+namespace {
+
+// Hash grid of placed spheres for overlap queries.
+class Occupancy {
+ public:
+  explicit Occupancy(double cell) : h_(cell) {}
+  void insert(const Vec3& x, double r, std::size_t id) {
+    cells_[key(cell(x.x), cell(x.y), cell(x.z))].push_back(id);
+    x_.push_back(x);
+    r_.push_back(r);
+  }
+  // True if a sphere (x, r) keeps `gap` clear of every placed sphere; spheres
+  // up to rmax_placed are searched.
+  bool free(const Vec3& x, double r, double gap, double rmax_placed) const {
+    const double reach = r + rmax_placed + gap;
+    const int n = static_cast<int>(std::ceil(reach / h_));
+    const long cx = cell(x.x), cy = cell(x.y), cz = cell(x.z);
+    for (long i = cx - n; i <= cx + n; ++i)
+      for (long j = cy - n; j <= cy + n; ++j)
+        for (long k = cz - n; k <= cz + n; ++k) {
+          auto it = cells_.find(key(i, j, k));
+          if (it == cells_.end()) continue;
+          for (std::size_t q : it->second) {
+            const double lim = r + r_[q] + gap;
+            if (norm2(x_[q] - x) < lim * lim) return false;
+          }
+        }
+    return true;
+  }
+
+ private:
+  long cell(double v) const { return static_cast<long>(std::floor(v / h_)); }
+  static std::uint64_t key(long i, long j, long k) {
+    return (static_cast<std::uint64_t>(i + (1 << 20)) << 42) ^ (static_cast<std::uint64_t>(j + (1 << 20)) << 21) ^
+           static_cast<std::uint64_t>(k + (1 << 20));
+  }
+  double h_;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
+  std::vector<Vec3> x_;
+  std::vector<double> r_;
+};
+
+}  // namespace
+
+std::vector<PackingRecord> place_random(const ContainerSpec& box, const std::vector<PlacementClass>& classes,
+                                        std::uint64_t seed, const PlacementOptions& opt) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  // Draw all radii first, then place the largest first (small ones fill the gaps).
+  struct Item {
+    double r;
+    std::size_t cls;
+  };
+  std::vector<Item> items;
+  double dmin_all = 1e300;
+  for (std::size_t c = 0; c < classes.size(); ++c) {
+    const auto& k = classes[c];
+    if (!(k.d_min > 0 && k.d_max >= k.d_min))
+      throw std::invalid_argument(fmt::format("placement class {}: need 0 < d_min <= d_max", c + 1));
+    for (std::size_t q = 0; q < k.count; ++q) items.push_back({0.5 * (k.d_min + (k.d_max - k.d_min) * U(rng)), c});
+    dmin_all = std::min(dmin_all, k.d_min);
+  }
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.r > b.r; });
+  Occupancy occ(std::max(dmin_all, 1e-9));
+  std::vector<PackingRecord> out;
+  out.reserve(items.size());
+  const Vec3 lo = box.lo(), hi = box.hi();
+  double rmax_placed = 0;
+  for (const Item& it : items) {
+    const double r = it.r * opt.radius_scale;
+    bool placed = false;
+    for (std::size_t t = 0; t < opt.max_tries_per_sphere && !placed; ++t) {
+      Vec3 x;
+      if (box.shape == ContainerSpec::Shape::Box) {
+        for (int k = 0; k < 3; ++k) x[k] = lo[k] + r + (hi[k] - lo[k] - 2 * r) * U(rng);
+      } else {
+        const double R = 0.5 * box.diameter - r;
+        const double rho = R * std::sqrt(U(rng)), phi = 2 * 3.14159265358979323846 * U(rng);
+        x = {rho * std::cos(phi), rho * std::sin(phi), r + (box.height - 2 * r) * U(rng)};
+      }
+      if (!occ.free(x, r, opt.gap, rmax_placed)) continue;
+      occ.insert(x, r, out.size());
+      rmax_placed = std::max(rmax_placed, r);
+      PackingRecord rec;
+      rec.x = x;
+      rec.r = it.r;
+      rec.kind = classes[it.cls].kind;
+      rec.has_kind = true;
+      rec.material = classes[it.cls].material;
+      out.push_back(rec);
+      placed = true;
+    }
+    if (!placed) {
+      std::size_t of_class = 0;
+      for (const auto& o : out) of_class += o.kind == classes[it.cls].kind && o.material == classes[it.cls].material;
+      throw std::runtime_error(fmt::format(
+          "random placement: the container is too full for class {} ({} of {} spheres placed, radius scale {}); "
+          "reduce the count or the radius scale",
+          it.cls + 1, of_class, classes[it.cls].count, opt.radius_scale));
+    }
+  }
+  return out;
+}
+
+}  // namespace dfmdem

@@ -1,0 +1,34 @@
+#pragma once
+// Random non-overlapping placement of spheres in a container: the first stage
+// of specimen generation (SPEC §4 method a) and the loose "cloud" of a gravity
+// deposition. Knows nothing of the DEM engine: it returns packing records.
+#include <cstdint>
+#include <vector>
+
+#include "io/packing.hpp"
+#include "io/scenario_common.hpp"
+
+namespace dfmdem {
+
+struct PlacementClass {
+  std::size_t count = 0;
+  double d_min = 0, d_max = 0;  // diameters uniform in [d_min, d_max] [m]
+  Kind kind = Kind::Coarse;
+  std::uint16_t material = 0;
+};
+
+struct PlacementOptions {
+  double radius_scale = 1.0;  // place at r * scale (< 1: room to grow later)
+  double gap = 0.0;           // minimum clearance between surfaces [m]
+  std::size_t max_tries_per_sphere = 2000;
+};
+
+// Places every sphere of every class (largest first) at uniformly random
+// positions inside the container, clear of the walls and of each other.
+// Radii in the result are the true radii (not scaled). Deterministic for a
+// given seed. Throws std::runtime_error naming the class and how many could
+// be placed when the container is too full.
+std::vector<PackingRecord> place_random(const ContainerSpec& box, const std::vector<PlacementClass>& classes,
+                                        std::uint64_t seed, const PlacementOptions& opt = {});
+
+}  // namespace dfmdem
