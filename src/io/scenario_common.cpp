@@ -49,6 +49,7 @@ ContainerSpec read_container(Section s) {
     c.diameter = s.number_required("diameter", "m", 1e-6, 1e3, "cylinder inner diameter (axis z through x = y = 0)");
     c.height = s.number_required("height", "m", 1e-6, 1e3, "cylinder height, from z = 0");
   }
+  c.wall_material = s.text("wall_material", "", "material of the container walls (default: the first [[materials]])");
   s.finish();
   return c;
 }

@@ -31,6 +31,7 @@ struct ContainerSpec {
   Shape shape = Shape::Box;
   Vec3 size{0.01, 0.01, 0.02};  // box [m]
   double diameter = 0, height = 0;  // cylinder [m]
+  std::string wall_material;        // material name of the walls ("": the first material)
   double volume() const;
   Vec3 lo() const;  // bounding box [m]
   Vec3 hi() const;

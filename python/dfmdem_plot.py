@@ -1,0 +1,89 @@
+#!/usr/bin/python3
+"""Plots of a dfmdem run directory: reads timeseries.csv (and layers.csv when
+present) and writes PNGs into plots/. Usage: /usr/bin/python3 dfmdem_plot.py RUN_DIR"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    cols = {}
+    for r in rows:
+        for k, v in r.items():
+            try:
+                cols.setdefault(k, []).append(float(v))
+            except (TypeError, ValueError):
+                cols.setdefault(k, []).append(float("nan"))
+    return cols
+
+
+def label(col):
+    """'kinetic_energy_J' -> 'kinetic energy [J]'."""
+    units = {"_J": "J", "_m": "m", "_s": "s", "_N": "N", "_Pa": "Pa", "_kg": "kg", "_m2": "m²",
+             "_m3_s": "m³/s", "_m_s": "m/s"}
+    for suffix, unit in sorted(units.items(), key=lambda kv: -len(kv[0])):
+        if col.endswith(suffix):
+            return f"{col[:-len(suffix)].replace('_', ' ')} [{unit}]"
+    return col.replace("_", " ") + " [-]"
+
+
+def main(run_dir):
+    ts_path = os.path.join(run_dir, "timeseries.csv")
+    if not os.path.exists(ts_path):
+        sys.exit(f"{ts_path} not found")
+    ts = read_csv(ts_path)
+    out = os.path.join(run_dir, "plots")
+    os.makedirs(out, exist_ok=True)
+    t = ts["time_s"]
+    wanted = [c for c in ("kinetic_energy_J", "contacts", "coordination", "unbalanced_force_ratio", "height_m",
+                          "strain_energy_n_J", "anisotropy", "base_force_N", "eroded_mass_kg", "m_e_fines",
+                          "m_e_total", "dp_Pa", "darcy_velocity_m_s", "permeability_m2", "porosity_mean_cell")
+              if c in ts]
+    n = len(wanted)
+    cols = 3
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False)
+    for ax, c in zip(axes.flat, wanted):
+        y = ts[c]
+        positive = [v for v in y if v == v and v > 0]
+        ax.plot(t, y, lw=1.2)
+        if c in ("kinetic_energy_J", "unbalanced_force_ratio") and positive:
+            ax.set_yscale("log")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(label(c))
+        ax.grid(alpha=0.3)
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "timeseries.png"), dpi=110)
+    plt.close(fig)
+
+    layers_path = os.path.join(run_dir, "layers.csv")
+    if os.path.exists(layers_path):
+        ly = read_csv(layers_path)
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for k in sorted(set(int(v) for v in ly["layer"])):
+            tt = [a for a, b in zip(ly["time_s"], ly["layer"]) if int(b) == k]
+            ss = [a for a, b in zip(ly["fines_share"], ly["layer"]) if int(b) == k]
+            ax.plot(tt, ss, label=f"layer {k}")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("fines share [-]")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "layers.png"), dpi=110)
+        plt.close(fig)
+    print(f"plots in {out}")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
