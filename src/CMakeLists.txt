@@ -7,15 +7,30 @@ file(GLOB DFMDEM_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+# CGAL stays inside its adapters (*_cgal.cpp): they alone get CGAL's flags
+# (-frounding-math would otherwise slow down every translation unit).
+file(GLOB DFMDEM_CGAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_cgal.cpp)
+list(REMOVE_ITEM DFMDEM_SOURCES ${DFMDEM_CGAL_SOURCES})
 
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dfmdem/version.hpp @ONLY)
 
-add_library(dfmdem STATIC ${DFMDEM_SOURCES})
-target_include_directories(dfmdem PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}
-  ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(DFMDEM_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+if(DFMDEM_CGAL_SOURCES)
+  add_library(dfmdem_cgal OBJECT ${DFMDEM_CGAL_SOURCES})
+  target_include_directories(dfmdem_cgal PRIVATE ${DFMDEM_INCLUDES} ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(dfmdem_cgal PRIVATE CGAL::CGAL Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
+  set_target_properties(dfmdem_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
+
+add_library(dfmdem STATIC ${DFMDEM_SOURCES} $<$<BOOL:${DFMDEM_CGAL_SOURCES}>:$<TARGET_OBJECTS:dfmdem_cgal>>)
+target_include_directories(dfmdem PUBLIC ${DFMDEM_INCLUDES})
 target_include_directories(dfmdem PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(dfmdem
   PUBLIC OpenMP::OpenMP_CXX fmt::fmt
-  PRIVATE tomlplusplus::tomlplusplus CGAL::CGAL Eigen3::Eigen ${CHOLMOD_LIBRARY})
+  PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen ${CHOLMOD_LIBRARY})
+if(DFMDEM_CGAL_SOURCES)
+  # CGAL's libraries (GMP, MPFR) for the adapter objects, without its compile flags.
+  target_link_libraries(dfmdem PRIVATE $<LINK_ONLY:CGAL::CGAL>)
+endif()
 set_target_properties(dfmdem PROPERTIES POSITION_INDEPENDENT_CODE ON)
