@@ -31,6 +31,8 @@ target_link_libraries(dfmdem
   PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen ${CHOLMOD_LIBRARY})
 if(DFMDEM_CGAL_SOURCES)
   # CGAL's libraries (GMP, MPFR) for the adapter objects, without its compile flags.
-  target_link_libraries(dfmdem PRIVATE $<LINK_ONLY:CGAL::CGAL>)
+  find_library(GMP_LIBRARY gmp REQUIRED)
+  find_library(MPFR_LIBRARY mpfr REQUIRED)
+  target_link_libraries(dfmdem PRIVATE ${MPFR_LIBRARY} ${GMP_LIBRARY})
 endif()
 set_target_properties(dfmdem PROPERTIES POSITION_INDEPENDENT_CODE ON)
