@@ -1,0 +1,96 @@
+// Walking point location (Devillers, Pion & Teillaud 2002, "Walking in a
+// triangulation": visibility walk, remembering the previous cell).
+#include "fluid/locate.hpp"
+
+#include <algorithm>
+
+namespace dfmdem::fluid {
+
+std::array<double, 4> barycentric(const TetMesh& m, int c, const Vec3& x) {
+  const auto& v = m.cells[c];
+  const Vec3 p[4] = {m.x[v[0]], m.x[v[1]], m.x[v[2]], m.x[v[3]]};
+  const double vol = signed_volume(p[0], p[1], p[2], p[3]);
+  std::array<double, 4> l{};
+  for (int i = 0; i < 4; ++i) {
+    Vec3 q[4] = {p[0], p[1], p[2], p[3]};
+    q[i] = x;
+    l[i] = signed_volume(q[0], q[1], q[2], q[3]) / vol;
+  }
+  return l;
+}
+
+Location locate_walk(const TetMesh& m, const Vec3& x, int start) {
+  const int nc = m.cell_count();
+  Location loc;
+  int c = (start >= 0 && start < nc) ? start : 0;
+  int previous = -1;
+  unsigned rot = 0;
+  for (int step = 0; step < nc + 8; ++step) {
+    loc.steps = step + 1;
+    const auto& v = m.cells[c];
+    int next = -2;
+    // Rotate the starting face so that a cycle cannot repeat forever.
+    rot = rot * 1103515245u + 12345u;
+    const int first = static_cast<int>((rot >> 16) & 3u);
+    for (int t = 0; t < 4; ++t) {
+      const int i = (first + t) & 3;
+      const int nb = m.neighbour[c][i];
+      if (nb == previous && nb >= 0) continue;
+      Vec3 q[4] = {m.x[v[0]], m.x[v[1]], m.x[v[2]], m.x[v[3]]};
+      q[i] = x;
+      if (signed_volume(q[0], q[1], q[2], q[3]) < 0) {
+        next = nb;
+        break;
+      }
+    }
+    if (next == -2) {  // no face separates x from the cell
+      loc.cell = c;
+      loc.inside = true;
+      return loc;
+    }
+    if (next == -1) {  // x is beyond a hull face
+      loc.cell = c;
+      loc.inside = false;
+      return loc;
+    }
+    previous = c;
+    c = next;
+  }
+  return locate_brute(m, x);
+}
+
+Location locate_brute(const TetMesh& m, const Vec3& x, double tol) {
+  Location loc;
+  double best = -1e300;
+  for (int c = 0; c < m.cell_count(); ++c) {
+    const auto l = barycentric(m, c, x);
+    const double mn = *std::min_element(l.begin(), l.end());
+    loc.steps++;
+    if (mn >= -tol) {
+      loc.cell = c;
+      loc.inside = true;
+      return loc;
+    }
+    if (mn > best) {
+      best = mn;
+      loc.cell = c;
+    }
+  }
+  return loc;
+}
+
+int locate_all(const TetMesh& m, const std::vector<Vec3>& points, std::vector<int>& hint) {
+  hint.resize(points.size(), -1);
+  int outside = 0;
+  int last = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const int start = hint[i] >= 0 && hint[i] < m.cell_count() ? hint[i] : last;
+    const Location l = locate_walk(m, points[i], start);
+    hint[i] = l.cell;
+    last = l.cell;
+    if (!l.inside) ++outside;
+  }
+  return outside;
+}
+
+}  // namespace dfmdem::fluid

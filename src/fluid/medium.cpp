@@ -1,0 +1,136 @@
+// Porosity, permeability and conductances (SPEC §5.2–5.3).
+#include "fluid/medium.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "fluid/locate.hpp"
+
+namespace dfmdem::fluid {
+
+FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, const std::vector<double>& radii,
+                        std::vector<int>& hint) {
+  FinesBooking b;
+  b.volume.assign(m.cell_count(), 0.0);
+  b.surface.assign(m.cell_count(), 0.0);
+  b.outside = locate_all(m, centres, hint);
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    const double r = radii[i];
+    b.volume[hint[i]] += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    b.surface[hint[i]] += 4.0 * std::numbers::pi * r * r;
+  }
+  return b;
+}
+
+double kozeny_carman(double d, double phi) {
+  const double s = 1.0 - phi;
+  return d * d * phi * phi * phi / (180.0 * s * s);
+}
+
+Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooking* fines, const FluidOptions& o) {
+  const int nc = m.cell_count();
+  Medium md;
+  md.pore_volume.resize(nc);
+  md.porosity.resize(nc);
+  md.grain_diameter.resize(nc);
+  md.permeability.resize(nc);
+  // Fallback diameter for cells without solids.
+  double vs_all = 0, ss_all = 0;
+  for (int c = 0; c < nc; ++c) {
+    vs_all += cg.solid_volume[c] + (fines ? fines->volume[c] : 0.0);
+    ss_all += cg.solid_surface[c] + (fines ? fines->surface[c] : 0.0);
+  }
+  const double d_fallback = o.fines_diameter > 0 ? o.fines_diameter : (ss_all > 0 ? 6 * vs_all / ss_all : 1e-3);
+  for (int c = 0; c < nc; ++c) {
+    const double vt = std::max(cg.volume[c], 0.0);
+    const double vf = fines ? fines->volume[c] : 0.0;
+    double vp = vt - cg.solid_volume[c] - vf;
+    const double floor = o.porosity_min * vt;
+    if (vp < floor || vt <= 0) {
+      vp = floor;
+      ++md.floored;
+    }
+    md.pore_volume[c] = vt > 0 ? vp : o.porosity_min * std::abs(cg.volume[c]) + 1e-300;
+    const double phi = vt > 0 ? vp / vt : o.porosity_min;
+    md.porosity[c] = phi;
+    double d = d_fallback;
+    if (o.grain_diameter == GrainDiameter::Sauter) {
+      const double vs = cg.solid_volume[c] + vf, ss = cg.solid_surface[c] + (fines ? fines->surface[c] : 0.0);
+      if (vs > 0 && ss > 0) d = 6.0 * vs / ss;
+    }
+    md.grain_diameter[c] = d;
+    md.permeability[c] = kozeny_carman(d, phi);
+  }
+  return md;
+}
+
+Medium uniform_medium(const CellGeometry& cg, double porosity, double permeability) {
+  const std::size_t nc = cg.volume.size();
+  Medium md;
+  md.pore_volume.resize(nc);
+  md.porosity.assign(nc, porosity);
+  md.grain_diameter.assign(nc, 0.0);
+  md.permeability.assign(nc, permeability);
+  for (std::size_t c = 0; c < nc; ++c) md.pore_volume[c] = porosity * cg.volume[c];
+  return md;
+}
+
+namespace {
+
+void fill_conductances(FlowNetwork& net, const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg,
+                       const Medium& md, const FluidOptions& o) {
+  const bool open = o.face_area == FaceArea::Open;
+  for (int f = 0; f < m.interior_faces; ++f) {
+    const int a = m.faces[f].cell[0], b = m.faces[f].cell[1];
+    const double ka = md.permeability[a], kb = md.permeability[b];
+    const double kf = ka + kb > 0 ? 2.0 * ka * kb / (ka + kb) : 0.0;
+    const double len = norm(cg.centroid[a] - cg.centroid[b]);
+    const double area = open ? fg.open_area[f] : fg.area[f];
+    net.g[f] = len > 0 ? kf * area / (o.viscosity * len) : 0.0;
+  }
+  for (int f = m.interior_faces; f < m.face_count(); ++f) {
+    const int b = f - m.interior_faces, c = m.faces[f].cell[0];
+    const double len = distance_to_face(m, f, cg.centroid[c]);
+    const double area = open ? fg.open_area[f] : fg.area[f];
+    net.bg[b] = len > 0 ? md.permeability[c] * area / (o.viscosity * len) : 0.0;
+  }
+  net.pore_volume = md.pore_volume;
+}
+
+}  // namespace
+
+FlowNetwork build_network(const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg, const Medium& md,
+                          const FluidOptions& o) {
+  FlowNetwork net;
+  net.cells = m.cell_count();
+  const int ni = m.interior_faces, nb = m.face_count() - ni;
+  net.face_a.resize(ni);
+  net.face_b.resize(ni);
+  net.g.resize(ni);
+  for (int f = 0; f < ni; ++f) {
+    net.face_a[f] = m.faces[f].cell[0];
+    net.face_b[f] = m.faces[f].cell[1];
+  }
+  net.bcell.resize(nb);
+  net.bsurface.resize(nb);
+  net.bg.resize(nb);
+  for (int b = 0; b < nb; ++b) {
+    net.bcell[b] = m.faces[ni + b].cell[0];
+    net.bsurface[b] = m.faces[ni + b].surface;
+  }
+  fill_conductances(net, m, cg, fg, md, o);
+  return net;
+}
+
+bool update_network(FlowNetwork& net, const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg,
+                    const Medium& md, const FluidOptions& o) {
+  if (net.cells != m.cell_count() || net.interior_faces() != m.interior_faces ||
+      net.boundary_faces() != m.face_count() - m.interior_faces) {
+    return false;
+  }
+  fill_conductances(net, m, cg, fg, md, o);
+  return true;
+}
+
+}  // namespace dfmdem::fluid

@@ -1,0 +1,55 @@
+#pragma once
+// Porosity with fines, Kozeny–Carman permeability and face conductances
+// (SPEC §5.2, §5.3).
+#include <vector>
+
+#include "fluid/geometry.hpp"
+#include "fluid/network.hpp"
+#include "fluid/options.hpp"
+
+namespace dfmdem::fluid {
+
+// Fines booked by centre: the whole volume (and surface, for the Sauter
+// diameter) of each fine goes to the cell containing its centre.
+struct FinesBooking {
+  std::vector<double> volume;   // per cell [m^3]
+  std::vector<double> surface;  // per cell [m^2]
+  int outside = 0;              // fines whose centre lies outside the hull (booked to the nearest hull cell)
+};
+
+// Locates each fine by walking from hint[i] (its previous cell; updated) and books it.
+FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, const std::vector<double>& radii,
+                        std::vector<int>& hint);
+
+struct Medium {
+  std::vector<double> pore_volume;     // V_p [m^3], >= porosity_min V_tet
+  std::vector<double> porosity;        // phi [-]
+  std::vector<double> grain_diameter;  // d_m [m]
+  std::vector<double> permeability;    // K [m^2]
+  int floored = 0;                     // cells at the porosity floor
+};
+
+// Kozeny–Carman with c = 5, S = 6/d: K = d^2 phi^3 / (180 (1 - phi)^2) [m^2].
+double kozeny_carman(double d, double phi);
+
+// Porosity phi = (V_tet - V_coarse - V_fine) / V_tet floored at porosity_min;
+// d_m from options (Sauter of the cell's solids, or the fines diameter; cells
+// without solids take the fines diameter, else the mean Sauter diameter).
+// fines may be null (no fines).
+Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooking* fines, const FluidOptions& o);
+
+// Uniform medium (S1 and tests): phi and K everywhere.
+Medium uniform_medium(const CellGeometry& cg, double porosity, double permeability);
+
+// Conductances: g_f = K_f A_f / (mu L_f), K_f the harmonic mean, L_f the
+// centroid distance, A_f full or open area; boundary faces g = K A / (mu L),
+// L the centroid's distance to the face.
+FlowNetwork build_network(const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg, const Medium& md,
+                          const FluidOptions& o);
+
+// Updates only the conductances and pore volumes of an existing network
+// (same topology); returns false if the topology differs.
+bool update_network(FlowNetwork& net, const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg,
+                    const Medium& md, const FluidOptions& o);
+
+}  // namespace dfmdem::fluid

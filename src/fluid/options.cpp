@@ -1,0 +1,22 @@
+#include "fluid/options.hpp"
+
+#include <stdexcept>
+
+namespace dfmdem::fluid {
+
+FluidOptions fluid_preset(std::string_view model) {
+  FluidOptions o;
+  if (model == "dfmdem") return o;
+  if (model == "thesis") {
+    o.grain_diameter = GrainDiameter::FinesMean;
+    o.face_area = FaceArea::Open;
+    o.force = ForceModel::Plain;
+    o.scheme = Scheme::Explicit;
+    o.virtual_radius_factor = 1.1;  // "slightly larger than a particle's"
+    o.transfer = TransferRule::NearestCentroid;
+    return o;
+  }
+  throw std::invalid_argument("fluid model '" + std::string(model) + "' is not one of \"dfmdem\", \"thesis\"");
+}
+
+}  // namespace dfmdem::fluid

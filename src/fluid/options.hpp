@@ -1,0 +1,46 @@
+#pragma once
+// Fluid model options (SPEC §5.3 presets): model = "dfmdem" (defaults) or
+// "thesis"; every option can also be set on its own after the preset.
+#include <string>
+#include <string_view>
+
+namespace dfmdem::fluid {
+
+enum class GrainDiameter { Sauter, FinesMean };      // d_m of Kozeny–Carman
+enum class FaceArea { Full, Open };                  // A_f of the conductance
+enum class ForceModel { Linear, Plain, Gradient };   // coarse pressure force (SPEC §6)
+enum class Scheme { Implicit, Explicit, Steady };    // time scheme (SPEC §5.4)
+enum class TransferRule { Containing, NearestCentroid };  // remesh state transfer (SPEC §5.5)
+enum class LinearBackend { Cholmod, EigenLDLT, ConjugateGradient };
+
+// Water at 20 C: p = (rho - 999.75) / 4.615e-7 (SPEC §5.4).
+inline constexpr double kWaterDensity0 = 999.75;        // [kg/m^3]
+inline constexpr double kWaterDensityPerPa = 4.615e-7;  // d rho / d p [kg/(m^3 Pa)]
+inline constexpr double kWaterCompressibility = kWaterDensityPerPa / kWaterDensity0;  // beta [1/Pa]
+
+struct FluidOptions {
+  double viscosity = 1e-3;                   // mu [Pa s]
+  double compressibility = kWaterCompressibility;  // beta [1/Pa] (Steady ignores it)
+  double density = kWaterDensity0;           // rho_f for the hydraulic gradient [kg/m^3]
+  double gravity = 9.81;                     // |g| for the hydraulic gradient [m/s^2]
+  // Porosity floor: pore volume never drops below porosity_min V_tet, so every
+  // cell keeps storage and a (small) Kozeny–Carman permeability.
+  double porosity_min = 0.02;
+  GrainDiameter grain_diameter = GrainDiameter::Sauter;
+  double fines_diameter = 0.0;               // mean fines diameter [m] (FinesMean; also the Sauter fallback)
+  FaceArea face_area = FaceArea::Full;
+  double open_area_min_fraction = 0.02;      // open area floor, fraction of the triangle area
+  ForceModel force = ForceModel::Linear;
+  Scheme scheme = Scheme::Implicit;
+  LinearBackend backend = LinearBackend::Cholmod;
+  double explicit_safety = 0.9;              // explicit sub-step = safety x stability limit
+  double virtual_radius_factor = 0.0;        // virtual vertex radius / mean coarse radius (0: no solid)
+  bool fines_in_storage_change = true;       // fines hopping between cells count in dV_p/dt
+  TransferRule transfer = TransferRule::Containing;
+};
+
+// Returns the preset's options; throws std::invalid_argument naming the
+// allowed values for an unknown model.
+FluidOptions fluid_preset(std::string_view model);
+
+}  // namespace dfmdem::fluid

@@ -1,0 +1,296 @@
+// Pressure solvers (SPEC §5.4). Eigen and CHOLMOD stay inside this file.
+#include "fluid/solver.hpp"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dfmdem::fluid {
+
+namespace {
+using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+using Vector = Eigen::VectorXd;
+
+double balance(double in, double out, double storage) {
+  const double scale = std::max({std::abs(in), std::abs(out), std::abs(storage), 1e-300});
+  return std::abs(in - out - storage) / scale;
+}
+}  // namespace
+
+struct PressureSolver::Impl {
+  LinearBackend backend;
+  // Topology the pattern was built for.
+  std::vector<int> face_a, face_b;
+  int cells = -1;
+  SpMat A;                        // lower triangle
+  std::vector<int> diag_pos;      // value index of (i, i)
+  std::vector<int> off_pos;       // value index of face f's off-diagonal
+  std::vector<double> factored;   // values of the last factorized matrix
+  bool have_factor = false;
+  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholmod;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
+  Eigen::ConjugateGradient<SpMat, Eigen::Lower, Eigen::IncompleteCholesky<double, Eigen::Lower>> cg;
+  int analyses = 0, factorizations = 0;
+
+  void build_pattern(const FlowNetwork& net) {
+    cells = net.cells;
+    face_a = net.face_a;
+    face_b = net.face_b;
+    std::vector<Eigen::Triplet<double, int>> t;
+    t.reserve(net.cells + net.interior_faces());
+    for (int i = 0; i < net.cells; ++i) t.emplace_back(i, i, 1.0);
+    for (int f = 0; f < net.interior_faces(); ++f) {
+      const int a = net.face_a[f], b = net.face_b[f];
+      t.emplace_back(std::max(a, b), std::min(a, b), 1.0);
+    }
+    A.resize(net.cells, net.cells);
+    A.setFromTriplets(t.begin(), t.end());
+    A.makeCompressed();
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    const auto find = [&](int row, int col) {
+      const int* b = inner + outer[col];
+      const int* e = inner + outer[col + 1];
+      return static_cast<int>(std::lower_bound(b, e, row) - inner);
+    };
+    diag_pos.resize(net.cells);
+    for (int i = 0; i < net.cells; ++i) diag_pos[i] = find(i, i);
+    off_pos.resize(net.interior_faces());
+    for (int f = 0; f < net.interior_faces(); ++f) {
+      const int a = net.face_a[f], b = net.face_b[f];
+      off_pos[f] = find(std::max(a, b), std::min(a, b));
+    }
+    have_factor = false;
+    factored.clear();
+    if (backend == LinearBackend::Cholmod) {
+      cholmod.analyzePattern(A);
+      ++analyses;
+    } else if (backend == LinearBackend::EigenLDLT) {
+      ldlt.analyzePattern(A);
+      ++analyses;
+    }
+  }
+
+  bool same_topology(const FlowNetwork& net) const {
+    return cells == net.cells && face_a == net.face_a && face_b == net.face_b;
+  }
+
+  // Assembles diag(storage) + conductances into A. storage may be null (0).
+  void assemble(const FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>* storage) {
+    double* v = A.valuePtr();
+    std::fill(v, v + A.nonZeros(), 0.0);
+    for (int i = 0; i < net.cells; ++i) v[diag_pos[i]] = storage ? (*storage)[i] : 0.0;
+    for (int f = 0; f < net.interior_faces(); ++f) {
+      const double g = net.g[f];
+      v[off_pos[f]] -= g;
+      v[diag_pos[net.face_a[f]]] += g;
+      v[diag_pos[net.face_b[f]]] += g;
+    }
+    for (int b = 0; b < net.boundary_faces(); ++b) {
+      if (bc.is_prescribed(net.bsurface[b])) v[diag_pos[net.bcell[b]]] += net.bg[b];
+    }
+  }
+
+  // Solves A x = rhs (x: warm start in, solution out).
+  void solve(const Vector& rhs, Vector& x, StepResult& r) {
+    const double* v = A.valuePtr();
+    const bool changed = !have_factor || factored.size() != static_cast<std::size_t>(A.nonZeros()) ||
+                         !std::equal(factored.begin(), factored.end(), v);
+    if (changed) {
+      factored.assign(v, v + A.nonZeros());
+      if (backend == LinearBackend::Cholmod) {
+        cholmod.factorize(A);
+        if (cholmod.info() != Eigen::Success) throw std::runtime_error("pressure solve: CHOLMOD factorization failed (matrix not SPD?)");
+      } else if (backend == LinearBackend::EigenLDLT) {
+        ldlt.factorize(A);
+        if (ldlt.info() != Eigen::Success) throw std::runtime_error("pressure solve: LDLT factorization failed");
+      } else {
+        cg.setTolerance(tolerance);
+        cg.setMaxIterations(std::max(1000, 4 * static_cast<int>(A.rows())));
+        cg.compute(A);
+      }
+      have_factor = true;
+      ++factorizations;
+      r.refactorized = true;
+    }
+    if (backend == LinearBackend::Cholmod) {
+      x = cholmod.solve(rhs);
+    } else if (backend == LinearBackend::EigenLDLT) {
+      x = ldlt.solve(rhs);
+    } else {
+      cg.setTolerance(tolerance);
+      x = cg.solveWithGuess(rhs, x);
+      r.iterations = static_cast<int>(cg.iterations());
+      if (cg.info() != Eigen::Success) throw std::runtime_error("pressure solve: CG did not converge");
+    }
+  }
+  double tolerance = 1e-12;
+};
+
+PressureSolver::PressureSolver(LinearBackend backend) : impl_(std::make_unique<Impl>()) { impl_->backend = backend; }
+PressureSolver::~PressureSolver() = default;
+PressureSolver::PressureSolver(PressureSolver&&) noexcept = default;
+PressureSolver& PressureSolver::operator=(PressureSolver&&) noexcept = default;
+LinearBackend PressureSolver::backend() const { return impl_->backend; }
+int PressureSolver::analyses() const { return impl_->analyses; }
+int PressureSolver::factorizations() const { return impl_->factorizations; }
+
+namespace {
+
+// Boundary in/outflow [m^3/s] for pressures p.
+void boundary_totals(const FlowNetwork& net, const BoundaryPressure& bc, const double* p, double& in, double& out) {
+  in = out = 0;
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (!bc.is_prescribed(net.bsurface[b])) continue;
+    const double q = net.bg[b] * (p[net.bcell[b]] - bc.at(net.bsurface[b]));
+    if (q > 0) out += q; else in -= q;
+  }
+}
+
+}  // namespace
+
+StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
+                                         std::vector<double>& p, const std::vector<double>* dvp_dt) {
+  if (!(dt > 0)) throw std::invalid_argument("implicit_step: dt must be > 0");
+  if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
+  Impl& s = *impl_;
+  s.tolerance = cg_tolerance;
+  if (!s.same_topology(net)) s.build_pattern(net);
+  std::vector<double> storage(net.cells);
+  for (int i = 0; i < net.cells; ++i) storage[i] = beta * net.pore_volume[i] / dt;
+  s.assemble(net, bc, &storage);
+  Vector rhs(net.cells);
+  for (int i = 0; i < net.cells; ++i) rhs[i] = storage[i] * p[i] - (dvp_dt ? (*dvp_dt)[i] : 0.0);
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (bc.is_prescribed(net.bsurface[b])) rhs[net.bcell[b]] += net.bg[b] * bc.at(net.bsurface[b]);
+  }
+  Vector x = Eigen::Map<const Vector>(p.data(), net.cells);
+  StepResult r;
+  s.solve(rhs, x, r);
+  double st = 0;
+  for (int i = 0; i < net.cells; ++i) st += storage[i] * (x[i] - p[i]) + (dvp_dt ? (*dvp_dt)[i] : 0.0);
+  std::copy(x.data(), x.data() + net.cells, p.begin());
+  boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
+  r.storage_rate = st;
+  r.balance_error = balance(r.inflow, r.outflow, st);
+  return r;
+}
+
+StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p) {
+  bool any = false;
+  for (int b = 0; b < net.boundary_faces() && !any; ++b) any = bc.is_prescribed(net.bsurface[b]) && net.bg[b] > 0;
+  if (!any) throw std::invalid_argument("steady pressure solve: no boundary face with a prescribed pressure");
+  if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
+  Impl& s = *impl_;
+  s.tolerance = cg_tolerance;
+  if (!s.same_topology(net)) s.build_pattern(net);
+  s.assemble(net, bc, nullptr);
+  Vector rhs = Vector::Zero(net.cells);
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (bc.is_prescribed(net.bsurface[b])) rhs[net.bcell[b]] += net.bg[b] * bc.at(net.bsurface[b]);
+  }
+  Vector x = Eigen::Map<const Vector>(p.data(), net.cells);
+  StepResult r;
+  s.solve(rhs, x, r);
+  std::copy(x.data(), x.data() + net.cells, p.begin());
+  boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
+  r.balance_error = balance(r.inflow, r.outflow, 0.0);
+  return r;
+}
+
+double explicit_stable_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta) {
+  std::vector<double> gsum(net.cells, 0.0);
+  for (int f = 0; f < net.interior_faces(); ++f) {
+    gsum[net.face_a[f]] += net.g[f];
+    gsum[net.face_b[f]] += net.g[f];
+  }
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (bc.is_prescribed(net.bsurface[b])) gsum[net.bcell[b]] += net.bg[b];
+  }
+  double h = 1e300;
+  for (int i = 0; i < net.cells; ++i) {
+    if (gsum[i] > 0) h = std::min(h, beta * net.pore_volume[i] / gsum[i]);
+  }
+  return h;
+}
+
+StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
+                         std::vector<double>& p, const std::vector<double>* vp_begin, double safety) {
+  if (!(beta > 0)) throw std::invalid_argument("explicit_step: needs a compressible fluid (beta > 0)");
+  if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
+  const double rho0 = kWaterDensity0, c = beta * rho0;  // rho = rho0 + c p
+  const double h_max = safety * explicit_stable_step(net, bc, beta);
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / h_max - 1e-12)));
+  const double h = dt / n;
+  const int nc = net.cells;
+  std::vector<double> vp0 = vp_begin ? *vp_begin : net.pore_volume;
+  std::vector<double> mass(nc), dm(nc), vp(nc);
+  for (int i = 0; i < nc; ++i) mass[i] = (rho0 + c * p[i]) * vp0[i];
+  double mass_start = 0;
+  for (double m : mass) mass_start += m;
+  double m_in = 0, m_out = 0;
+  for (int k = 1; k <= n; ++k) {
+    const double w = static_cast<double>(k - 1) / n;  // pore volume at the sub-step start
+    for (int i = 0; i < nc; ++i) {
+      vp[i] = (1 - w) * vp0[i] + w * net.pore_volume[i];
+      p[i] = (mass[i] / vp[i] - rho0) / c;
+    }
+    std::fill(dm.begin(), dm.end(), 0.0);
+    for (int f = 0; f < net.interior_faces(); ++f) {
+      const int a = net.face_a[f], b = net.face_b[f];
+      const double q = net.g[f] * (p[a] - p[b]);  // volume flux a -> b
+      const double rho = q > 0 ? mass[a] / vp[a] : mass[b] / vp[b];
+      dm[a] -= rho * q * h;
+      dm[b] += rho * q * h;
+    }
+    for (int b = 0; b < net.boundary_faces(); ++b) {
+      const Surface s = net.bsurface[b];
+      if (!bc.is_prescribed(s)) continue;
+      const int i = net.bcell[b];
+      const double q = net.bg[b] * (p[i] - bc.at(s));  // outward
+      const double rho = q > 0 ? mass[i] / vp[i] : rho0 + c * bc.at(s);
+      dm[i] -= rho * q * h;
+      if (q > 0) m_out += rho * q * h; else m_in -= rho * q * h;
+    }
+    for (int i = 0; i < nc; ++i) mass[i] += dm[i];
+  }
+  double mass_end = 0;
+  for (int i = 0; i < nc; ++i) {
+    mass_end += mass[i];
+    p[i] = (mass[i] / net.pore_volume[i] - rho0) / c;
+  }
+  StepResult r;
+  r.substeps = n;
+  r.inflow = m_in / rho0 / dt;
+  r.outflow = m_out / rho0 / dt;
+  r.storage_rate = (mass_end - mass_start) / rho0 / dt;
+  const double scale = std::max({m_in, m_out, std::abs(mass_end - mass_start), 1e-300});
+  r.balance_error = std::abs(m_in - m_out - (mass_end - mass_start)) / scale;
+  return r;
+}
+
+std::vector<double> face_fluxes(const FlowNetwork& net, const std::vector<double>& p) {
+  std::vector<double> q(net.interior_faces());
+  for (int f = 0; f < net.interior_faces(); ++f) q[f] = net.g[f] * (p[net.face_a[f]] - p[net.face_b[f]]);
+  return q;
+}
+
+std::vector<double> boundary_fluxes(const FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>& p) {
+  std::vector<double> q(net.boundary_faces(), 0.0);
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (bc.is_prescribed(net.bsurface[b])) q[b] = net.bg[b] * (p[net.bcell[b]] - bc.at(net.bsurface[b]));
+  }
+  return q;
+}
+
+std::vector<double> surface_fluxes(const FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>& p) {
+  std::vector<double> s(kSurfaceCount, 0.0);
+  const auto q = boundary_fluxes(net, bc, p);
+  for (int b = 0; b < net.boundary_faces(); ++b) s[static_cast<int>(net.bsurface[b])] += q[b];
+  return s;
+}
+
+}  // namespace dfmdem::fluid

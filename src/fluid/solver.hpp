@@ -1,0 +1,73 @@
+#pragma once
+// Pressure solvers on a FlowNetwork (SPEC §5.4). Mass balance of cell i:
+//   beta V_p,i dp_i/dt + dV_p,i/dt + sum_f g_f (p_i - p_nb(f)) = 0,
+// boundary faces of prescribed surfaces adding g_b (p_i - p_surface).
+// - implicit_step: backward Euler, sparse SPD system, sparse Cholesky
+//   (CHOLMOD or Eigen) with the symbolic analysis kept while the topology is
+//   unchanged and the numeric factor kept while the matrix is unchanged;
+//   or warm-started preconditioned CG.
+// - explicit_step: the thesis' mass form (M per cell, rho = M / V_p, p from
+//   the state equation, M += rho_upwind Q dt), automatic sub-stepping.
+// - steady: incompressible (beta = 0), needs a prescribed surface.
+#include <memory>
+#include <vector>
+
+#include "fluid/network.hpp"
+#include "fluid/options.hpp"
+
+namespace dfmdem::fluid {
+
+struct StepResult {
+  double inflow = 0;         // volume rate into the domain through the boundary [m^3/s]
+  double outflow = 0;        // volume rate out [m^3/s]
+  double storage_rate = 0;   // sum (beta V_p dp/dt + dV_p/dt) [m^3/s]
+  double balance_error = 0;  // |inflow - outflow - storage_rate| / max(inflow, outflow, |storage|)
+  int substeps = 1;          // explicit sub-steps
+  int iterations = 0;        // CG iterations (0 for direct solves)
+  bool refactorized = false; // a numeric factorization was computed in this call
+};
+
+class PressureSolver {
+ public:
+  explicit PressureSolver(LinearBackend backend = LinearBackend::Cholmod);
+  ~PressureSolver();
+  PressureSolver(PressureSolver&&) noexcept;
+  PressureSolver& operator=(PressureSolver&&) noexcept;
+
+  // One backward-Euler step of length dt [s] from p [Pa] (updated in place).
+  // dvp_dt: rate of pore volume change per cell [m^3/s], or null.
+  StepResult implicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
+                           std::vector<double>& p, const std::vector<double>* dvp_dt = nullptr);
+  // Incompressible steady state; p is the warm start for CG and the result.
+  StepResult steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p);
+
+  LinearBackend backend() const;
+  int analyses() const;        // symbolic analyses so far
+  int factorizations() const;  // numeric factorizations so far
+  double cg_tolerance = 1e-12; // relative residual for the CG backend
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Explicit step of length dt [s]: vp_begin are the pore volumes at the start
+// of the step (null: net.pore_volume throughout), linearly interpolated to
+// net.pore_volume over the sub-steps. rho = rho0 (1 + beta p).
+StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
+                         std::vector<double>& p, const std::vector<double>* vp_begin = nullptr,
+                         double safety = 0.9);
+
+// Stability limit of the explicit scheme: min_i beta V_p,i / sum_f g_f [s].
+double explicit_stable_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta);
+
+// Flux through each interior face, from face_a to face_b [m^3/s].
+std::vector<double> face_fluxes(const FlowNetwork& net, const std::vector<double>& p);
+
+// Outward flux through each boundary face [m^3/s] (0 on impermeable ones).
+std::vector<double> boundary_fluxes(const FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>& p);
+
+// Net outward flux per surface [m^3/s], indexed by Surface.
+std::vector<double> surface_fluxes(const FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>& p);
+
+}  // namespace dfmdem::fluid
