@@ -85,7 +85,8 @@ void fill_conductances(FlowNetwork& net, const TetMesh& m, const CellGeometry& c
     const int a = m.faces[f].cell[0], b = m.faces[f].cell[1];
     const double ka = md.permeability[a], kb = md.permeability[b];
     const double kf = ka + kb > 0 ? 2.0 * ka * kb / (ka + kb) : 0.0;
-    const double len = norm(cg.centroid[a] - cg.centroid[b]);
+    const Vec3 d = cg.centroid[b] - cg.centroid[a];
+    const double len = o.face_distance == FaceDistance::Normal ? std::abs(dot(d, fg.normal[f])) : norm(d);
     const double area = open ? fg.open_area[f] : fg.area[f];
     net.g[f] = len > 0 ? kf * area / (o.viscosity * len) : 0.0;
   }

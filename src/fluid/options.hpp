@@ -11,6 +11,7 @@ enum class FaceArea { Full, Open };                  // A_f of the conductance
 enum class ForceModel { Linear, Plain, Gradient };   // coarse pressure force (SPEC §6)
 enum class Scheme { Implicit, Explicit, Steady };    // time scheme (SPEC §5.4)
 enum class TransferRule { Containing, NearestCentroid };  // remesh state transfer (SPEC §5.5)
+enum class FaceDistance { Centroids, Normal };  // L_f: centroid distance, or its projection on the face normal
 enum class LinearBackend { Cholmod, EigenLDLT, ConjugateGradient };
 
 // Water at 20 C: p = (rho - 999.75) / 4.615e-7 (SPEC §5.4).
@@ -30,6 +31,7 @@ struct FluidOptions {
   double fines_diameter = 0.0;               // mean fines diameter [m] (FinesMean; also the Sauter fallback)
   FaceArea face_area = FaceArea::Full;
   double open_area_min_fraction = 0.02;      // open area floor, fraction of the triangle area
+  FaceDistance face_distance = FaceDistance::Centroids;
   ForceModel force = ForceModel::Linear;
   Scheme scheme = Scheme::Implicit;
   LinearBackend backend = LinearBackend::Cholmod;

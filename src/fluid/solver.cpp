@@ -221,28 +221,33 @@ StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, dou
                          std::vector<double>& p, const std::vector<double>* vp_begin, double safety) {
   if (!(beta > 0)) throw std::invalid_argument("explicit_step: needs a compressible fluid (beta > 0)");
   if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
-  const double rho0 = kWaterDensity0, c = beta * rho0;  // rho = rho0 + c p
+  // State: the excess mass e_i = M_i - rho0 V_p,i = c p_i V_p,i of each
+  // cell (M = rho V_p, rho = rho0 + c p), so that round-off is relative to
+  // the pressure-borne mass and not to the whole water mass.
+  const double rho0 = kWaterDensity0, c = beta * rho0;
   const double h_max = safety * explicit_stable_step(net, bc, beta);
   const int n = std::max(1, static_cast<int>(std::ceil(dt / h_max - 1e-12)));
   const double h = dt / n;
   const int nc = net.cells;
-  std::vector<double> vp0 = vp_begin ? *vp_begin : net.pore_volume;
-  std::vector<double> mass(nc), dm(nc), vp(nc);
-  for (int i = 0; i < nc; ++i) mass[i] = (rho0 + c * p[i]) * vp0[i];
-  double mass_start = 0;
-  for (double m : mass) mass_start += m;
+  const std::vector<double>& vp0 = vp_begin ? *vp_begin : net.pore_volume;
+  std::vector<double> e(nc), dm(nc), vp(nc);
+  for (int i = 0; i < nc; ++i) {
+    vp[i] = vp0[i];
+    e[i] = c * p[i] * vp0[i];
+  }
+  double e_start = 0, vp_change = 0;
+  for (int i = 0; i < nc; ++i) {
+    e_start += e[i];
+    vp_change += net.pore_volume[i] - vp0[i];
+  }
   double m_in = 0, m_out = 0;
   for (int k = 1; k <= n; ++k) {
-    const double w = static_cast<double>(k - 1) / n;  // pore volume at the sub-step start
-    for (int i = 0; i < nc; ++i) {
-      vp[i] = (1 - w) * vp0[i] + w * net.pore_volume[i];
-      p[i] = (mass[i] / vp[i] - rho0) / c;
-    }
+    for (int i = 0; i < nc; ++i) p[i] = e[i] / (c * vp[i]);
     std::fill(dm.begin(), dm.end(), 0.0);
     for (int f = 0; f < net.interior_faces(); ++f) {
       const int a = net.face_a[f], b = net.face_b[f];
       const double q = net.g[f] * (p[a] - p[b]);  // volume flux a -> b
-      const double rho = q > 0 ? mass[a] / vp[a] : mass[b] / vp[b];
+      const double rho = rho0 + c * (q > 0 ? p[a] : p[b]);
       dm[a] -= rho * q * h;
       dm[b] += rho * q * h;
     }
@@ -251,24 +256,30 @@ StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, dou
       if (!bc.is_prescribed(s)) continue;
       const int i = net.bcell[b];
       const double q = net.bg[b] * (p[i] - bc.at(s));  // outward
-      const double rho = q > 0 ? mass[i] / vp[i] : rho0 + c * bc.at(s);
+      const double rho = rho0 + c * (q > 0 ? p[i] : bc.at(s));
       dm[i] -= rho * q * h;
       if (q > 0) m_out += rho * q * h; else m_in -= rho * q * h;
     }
-    for (int i = 0; i < nc; ++i) mass[i] += dm[i];
+    const double w = static_cast<double>(k) / n;  // pore volume at the sub-step end
+    for (int i = 0; i < nc; ++i) {
+      const double vp_next = (1 - w) * vp0[i] + w * net.pore_volume[i];
+      e[i] += dm[i] - rho0 * (vp_next - vp[i]);
+      vp[i] = vp_next;
+    }
   }
-  double mass_end = 0;
+  double e_end = 0;
   for (int i = 0; i < nc; ++i) {
-    mass_end += mass[i];
-    p[i] = (mass[i] / net.pore_volume[i] - rho0) / c;
+    e_end += e[i];
+    p[i] = e[i] / (c * net.pore_volume[i]);
   }
+  const double stored = e_end - e_start + rho0 * vp_change;  // change of the cells' water mass [kg]
   StepResult r;
   r.substeps = n;
   r.inflow = m_in / rho0 / dt;
   r.outflow = m_out / rho0 / dt;
-  r.storage_rate = (mass_end - mass_start) / rho0 / dt;
-  const double scale = std::max({m_in, m_out, std::abs(mass_end - mass_start), 1e-300});
-  r.balance_error = std::abs(m_in - m_out - (mass_end - mass_start)) / scale;
+  r.storage_rate = stored / rho0 / dt;
+  const double scale = std::max({m_in, m_out, std::abs(stored), 1e-300});
+  r.balance_error = std::abs(m_in - m_out - stored) / scale;
   return r;
 }
 

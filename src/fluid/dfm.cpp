@@ -1,0 +1,113 @@
+#include "fluid/dfm.hpp"
+
+#include <chrono>
+
+#include "fluid/forces.hpp"
+
+namespace dfmdem::fluid {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+DfmFluid::DfmFluid(DfmSetup setup) : setup_(std::move(setup)), solver_(setup_.options.backend) {}
+
+void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& vr, const std::vector<Vec3>& fx,
+                       const std::vector<double>& fr) {
+  timings_ = {};
+  auto t0 = std::chrono::steady_clock::now();
+  double mean_r = 0;
+  for (double r : vr) mean_r += r;
+  mean_r = vr.empty() ? 0 : mean_r / vr.size();
+  MeshInput in;
+  in.centres = &vx;
+  in.radii = &vr;
+  in.container = setup_.container;
+  in.virtuals = setup_.virtuals;
+  in.virtual_radius = setup_.options.virtual_radius_factor * mean_r;
+  TetMesh fresh = triangulate(in);
+  timings_.triangulate = seconds_since(t0);
+  if (mesh_.cell_count() > 0 && !p_.empty() && mesh_.particle_vertices == static_cast<int>(vx.size())) {
+    // Old mesh moved to the current positions, then its state -> new cells.
+    const double tri = timings_.triangulate;
+    move(vx, fx, fr);
+    timings_.triangulate = tri;
+    t0 = std::chrono::steady_clock::now();
+    const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
+    const CellGeometry new_cells = cell_geometry(fresh, setup_.options.porosity_min);
+    p_ = transfer_pressure(mesh_, cells_, p_old, new_cells.centroid, setup_.options.transfer);
+    mesh_ = std::move(fresh);
+    timings_.geometry = seconds_since(t0);
+    refresh_medium(fx, fr, true);
+    transfer_ = transfer_report(vp_old, p_old, medium_.pore_volume, p_, setup_.options.compressibility);
+  } else {
+    mesh_ = std::move(fresh);
+    refresh_medium(fx, fr, true);
+    p_.assign(mesh_.cell_count(), 0.0);
+    transfer_ = {};
+  }
+  vp_previous_ = medium_.pore_volume;
+}
+
+void DfmFluid::move(const std::vector<Vec3>& vx, const std::vector<Vec3>& fx, const std::vector<double>& fr) {
+  timings_ = {};
+  for (int i = 0; i < mesh_.particle_vertices && i < static_cast<int>(vx.size()); ++i) mesh_.x[i] = vx[i];
+  refresh_medium(fx, fr, false);
+}
+
+void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology) {
+  const FluidOptions& o = setup_.options;
+  auto t0 = std::chrono::steady_clock::now();
+  cells_ = cell_geometry(mesh_, o.porosity_min);
+  faces_ = face_geometry(mesh_, o.open_area_min_fraction);
+  timings_.geometry += seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  if (new_topology) fine_hint_.assign(fx.size(), -1);
+  if (!fx.empty()) {
+    fines_ = book_fines(mesh_, fx, fr, fine_hint_);
+  } else {
+    fines_ = {};
+  }
+  timings_.fines = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  medium_ = compute_medium(mesh_, cells_, fx.empty() ? nullptr : &fines_, o);
+  if (new_topology || !update_network(net_, mesh_, cells_, faces_, medium_, o)) {
+    net_ = build_network(mesh_, cells_, faces_, medium_, o);
+  }
+  timings_.network = seconds_since(t0);
+}
+
+StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
+  const FluidOptions& o = setup_.options;
+  auto t0 = std::chrono::steady_clock::now();
+  StepResult r;
+  if (o.scheme == Scheme::Steady) {
+    r = solver_.steady(net_, bc, p_);
+  } else if (o.scheme == Scheme::Implicit) {
+    std::vector<double> dvp(net_.cells, 0.0);
+    if (vp_previous_.size() == dvp.size()) {
+      for (int i = 0; i < net_.cells; ++i) dvp[i] = (net_.pore_volume[i] - vp_previous_[i]) / dt;
+    }
+    r = solver_.implicit_step(net_, bc, o.compressibility, dt, p_, &dvp);
+  } else {
+    const bool have = vp_previous_.size() == static_cast<std::size_t>(net_.cells);
+    r = explicit_step(net_, bc, o.compressibility, dt, p_, have ? &vp_previous_ : nullptr, o.explicit_safety);
+  }
+  vp_previous_ = net_.pore_volume;
+  timings_.solve = seconds_since(t0);
+  return r;
+}
+
+CellVelocities DfmFluid::velocities(const BoundaryPressure& bc) const {
+  return cell_velocities(mesh_, cells_, faces_, medium_.porosity, net_, bc, p_);
+}
+
+std::vector<Vec3> DfmFluid::coarse_forces(const BoundaryPressure& bc) const {
+  std::vector<Vec3> grad;
+  if (setup_.options.force != ForceModel::Plain) grad = cell_gradients(mesh_, cells_, faces_, p_, bc);
+  return pressure_forces(mesh_, cells_, p_, grad, setup_.options.force);
+}
+
+}  // namespace dfmdem::fluid

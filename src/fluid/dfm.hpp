@@ -1,0 +1,79 @@
+#pragma once
+// DfmFluid: one Dynamic Fluid Mesh and its hydraulic state, the sequence of
+// SPEC §7's fluid step in one place: (re)build or move the mesh, locate the
+// fines, porosity, permeability, conductances, pressure solve, velocities and
+// coarse pressure forces. Works on plain arrays; no DEM type is seen here.
+#include <memory>
+#include <vector>
+
+#include "fluid/geometry.hpp"
+#include "fluid/medium.hpp"
+#include "fluid/network.hpp"
+#include "fluid/options.hpp"
+#include "fluid/remesh.hpp"
+#include "fluid/solver.hpp"
+#include "fluid/velocity.hpp"
+
+namespace dfmdem::fluid {
+
+struct DfmSetup {
+  Container container;
+  FluidOptions options;
+  VirtualVertexOptions virtuals;  // 0: derived from the mean vertex radius
+};
+
+struct UpdateTimings {  // wall seconds of the last update, by stage
+  double triangulate = 0, geometry = 0, fines = 0, network = 0, solve = 0;
+  double total() const { return triangulate + geometry + fines + network + solve; }
+};
+
+class DfmFluid {
+ public:
+  explicit DfmFluid(DfmSetup setup);
+
+  // Triangulates the vertex spheres (x [m], r [m]) plus the virtual boundary
+  // vertices and books the fines; when a mesh existed, its pressure is
+  // transferred to the new cells (last_transfer() reports the mass change).
+  void rebuild(const std::vector<Vec3>& vx, const std::vector<double>& vr, const std::vector<Vec3>& fx,
+               const std::vector<double>& fr);
+  // Moves the particle vertices (same topology) and re-books the fines.
+  void move(const std::vector<Vec3>& vx, const std::vector<Vec3>& fx, const std::vector<double>& fr);
+
+  // One fluid step of dt [s] with the scheme of the options (Steady ignores dt).
+  StepResult solve(const BoundaryPressure& bc, double dt);
+
+  CellVelocities velocities(const BoundaryPressure& bc) const;
+  std::vector<Vec3> coarse_forces(const BoundaryPressure& bc) const;  // per mesh vertex [N]
+
+  const TetMesh& mesh() const { return mesh_; }
+  const CellGeometry& cells() const { return cells_; }
+  const FaceGeometry& faces() const { return faces_; }
+  const Medium& medium() const { return medium_; }
+  const FlowNetwork& network() const { return net_; }
+  const FinesBooking& fines() const { return fines_; }
+  const std::vector<double>& pressure() const { return p_; }
+  std::vector<double>& pressure() { return p_; }
+  const TransferReport& last_transfer() const { return transfer_; }
+  const UpdateTimings& timings() const { return timings_; }
+  PressureSolver& solver() { return solver_; }
+  const DfmSetup& setup() const { return setup_; }
+
+ private:
+  void refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology);
+
+  DfmSetup setup_;
+  TetMesh mesh_;
+  CellGeometry cells_;
+  FaceGeometry faces_;
+  FinesBooking fines_;
+  Medium medium_;
+  FlowNetwork net_;
+  std::vector<double> p_;
+  std::vector<double> vp_previous_;  // pore volumes at the last solve (dV_p/dt)
+  std::vector<int> fine_hint_;
+  PressureSolver solver_;
+  TransferReport transfer_;
+  UpdateTimings timings_;
+};
+
+}  // namespace dfmdem::fluid
