@@ -13,6 +13,15 @@ double Container::section_area() const {
   return (hi.x - lo.x) * (hi.y - lo.y);
 }
 
+Container Container::snapped_box(const Vec3& lo, const Vec3& hi, double quantum) {
+  Vec3 a, b;
+  for (int k = 0; k < 3; ++k) {
+    a[k] = std::floor(lo[k] / quantum + 1e-6) * quantum;
+    b[k] = std::ceil(hi[k] / quantum - 1e-6) * quantum;
+  }
+  return box(a, b);
+}
+
 namespace {
 
 // Points on one planar rectangle or disc: lattice + projections, then the

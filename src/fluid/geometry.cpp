@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace dfmdem::fluid {
 
@@ -47,7 +48,17 @@ CellGeometry cell_geometry(const TetMesh& m, double porosity_min) {
       // Height of vertex k over the opposite face: 3 V / area.
       const Vec3 a = p[(k + 1) % 4], b = p[(k + 2) % 4], d = p[(k + 3) % 4];
       const double area = 0.5 * norm(cross(b - a, d - a));
-      if (area > 0 && r > 3.0 * std::abs(vol) / area) clip = true;
+      const double h = area > 0 ? 3.0 * std::abs(vol) / area : 0.0;
+      if (r > h) {
+        // The sphere reaches past the opposite face: remove the cap beyond
+        // that plane, pi (r - h)^2 (2 r + h) / 3, scaled by the share of the
+        // cap's base circle the face can cover (approximation, see docs).
+        const double cap = std::numbers::pi * (r - h) * (r - h) * (2 * r + h) / 3.0;
+        const double base = std::numbers::pi * (r * r - h * h);
+        const double removed = cap * std::min(1.0, base > 0 ? area / base : 1.0);
+        vs -= std::min(removed, om * r * r * r / 3.0);
+        clip = true;
+      }
     }
     const double cap = (1.0 - porosity_min) * std::max(vol, 0.0);
     if (vs > cap) clip = true;

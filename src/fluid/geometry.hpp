@@ -38,10 +38,12 @@ double corner_angle(const Vec3& a, const Vec3& b, const Vec3& c);
 // Local vertex ids of local face i of a cell, in the cyclic order used everywhere.
 inline std::array<int, 3> face_locals(int i) { return {(i + 1) % 4, (i + 2) % 4, (i + 3) % 4}; }
 
-// Computes the cell geometry. Clipping: where a sphere reaches past the face
-// opposite to it (r_k > distance of vertex k to that face's plane) or the
-// sectors add up to more than (1 - porosity_min) V_tet, the solid volume is
-// capped at (1 - porosity_min) V_tet and the cell counted as clipped.
+// Computes the cell geometry. Clipping (cell counted in clipped_count):
+// where a sphere reaches past the face opposite to it (r_k > h_k, the height
+// of vertex k over that face), the cap beyond the plane, pi (r-h)^2 (2r+h)/3
+// times min(1, face area / cap base area), is taken off its sector; and the
+// solid volume is capped at (1 - porosity_min) V_tet, so the pore volume is
+// never below porosity_min V_tet (porosity_min < 0: no cap, for tests).
 CellGeometry cell_geometry(const TetMesh& m, double porosity_min);
 
 // open_area_min_fraction: the open area is floored at this fraction of the area.

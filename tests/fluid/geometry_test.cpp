@@ -1,0 +1,194 @@
+// Mesh adapter, cell geometry and walking point location (SPEC §5.1–5.2).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "fixtures.hpp"
+#include "fluid/geometry.hpp"
+#include "fluid/locate.hpp"
+#include "fluid/medium.hpp"
+
+using namespace dfmdem;
+using namespace dfmdem::fluid;
+
+namespace {
+
+TetMesh random_mesh(int n, unsigned seed, std::vector<Vec3>* pts_out = nullptr) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  std::vector<Vec3> pts(n);
+  std::vector<double> r(n, 0.03);
+  for (auto& p : pts) p = {u(rng), u(rng), 2 * u(rng)};
+  MeshInput in;
+  in.centres = &pts;
+  in.radii = &r;
+  in.container = Container::box({0, 0, 0}, {1, 1, 2});
+  in.virtuals.spacing = 0.12;
+  if (pts_out) *pts_out = pts;
+  return triangulate(in);
+}
+
+}  // namespace
+
+TEST(FluidGeometry, SolidAngleClosedForms) {
+  // Octant corner: 4 pi / 8.
+  EXPECT_NEAR(solid_angle({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}), std::numbers::pi / 2, 1e-14);
+  // Regular tetrahedron: acos(23/27).
+  const Vec3 a{1, 1, 1}, b{1, -1, -1}, c{-1, 1, -1}, d{-1, -1, 1};
+  EXPECT_NEAR(solid_angle(a, b, c, d), std::acos(23.0 / 27.0), 1e-14);
+  // Obtuse: a vertex nearly on the opposite face sees almost a hemisphere (atan2 branch).
+  EXPECT_NEAR(solid_angle({0, 0, 1e-9}, {1, 0, 0}, {-0.5, 0.9, 0}, {-0.5, -0.9, 0}), 2 * std::numbers::pi, 1e-6);
+}
+
+TEST(FluidGeometry, MeshTilesTheBoxAndIsConsistent) {
+  const TetMesh m = random_mesh(400, 1);
+  const CellGeometry cg = cell_geometry(m, 0.0);
+  const FaceGeometry fg = face_geometry(m, 0.0);
+  double vol = 0;
+  for (double v : cg.volume) {
+    EXPECT_GT(v, 0);
+    vol += v;
+  }
+  EXPECT_NEAR(vol, 2.0, 1e-12);
+  // Neighbours are symmetric and faces reference their cells.
+  for (int c = 0; c < m.cell_count(); ++c) {
+    for (int i = 0; i < 4; ++i) {
+      const int nb = m.neighbour[c][i];
+      const Face& f = m.faces[m.cell_face[c][i]];
+      if (nb < 0) {
+        EXPECT_EQ(f.cell[1], -1);
+        continue;
+      }
+      int back = 0;
+      for (int j = 0; j < 4; ++j) back += m.neighbour[nb][j] == c;
+      EXPECT_EQ(back, 1);
+    }
+  }
+  // Hull faces tile the six box faces: top/bottom 1 m^2 each, sides 4 x 2 m^2.
+  double area[kSurfaceCount] = {};
+  for (int f = m.interior_faces; f < m.face_count(); ++f) area[static_cast<int>(m.faces[f].surface)] += fg.area[f];
+  EXPECT_NEAR(area[static_cast<int>(Surface::Top)], 1.0, 1e-12);
+  EXPECT_NEAR(area[static_cast<int>(Surface::Bottom)], 1.0, 1e-12);
+  EXPECT_NEAR(area[static_cast<int>(Surface::Side)], 8.0, 1e-12);
+  // Outward normals of the hull: divergence theorem sum A n = 0 over the hull.
+  Vec3 s;
+  for (int f = m.interior_faces; f < m.face_count(); ++f) s += fg.normal[f] * fg.area[f];
+  EXPECT_LT(norm(s), 1e-12);
+}
+
+TEST(FluidGeometry, SolidAnglesAroundInteriorVertexSumTo4Pi) {
+  const TetMesh m = random_mesh(300, 2);
+  const CellGeometry cg = cell_geometry(m, 0.0);
+  std::vector<double> sum(m.vertex_count(), 0.0);
+  for (int c = 0; c < m.cell_count(); ++c) {
+    for (int k = 0; k < 4; ++k) sum[m.cells[c][k]] += cg.solid_angle[c][k];
+  }
+  for (int v = 0; v < m.particle_vertices; ++v) EXPECT_NEAR(sum[v], 4 * std::numbers::pi, 1e-10) << "vertex " << v;
+}
+
+TEST(FluidGeometry, CoarseSolidVolumeOfSharedPackingAndClipping) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  MeshInput in;
+  in.centres = &pk.coarse_x;
+  in.radii = &pk.coarse_r;
+  in.container = pk.box;
+  const TetMesh m = triangulate(in);
+  const CellGeometry cg = cell_geometry(m, 0.02);
+  double sectors = 0, clipped = 0, spheres = 0;
+  for (int c = 0; c < m.cell_count(); ++c) {
+    for (int k = 0; k < 4; ++k) sectors += cg.solid_angle[c][k] * std::pow(m.radius[m.cells[c][k]], 3) / 3;
+    clipped += cg.solid_volume[c];
+    EXPECT_LE(cg.solid_volume[c], 0.98 * cg.volume[c] * (1 + 1e-12));
+  }
+  for (double r : pk.coarse_r) spheres += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  // Without capping the sectors add up to the spheres exactly (solid angles sum to 4 pi).
+  EXPECT_NEAR(sectors / spheres, 1.0, 1e-10);
+  EXPECT_LE(clipped, sectors);
+  std::printf("ch3 coarse mesh: %d cells, %d clipped (%.2f %% of the coarse volume removed)\n", m.cell_count(),
+              cg.clipped_count, 100 * (sectors - clipped) / sectors);
+  EXPECT_GT(cg.clipped_count, 0);
+  EXPECT_LT(cg.clipped_count, m.cell_count());
+}
+
+TEST(FluidGeometry, OpenAreaIsAreaMinusCornerSectors) {
+  // One face (0,0,0) (1,0,0) (0,1,0) with radius 0.2 at each corner: angles pi/2, pi/4, pi/4.
+  TetMesh m;
+  m.x = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.radius = {0.2, 0.2, 0.2, 0.0};
+  m.particle = {0, 1, 2, 3};
+  m.particle_vertices = 4;
+  m.cells = {{0, 1, 2, 3}};
+  m.neighbour = {{-1, -1, -1, -1}};
+  build_faces(m, Container::box({0, 0, 0}, {1, 1, 1}));
+  const FaceGeometry fg = face_geometry(m, 0.0);
+  const int f = m.cell_face[0][3];  // opposite vertex 3: the z = 0 face
+  EXPECT_NEAR(fg.area[f], 0.5, 1e-15);
+  EXPECT_NEAR(fg.open_area[f], 0.5 - 0.5 * 0.04 * std::numbers::pi, 1e-14);
+  EXPECT_EQ(m.faces[f].surface, Surface::Bottom);
+}
+
+TEST(FluidLocate, WalkAgreesWithBruteForce) {
+  const TetMesh m = random_mesh(500, 3);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int start = 0, total_steps = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 x{u(rng), u(rng), 2 * u(rng)};
+    const Location w = locate_walk(m, x, start);
+    const Location b = locate_brute(m, x);
+    ASSERT_TRUE(w.inside);
+    ASSERT_TRUE(b.inside);
+    if (w.cell != b.cell) {  // a point on a shared face: both must contain it
+      const auto l = barycentric(m, w.cell, x);
+      EXPECT_GE(*std::min_element(l.begin(), l.end()), -1e-12);
+    }
+    total_steps += w.steps;
+    start = w.cell;
+  }
+  std::printf("walk from the previous point: %.1f cells per location on average\n", total_steps / 400.0);
+}
+
+TEST(FluidLocate, FineWalkedThroughManyCellsAlwaysFound) {
+  const TetMesh m = random_mesh(500, 4);
+  // A fine moving along a helix in small steps, each walk starting from its previous cell.
+  int cell = -1, changes = 0, previous = -1;
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = k / 3000.0;
+    const Vec3 x{0.5 + 0.4 * std::cos(12 * t), 0.5 + 0.4 * std::sin(12 * t), 0.02 + 1.96 * t};
+    const Location w = locate_walk(m, x, cell);
+    const Location b = locate_brute(m, x);
+    ASSERT_TRUE(w.inside);
+    const auto l = barycentric(m, w.cell, x);
+    ASSERT_GE(*std::min_element(l.begin(), l.end()), -1e-12) << "step " << k;
+    if (w.cell != b.cell) {
+      const auto lb = barycentric(m, b.cell, x);
+      EXPECT_GE(*std::min_element(lb.begin(), lb.end()), -1e-12);
+    }
+    cell = w.cell;
+    changes += cell != previous;
+    previous = cell;
+  }
+  EXPECT_GT(changes, 100);  // it really crossed many cells
+}
+
+TEST(FluidLocate, FinesBookedByCentre) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  MeshInput in;
+  in.centres = &pk.coarse_x;
+  in.radii = &pk.coarse_r;
+  in.container = pk.box;
+  const TetMesh m = triangulate(in);
+  std::vector<int> hint;
+  const FinesBooking b = book_fines(m, pk.fine_x, pk.fine_r, hint);
+  EXPECT_EQ(b.outside, 0);
+  double booked = 0, total = 0;
+  for (double v : b.volume) booked += v;
+  for (double r : pk.fine_r) total += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  EXPECT_NEAR(booked / total, 1.0, 1e-12);
+  for (std::size_t i = 0; i < pk.fine_x.size(); i += 37) {
+    const auto l = barycentric(m, hint[i], pk.fine_x[i]);
+    EXPECT_GE(*std::min_element(l.begin(), l.end()), -1e-12);
+  }
+}
