@@ -16,8 +16,8 @@ double Container::section_area() const {
 Container Container::snapped_box(const Vec3& lo, const Vec3& hi, double quantum) {
   Vec3 a, b;
   for (int k = 0; k < 3; ++k) {
-    a[k] = std::floor(lo[k] / quantum + 1e-6) * quantum;
-    b[k] = std::ceil(hi[k] / quantum - 1e-6) * quantum;
+    a[k] = std::round(lo[k] / quantum) * quantum;
+    b[k] = std::round(hi[k] / quantum) * quantum;
   }
   return box(a, b);
 }

@@ -60,7 +60,7 @@ Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooki
       if (vs > 0 && ss > 0) d = 6.0 * vs / ss;
     }
     md.grain_diameter[c] = d;
-    md.permeability[c] = kozeny_carman(d, phi);
+    md.permeability[c] = kozeny_carman(d, std::min(phi, o.porosity_max_kc));
   }
   return md;
 }

@@ -34,7 +34,8 @@ double kozeny_carman(double d, double phi);
 
 // Porosity phi = (V_tet - V_coarse - V_fine) / V_tet floored at porosity_min;
 // d_m from options (Sauter of the cell's solids, or the fines diameter; cells
-// without solids take the fines diameter, else the mean Sauter diameter).
+// without solids take the fines diameter, else the mean Sauter diameter);
+// K = kozeny_carman(d_m, min(phi, porosity_max_kc)).
 // fines may be null (no fines).
 Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooking* fines, const FluidOptions& o);
 

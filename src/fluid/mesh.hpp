@@ -57,8 +57,8 @@ struct Container {
   static Container cylinder(double cx, double cy, double r, double z0, double z1) {
     return {Shape::Cylinder, {cx - r, cy - r, z0}, {cx + r, cy + r, z1}, {cx, cy, 0.0}, r};
   }
-  // Box through lo/hi rounded outwards to multiples of quantum [m] (a
-  // packing's sphere bounding box -> its container).
+  // Box through lo/hi rounded to the nearest multiples of quantum [m] (a
+  // packing's sphere bounding box, spheres touching the walls -> its container).
   static Container snapped_box(const Vec3& lo, const Vec3& hi, double quantum = 1e-3);
   double height() const { return hi.z - lo.z; }
   // Cross-section area normal to z [m^2].

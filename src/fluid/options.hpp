@@ -27,6 +27,9 @@ struct FluidOptions {
   // Porosity floor: pore volume never drops below porosity_min V_tet, so every
   // cell keeps storage and a (small) Kozeny–Carman permeability.
   double porosity_min = 0.02;
+  // Kozeny–Carman diverges at phi -> 1 (cells between virtual vertices hold
+  // no solid): K is evaluated at min(phi, porosity_max_kc).
+  double porosity_max_kc = 0.9;
   GrainDiameter grain_diameter = GrainDiameter::Sauter;
   double fines_diameter = 0.0;               // mean fines diameter [m] (FinesMean; also the Sauter fallback)
   FaceArea face_area = FaceArea::Full;

@@ -1,0 +1,101 @@
+// V11: macroscopic permeability of the shared packings (coarse-only mesh,
+// virtual boundary vertices, fines booked by centre, steady solve at 10 kPa)
+// against Kozeny–Carman of the sample's porosity and Sauter diameter; V2 on
+// the same meshes (SPEC §5.3, §13).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+#include "fluid/dfm.hpp"
+
+using namespace dfmdem;
+using namespace dfmdem::fluid;
+
+namespace {
+
+struct PermeabilityResult {
+  double k_macro = 0, k_kc = 0, balance = 0;
+  int cells = 0, clipped = 0, floored = 0;
+};
+
+PermeabilityResult measure(const std::string& name, const FluidOptions& o) {
+  const auto& pk = fluid_test::shared_packing(name);
+  DfmSetup setup;
+  setup.container = pk.box;
+  setup.options = o;
+  setup.options.scheme = Scheme::Steady;
+  if (setup.options.fines_diameter <= 0) {
+    double d = 0;
+    for (double r : pk.fine_r) d += 2 * r;
+    setup.options.fines_diameter = d / pk.fine_r.size();
+  }
+  DfmFluid fluid(setup);
+  fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  const double dp = 1e4;
+  const BoundaryPressure bc = BoundaryPressure::top_bottom(dp, 0.0);
+  const StepResult r = fluid.solve(bc, 0.0);
+  const Container& b = pk.box;
+  PermeabilityResult out;
+  out.k_macro = o.viscosity * r.inflow * b.height() / (b.section_area() * dp);
+  const double phi = 1.0 - pk.solid_volume / b.volume();
+  out.k_kc = kozeny_carman(pk.sauter, phi);
+  out.balance = std::abs(r.inflow - r.outflow) / r.inflow;
+  out.cells = fluid.mesh().cell_count();
+  out.clipped = fluid.cells().clipped_count;
+  out.floored = fluid.medium().floored;
+  return out;
+}
+
+}  // namespace
+
+class FluidPermeability : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(FluidPermeability, V11DefaultWithinKozenyCarmanBand) {
+  const PermeabilityResult d = measure(GetParam(), fluid_preset("dfmdem"));
+  FluidOptions thesis = fluid_preset("thesis");
+  const PermeabilityResult t = measure(GetParam(), thesis);
+  thesis.virtual_radius_factor = 0.0;  // only the thesis' d_m and face areas
+  const PermeabilityResult t0 = measure(GetParam(), thesis);
+  std::printf("%s: %d cells (%d clipped, %d floored); K = %.3e m^2, KC = %.3e m^2, ratio %.3f (dfmdem); "
+              "thesis preset K = %.3e m^2, ratio %.5f; thesis d_m + open areas, no virtual solid: ratio %.4f\n",
+              GetParam(), d.cells, d.clipped, d.floored, d.k_macro, d.k_kc, d.k_macro / d.k_kc, t.k_macro,
+              t.k_macro / t.k_kc, t0.k_macro / t0.k_kc);
+  EXPECT_GE(d.k_macro / d.k_kc, 0.6);
+  EXPECT_LE(d.k_macro / d.k_kc, 1.5);
+  // The thesis' choices (fines diameter everywhere, open areas) are far lower.
+  EXPECT_LT(t.k_macro, 0.2 * d.k_macro);
+  // V2 steady: inflow = outflow.
+  EXPECT_LT(d.balance, 1e-10);
+  EXPECT_LT(t.balance, 1e-10);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedPackings, FluidPermeability, ::testing::Values("packing-ch3.txt", "packing-large.txt"));
+
+TEST(FluidPermeabilityUnit, KozenyCarmanClosedForm) {
+  // d = 1 mm, phi = 0.4: 1e-6 * 0.064 / (180 * 0.36).
+  EXPECT_NEAR(kozeny_carman(1e-3, 0.4), 1e-6 * 0.064 / (180 * 0.36), 1e-22);
+}
+
+TEST(FluidPermeabilityUnit, V2ImplicitStepOnPackingBalances) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmSetup setup;
+  setup.container = pk.box;
+  DfmFluid fluid(setup);
+  fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  const BoundaryPressure bc = BoundaryPressure::top_bottom(1e4, 0.0);
+  for (int k = 0; k < 5; ++k) {
+    const StepResult r = fluid.solve(bc, 1e-7);
+    EXPECT_LT(r.balance_error, 1e-10) << "step " << k;
+  }
+  // Moving the coarse vertices a little keeps the topology: the symbolic
+  // analysis is reused, the pore-volume change enters as dV_p/dt, and the
+  // balance still holds.
+  std::vector<Vec3> x = pk.coarse_x;
+  for (std::size_t i = 0; i < x.size(); ++i) x[i].z += 1e-6 * std::sin(static_cast<double>(i));
+  fluid.move(x, pk.fine_x, pk.fine_r);
+  const StepResult r = fluid.solve(bc, 1e-7);
+  EXPECT_LT(r.balance_error, 1e-10);
+  EXPECT_NE(r.storage_rate, 0.0);
+  EXPECT_EQ(fluid.solver().analyses(), 1);
+}

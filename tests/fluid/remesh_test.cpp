@@ -1,0 +1,166 @@
+// Dynamic remeshing (SPEC §5.5): triggers, identity on an unchanged packing,
+// bounded transfer error on a perturbed one; gradient schedules (§5.4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fixtures.hpp"
+#include "fluid/boundary.hpp"
+#include "fluid/dfm.hpp"
+
+using namespace dfmdem;
+using namespace dfmdem::fluid;
+
+namespace {
+
+// A transient, non-uniform field: 20 implicit steps after loading the top.
+DfmFluid loaded_fluid(TransferRule rule) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmSetup setup;
+  setup.container = pk.box;
+  setup.options.transfer = rule;
+  DfmFluid fluid(setup);
+  fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  const BoundaryPressure bc = BoundaryPressure::top_bottom(1e4, 0.0);
+  for (int k = 0; k < 20; ++k) fluid.solve(bc, 2e-9);
+  return fluid;
+}
+
+}  // namespace
+
+TEST(FluidRemesh, RebuildOnUnchangedPackingKeepsPressureIdentical) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmFluid fluid = loaded_fluid(TransferRule::Containing);
+  const std::vector<double> before = fluid.pressure();
+  double pmax = 0;
+  for (double p : before) pmax = std::max(pmax, p);
+  ASSERT_GT(pmax, 100.0);  // the field is not trivial
+  fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  ASSERT_EQ(fluid.pressure().size(), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) ASSERT_EQ(fluid.pressure()[i], before[i]) << "cell " << i;
+  EXPECT_EQ(fluid.last_transfer().mass_change(), 0.0);
+}
+
+TEST(FluidRemesh, PerturbedPackingTransferErrorIsBounded) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  for (TransferRule rule : {TransferRule::Containing, TransferRule::NearestCentroid}) {
+    DfmFluid fluid = loaded_fluid(rule);
+    std::mt19937 rng(11);
+    std::normal_distribution<double> n(0.0, 1.0);
+    std::vector<Vec3> x = pk.coarse_x;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double s = 0.1 * pk.coarse_r[i];  // 10 % of the radius
+      x[i] += Vec3{n(rng), n(rng), n(rng)} * s;
+    }
+    fluid.rebuild(x, pk.coarse_r, pk.fine_x, pk.fine_r);
+    const TransferReport& t = fluid.last_transfer();
+    std::printf("rule %d: excess (pressure-borne) fluid mass %.4e -> %.4e kg, change %+.3f %%; total mass change %.3e kg of %.3e\n",
+                static_cast<int>(rule), t.excess_before, t.excess_after, 100 * t.relative_excess_change(),
+                t.mass_change(), t.mass_before);
+    EXPECT_LT(std::abs(t.relative_excess_change()), 0.05);
+    EXPECT_LT(std::abs(t.mass_change()) / t.mass_before, 0.01);
+  }
+}
+
+TEST(FluidRemesh, Triggers) {
+  RemeshPolicy p;
+  p.interval = 3;
+  p.displacement_fraction = 0.5;
+  const std::vector<Vec3> x0{{0, 0, 0}, {1, 0, 0}};
+  const std::vector<double> r{0.1, 0.1};
+  std::vector<Vec3> x1 = x0;
+  EXPECT_FALSE(remesh_needed(p, 1, x0, x1, r, 0).rebuild);
+  EXPECT_EQ(remesh_needed(p, 3, x0, x1, r, 0).reason, "interval");
+  EXPECT_EQ(remesh_needed(p, 1, x0, x1, r, 2).reason, "inversion");
+  x1[1].x += 0.049;
+  EXPECT_FALSE(remesh_needed(p, 1, x0, x1, r, 0).rebuild);
+  x1[1].x += 0.002;
+  EXPECT_EQ(remesh_needed(p, 1, x0, x1, r, 0).reason, "displacement");
+}
+
+TEST(FluidRemesh, MovingVerticesKeepsTopologyAndDetectsInversion) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmSetup setup;
+  setup.container = pk.box;
+  DfmFluid fluid(setup);
+  fluid.rebuild(pk.coarse_x, pk.coarse_r, {}, {});
+  EXPECT_EQ(fluid.cells().inverted_count, 0);
+  std::vector<Vec3> x = pk.coarse_x;
+  // Push one vertex through the opposite face of one of its cells.
+  const int c = [&] {
+    for (int ci = 0; ci < fluid.mesh().cell_count(); ++ci) {
+      if (fluid.mesh().cells[ci][0] < fluid.mesh().particle_vertices) return ci;
+    }
+    return 0;
+  }();
+  const auto& cv = fluid.mesh().cells[c];
+  const Vec3 face_c = (fluid.mesh().x[cv[1]] + fluid.mesh().x[cv[2]] + fluid.mesh().x[cv[3]]) / 3.0;
+  x[cv[0]] = face_c + (face_c - x[cv[0]]);
+  fluid.move(x, {}, {});
+  EXPECT_GT(fluid.cells().inverted_count, 0);
+  EXPECT_EQ(remesh_needed(RemeshPolicy{}, 0, pk.coarse_x, x, pk.coarse_r, fluid.cells().inverted_count).reason, "inversion");
+}
+
+TEST(FluidBoundary, GradientSchedulesAndPressures) {
+  GradientSchedule s;
+  s.gradient = 2.0;
+  EXPECT_EQ(s.at(5.0), 2.0);
+  s.kind = GradientSchedule::Kind::Steps;
+  s.step_times = {0.1, 0.2};
+  s.step_values = {4.0, 6.0};
+  EXPECT_EQ(s.at(0.05), 2.0);
+  EXPECT_EQ(s.at(0.15), 4.0);
+  EXPECT_EQ(s.at(0.25), 6.0);
+  s.kind = GradientSchedule::Kind::Ramp;
+  s.ramp_to = 4.0;
+  s.ramp_duration = 1.0;
+  EXPECT_DOUBLE_EQ(s.at(0.25), 2.5);
+  EXPECT_EQ(s.at(2.0), 4.0);
+  s.kind = GradientSchedule::Kind::Cyclic;
+  s.period = 1.0;
+  EXPECT_NEAR(s.at(0.25), 2.0, 1e-12);
+  EXPECT_NEAR(s.at(0.75), -2.0, 1e-12);
+  // i = 2 over 0.25 m of water: dp = 2 * 1000 * 9.81 * 0.25.
+  BoundaryPressure b = gradient_pressures(2.0, 0.25, FlowDirection::Downward, 1000, 9.81);
+  EXPECT_DOUBLE_EQ(b.at(Surface::Top), 4905.0);
+  EXPECT_EQ(b.at(Surface::Bottom), 0.0);
+  EXPECT_FALSE(b.is_prescribed(Surface::Side));
+  b = gradient_pressures(2.0, 0.25, FlowDirection::Upward, 1000, 9.81);
+  EXPECT_EQ(b.at(Surface::Top), 0.0);
+  EXPECT_DOUBLE_EQ(b.at(Surface::Bottom), 4905.0);
+  b = gradient_pressures(-2.0, 0.25, FlowDirection::Downward, 1000, 9.81);  // reversal
+  EXPECT_DOUBLE_EQ(b.at(Surface::Bottom), 4905.0);
+}
+
+TEST(FluidMesh, CylinderContainerHullIsTheCylinder) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  while (x.size() < 300) {
+    const Vec3 q{0.04 * u(rng), 0.04 * u(rng), 0.005 + 0.09 * (0.5 + 0.5 * u(rng))};
+    if (std::hypot(q.x, q.y) < 0.045) {
+      x.push_back(q);
+      r.push_back(0.004);
+    }
+  }
+  MeshInput in;
+  in.centres = &x;
+  in.radii = &r;
+  in.container = Container::cylinder(0, 0, 0.05, 0, 0.1);
+  const TetMesh m = triangulate(in);
+  const CellGeometry cg = cell_geometry(m, 0.0);
+  const FaceGeometry fg = face_geometry(m, 0.0);
+  double vol = 0, top = 0, bottom = 0;
+  for (double v : cg.volume) vol += v;
+  for (int f = m.interior_faces; f < m.face_count(); ++f) {
+    if (m.faces[f].surface == Surface::Top) top += fg.area[f];
+    if (m.faces[f].surface == Surface::Bottom) bottom += fg.area[f];
+  }
+  const double exact = std::numbers::pi * 0.05 * 0.05;
+  // Inscribed polygon of the lateral lattice: within 1 % of the circle.
+  EXPECT_NEAR(top / exact, 1.0, 0.01);
+  EXPECT_NEAR(bottom / exact, 1.0, 0.01);
+  EXPECT_NEAR(vol / (exact * 0.1), 1.0, 0.01);
+}
