@@ -47,8 +47,12 @@ int divisions(double length, double spacing) {
   return std::max(1, static_cast<int>(std::ceil(length / spacing - 1e-9)));
 }
 
-void box_virtuals(const Container& c, const std::vector<Vec3>& centres, const VirtualVertexOptions& o,
-                  std::vector<Vec3>& out) {
+bool projected(const std::vector<double>* radii, std::size_t i, const VirtualVertexOptions& o) {
+  return !radii || (*radii)[i] >= o.min_projected_radius;
+}
+
+void box_virtuals(const Container& c, const std::vector<Vec3>& centres, const std::vector<double>* radii,
+                  const VirtualVertexOptions& o, std::vector<Vec3>& out) {
   // Each face: fixed axis a (0, 1, 2) at side lo/hi; u, v the other axes.
   for (int a = 0; a < 3; ++a) {
     const int u = (a + 1) % 3, v = (a + 2) % 3;
@@ -68,8 +72,9 @@ void box_virtuals(const Container& c, const std::vector<Vec3>& centres, const Vi
         }
       }
       const double margin = 0.25 * o.spacing;  // projections keep off the edges
-      for (const Vec3& p : centres) {
-        if (std::abs(p[a] - w) > o.projection_distance) continue;
+      for (std::size_t n = 0; n < centres.size(); ++n) {
+        const Vec3& p = centres[n];
+        if (!projected(radii, n, o) || std::abs(p[a] - w) > o.projection_distance) continue;
         Vec3 q = p;
         q[a] = w;
         if (q[u] < c.lo[u] + margin || q[u] > c.hi[u] - margin) continue;
@@ -81,8 +86,8 @@ void box_virtuals(const Container& c, const std::vector<Vec3>& centres, const Vi
   }
 }
 
-void cylinder_virtuals(const Container& c, const std::vector<Vec3>& centres, const VirtualVertexOptions& o,
-                       std::vector<Vec3>& out) {
+void cylinder_virtuals(const Container& c, const std::vector<Vec3>& centres, const std::vector<double>* radii,
+                       const VirtualVertexOptions& o, std::vector<Vec3>& out) {
   const double R = c.radius, cx = c.axis_xy.x, cy = c.axis_xy.y;
   const int nt = std::max(8, divisions(2 * std::numbers::pi * R, o.spacing));
   const int nz = divisions(c.height(), o.spacing);
@@ -97,9 +102,10 @@ void cylinder_virtuals(const Container& c, const std::vector<Vec3>& centres, con
     }
   }
   const double margin = 0.25 * o.spacing;
-  for (const Vec3& p : centres) {
+  for (std::size_t n = 0; n < centres.size(); ++n) {
+    const Vec3& p = centres[n];
     const double dx = p.x - cx, dy = p.y - cy, rho = std::hypot(dx, dy);
-    if (rho < 1e-12 || R - rho > o.projection_distance) continue;
+    if (!projected(radii, n, o) || rho < 1e-12 || R - rho > o.projection_distance) continue;
     if (p.z < c.lo.z + margin || p.z > c.hi.z - margin) continue;
     lat.keep.push_back({cx + R * dx / rho, cy + R * dy / rho, p.z});
   }
@@ -115,8 +121,9 @@ void cylinder_virtuals(const Container& c, const std::vector<Vec3>& centres, con
         if (std::hypot(q.x - cx, q.y - cy) < R - 0.5 * o.spacing) s.lattice.push_back(q);
       }
     }
-    for (const Vec3& p : centres) {
-      if (std::abs(p.z - z) > o.projection_distance) continue;
+    for (std::size_t n = 0; n < centres.size(); ++n) {
+      const Vec3& p = centres[n];
+      if (!projected(radii, n, o) || std::abs(p.z - z) > o.projection_distance) continue;
       if (std::hypot(p.x - cx, p.y - cy) > R - margin) continue;
       s.keep.push_back({p.x, p.y, z});
     }
@@ -140,12 +147,12 @@ struct Vec3Eq {
 }  // namespace
 
 std::vector<Vec3> virtual_vertices(const Container& c, const std::vector<Vec3>& centres,
-                                   const VirtualVertexOptions& opt) {
+                                   const std::vector<double>* radii, const VirtualVertexOptions& opt) {
   std::vector<Vec3> raw;
   if (c.shape == Container::Shape::Box) {
-    box_virtuals(c, centres, opt, raw);
+    box_virtuals(c, centres, radii, opt, raw);
   } else {
-    cylinder_virtuals(c, centres, opt, raw);
+    cylinder_virtuals(c, centres, radii, opt, raw);
   }
   // Remove duplicates (edges and corners are shared by two or three faces).
   std::unordered_set<Vec3, Vec3Hash, Vec3Eq> seen;

@@ -69,14 +69,16 @@ struct Container {
 struct VirtualVertexOptions {
   double spacing = 0.0;            // lattice spacing on the surfaces [m] (about one coarse diameter)
   double projection_distance = 0;  // coarse centres closer than this to a surface are projected onto it [m]
+  double min_projected_radius = 0; // only spheres at least this large are projected [m]
 };
 
 // Virtual boundary vertices on the container's surfaces (SPEC §5.1): a regular
 // lattice of the given spacing (corners and edges included, no duplicates)
 // plus the projections of the nearby centres; lattice points closer than
 // 0.4 spacing to a projection are dropped to avoid slivers.
+// radii may be null (every centre is projected).
 std::vector<Vec3> virtual_vertices(const Container& c, const std::vector<Vec3>& centres,
-                                   const VirtualVertexOptions& opt);
+                                   const std::vector<double>* radii, const VirtualVertexOptions& opt);
 
 // Surface of a hull triangle (a, b, c), from the container geometry: Top or
 // Bottom when all three corners lie on that plane (tolerance tol [m]), else Side.
@@ -87,7 +89,10 @@ struct MeshInput {
   const std::vector<double>* radii = nullptr;   // their radii [m]
   const std::vector<int>* particle_ids = nullptr;  // optional: particle index per centre (default 0..n-1)
   Container container;
-  VirtualVertexOptions virtuals;  // spacing 0: 2 x mean radius; projection 0: 1.5 x spacing
+  // spacing 0: 2 x the volume-weighted mean radius R (sum r^4 / sum r^3: the
+  // coarse radius of a gap-graded mix); projection distance 0: 1.5 x spacing;
+  // min projected radius 0: R / 2 (fines are not projected).
+  VirtualVertexOptions virtuals;
   double virtual_radius = 0.0;    // solid radius of virtual vertices [m]
   bool add_virtuals = true;       // false: centres are the whole vertex set (e.g. a lattice)
 };

@@ -5,6 +5,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -13,6 +14,10 @@ namespace dfmdem::fluid {
 namespace {
 using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Vector = Eigen::VectorXd;
+
+// Above this many unknowns CHOLMOD's supernodal factorization wins even with
+// the reference BLAS; below, the simplicial one (measured, docs/benchmarks.md).
+constexpr int kSupernodalAbove = 40000;
 
 double balance(double in, double out, double storage) {
   const double scale = std::max({std::abs(in), std::abs(out), std::abs(storage), 1e-300});
@@ -30,20 +35,35 @@ struct PressureSolver::Impl {
   std::vector<int> off_pos;       // value index of face f's off-diagonal
   std::vector<double> factored;   // values of the last factorized matrix
   bool have_factor = false;
-  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholmod;
-  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
+  // Unknown of cell i is q[i] (identity today: the factorizations order the
+  // unknowns themselves; kept so that an external ordering can be plugged in).
+  std::vector<int> q;
+  bool permuted = false;
+  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_nat;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_amd;
   Eigen::ConjugateGradient<SpMat, Eigen::Lower, Eigen::IncompleteCholesky<double, Eigen::Lower>> cg;
   int analyses = 0, factorizations = 0;
+  PressureSolver::PhaseTimes times;
+  static double now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
 
   void build_pattern(const FlowNetwork& net) {
+    const double t0 = now();
     cells = net.cells;
     face_a = net.face_a;
     face_b = net.face_b;
+    q.resize(net.cells);
+    // A geometric nested dissection of the cell graph was tried here and
+    // filled more than CHOLMOD's METIS choice (docs/benchmarks.md).
+    permuted = false;
+    for (int i = 0; i < net.cells; ++i) q[i] = i;
     std::vector<Eigen::Triplet<double, int>> t;
     t.reserve(net.cells + net.interior_faces());
-    for (int i = 0; i < net.cells; ++i) t.emplace_back(i, i, 1.0);
+    for (int i = 0; i < net.cells; ++i) t.emplace_back(q[i], q[i], 1.0);
     for (int f = 0; f < net.interior_faces(); ++f) {
-      const int a = net.face_a[f], b = net.face_b[f];
+      const int a = q[net.face_a[f]], b = q[net.face_b[f]];
       t.emplace_back(std::max(a, b), std::min(a, b), 1.0);
     }
     A.resize(net.cells, net.cells);
@@ -57,21 +77,31 @@ struct PressureSolver::Impl {
       return static_cast<int>(std::lower_bound(b, e, row) - inner);
     };
     diag_pos.resize(net.cells);
-    for (int i = 0; i < net.cells; ++i) diag_pos[i] = find(i, i);
+    for (int i = 0; i < net.cells; ++i) diag_pos[i] = find(q[i], q[i]);
     off_pos.resize(net.interior_faces());
     for (int f = 0; f < net.interior_faces(); ++f) {
-      const int a = net.face_a[f], b = net.face_b[f];
+      const int a = q[net.face_a[f]], b = q[net.face_b[f]];
       off_pos[f] = find(std::max(a, b), std::min(a, b));
     }
     have_factor = false;
     factored.clear();
     if (backend == LinearBackend::Cholmod) {
+      // Simplicial LDL^T for small systems: with Debian's reference BLAS the
+      // supernodal factorization is slower there (measured, docs/benchmarks.md).
+      cholmod_common& c = cholmod.cholmod();
+      c.supernodal = net.cells > kSupernodalAbove ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+      if (permuted) {
+        c.nmethods = 1;
+        c.method[0].ordering = CHOLMOD_NATURAL;
+        c.postorder = 0;
+      }
       cholmod.analyzePattern(A);
       ++analyses;
     } else if (backend == LinearBackend::EigenLDLT) {
-      ldlt.analyzePattern(A);
+      if (permuted) ldlt_nat.analyzePattern(A); else ldlt_amd.analyzePattern(A);
       ++analyses;
     }
+    times.analyze = now() - t0;
   }
 
   bool same_topology(const FlowNetwork& net) const {
@@ -99,14 +129,17 @@ struct PressureSolver::Impl {
     const double* v = A.valuePtr();
     const bool changed = !have_factor || factored.size() != static_cast<std::size_t>(A.nonZeros()) ||
                          !std::equal(factored.begin(), factored.end(), v);
+    const double t0 = now();
     if (changed) {
       factored.assign(v, v + A.nonZeros());
       if (backend == LinearBackend::Cholmod) {
         cholmod.factorize(A);
         if (cholmod.info() != Eigen::Success) throw std::runtime_error("pressure solve: CHOLMOD factorization failed (matrix not SPD?)");
       } else if (backend == LinearBackend::EigenLDLT) {
-        ldlt.factorize(A);
-        if (ldlt.info() != Eigen::Success) throw std::runtime_error("pressure solve: LDLT factorization failed");
+        if (permuted) ldlt_nat.factorize(A); else ldlt_amd.factorize(A);
+        if ((permuted ? ldlt_nat.info() : ldlt_amd.info()) != Eigen::Success) {
+          throw std::runtime_error("pressure solve: LDLT factorization failed");
+        }
       } else {
         cg.setTolerance(tolerance);
         cg.setMaxIterations(std::max(1000, 4 * static_cast<int>(A.rows())));
@@ -116,16 +149,19 @@ struct PressureSolver::Impl {
       ++factorizations;
       r.refactorized = true;
     }
+    const double t1 = now();
+    times.factorize = t1 - t0;
     if (backend == LinearBackend::Cholmod) {
       x = cholmod.solve(rhs);
     } else if (backend == LinearBackend::EigenLDLT) {
-      x = ldlt.solve(rhs);
+      if (permuted) x = ldlt_nat.solve(rhs); else x = ldlt_amd.solve(rhs);
     } else {
       cg.setTolerance(tolerance);
       x = cg.solveWithGuess(rhs, x);
       r.iterations = static_cast<int>(cg.iterations());
       if (cg.info() != Eigen::Success) throw std::runtime_error("pressure solve: CG did not converge");
     }
+    times.solve = now() - t1;
   }
   double tolerance = 1e-12;
 };
@@ -137,6 +173,7 @@ PressureSolver& PressureSolver::operator=(PressureSolver&&) noexcept = default;
 LinearBackend PressureSolver::backend() const { return impl_->backend; }
 int PressureSolver::analyses() const { return impl_->analyses; }
 int PressureSolver::factorizations() const { return impl_->factorizations; }
+const PressureSolver::PhaseTimes& PressureSolver::last_times() const { return impl_->times; }
 
 namespace {
 
@@ -158,21 +195,27 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
   if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
   Impl& s = *impl_;
   s.tolerance = cg_tolerance;
+  s.times = {};
   if (!s.same_topology(net)) s.build_pattern(net);
   std::vector<double> storage(net.cells);
   for (int i = 0; i < net.cells; ++i) storage[i] = beta * net.pore_volume[i] / dt;
   s.assemble(net, bc, &storage);
-  Vector rhs(net.cells);
-  for (int i = 0; i < net.cells; ++i) rhs[i] = storage[i] * p[i] - (dvp_dt ? (*dvp_dt)[i] : 0.0);
-  for (int b = 0; b < net.boundary_faces(); ++b) {
-    if (bc.is_prescribed(net.bsurface[b])) rhs[net.bcell[b]] += net.bg[b] * bc.at(net.bsurface[b]);
+  const std::vector<int>& q = s.q;
+  Vector rhs(net.cells), x(net.cells);
+  for (int i = 0; i < net.cells; ++i) {
+    rhs[q[i]] = storage[i] * p[i] - (dvp_dt ? (*dvp_dt)[i] : 0.0);
+    x[q[i]] = p[i];
   }
-  Vector x = Eigen::Map<const Vector>(p.data(), net.cells);
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
+  }
   StepResult r;
   s.solve(rhs, x, r);
   double st = 0;
-  for (int i = 0; i < net.cells; ++i) st += storage[i] * (x[i] - p[i]) + (dvp_dt ? (*dvp_dt)[i] : 0.0);
-  std::copy(x.data(), x.data() + net.cells, p.begin());
+  for (int i = 0; i < net.cells; ++i) {
+    st += storage[i] * (x[q[i]] - p[i]) + (dvp_dt ? (*dvp_dt)[i] : 0.0);
+    p[i] = x[q[i]];
+  }
   boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
   r.storage_rate = st;
   r.balance_error = balance(r.inflow, r.outflow, st);
@@ -186,16 +229,18 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
   if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
   Impl& s = *impl_;
   s.tolerance = cg_tolerance;
+  s.times = {};
   if (!s.same_topology(net)) s.build_pattern(net);
   s.assemble(net, bc, nullptr);
-  Vector rhs = Vector::Zero(net.cells);
+  const std::vector<int>& q = s.q;
+  Vector rhs = Vector::Zero(net.cells), x(net.cells);
+  for (int i = 0; i < net.cells; ++i) x[q[i]] = p[i];
   for (int b = 0; b < net.boundary_faces(); ++b) {
-    if (bc.is_prescribed(net.bsurface[b])) rhs[net.bcell[b]] += net.bg[b] * bc.at(net.bsurface[b]);
+    if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
   }
-  Vector x = Eigen::Map<const Vector>(p.data(), net.cells);
   StepResult r;
   s.solve(rhs, x, r);
-  std::copy(x.data(), x.data() + net.cells, p.begin());
+  for (int i = 0; i < net.cells; ++i) p[i] = x[q[i]];
   boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
   r.balance_error = balance(r.inflow, r.outflow, 0.0);
   return r;

@@ -45,6 +45,9 @@ class PressureSolver {
   int analyses() const;        // symbolic analyses so far
   int factorizations() const;  // numeric factorizations so far
   double cg_tolerance = 1e-12; // relative residual for the CG backend
+  // Wall seconds of the last call's phases (0 when skipped).
+  struct PhaseTimes { double analyze = 0, factorize = 0, solve = 0; };
+  const PhaseTimes& last_times() const;
 
  private:
   struct Impl;

@@ -41,14 +41,16 @@ TetMesh triangulate(const MeshInput& in) {
   m.particle_vertices = static_cast<int>(n);
   if (in.add_virtuals) {
     VirtualVertexOptions vo = in.virtuals;
-    if (vo.spacing <= 0) {
-      double mean_r = 0;
-      for (double r : m.radius) mean_r += r;
-      mean_r = n ? mean_r / n : 0;
-      vo.spacing = mean_r > 0 ? 2 * mean_r : in.container.height() / 10;
+    double r3 = 0, r4 = 0;
+    for (double r : m.radius) {
+      r3 += r * r * r;
+      r4 += r * r * r * r;
     }
+    const double ref_r = r3 > 0 ? r4 / r3 : 0.0;
+    if (vo.spacing <= 0) vo.spacing = ref_r > 0 ? 2 * ref_r : in.container.height() / 10;
     if (vo.projection_distance <= 0) vo.projection_distance = 1.5 * vo.spacing;
-    const std::vector<Vec3> virt = virtual_vertices(in.container, centres, vo);
+    if (vo.min_projected_radius <= 0) vo.min_projected_radius = 0.5 * ref_r;
+    const std::vector<Vec3> virt = virtual_vertices(in.container, centres, &m.radius, vo);
     m.x.insert(m.x.end(), virt.begin(), virt.end());
     m.radius.insert(m.radius.end(), virt.size(), in.virtual_radius);
     m.particle.insert(m.particle.end(), virt.size(), -1);
