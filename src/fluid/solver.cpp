@@ -1,0 +1,352 @@
+// Pressure solvers (SPEC §5.4). Eigen and CHOLMOD stay inside this file.
+#include "fluid/solver.hpp"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace dfmdem::fluid {
+
+namespace {
+using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+using Vector = Eigen::VectorXd;
+
+// Above this many unknowns CHOLMOD's supernodal factorization wins even with
+// the reference BLAS; below, the simplicial one (measured, docs/benchmarks.md).
+constexpr int kSupernodalAbove = 40000;
+
+double balance(double in, double out, double storage) {
+  const double scale = std::max({std::abs(in), std::abs(out), std::abs(storage), 1e-300});
+  return std::abs(in - out - storage) / scale;
+}
+}  // namespace
+
+struct PressureSolver::Impl {
+  LinearBackend backend;
+  // Topology the pattern was built for.
+  std::vector<int> face_a, face_b;
+  int cells = -1;
+  SpMat A;                        // lower triangle
+  std::vector<int> diag_pos;      // value index of (i, i)
+  std::vector<int> off_pos;       // value index of face f's off-diagonal
+  std::vector<double> factored;   // values of the last factorized matrix
+  bool have_factor = false;
+  // Unknown of cell i is q[i] (identity today: the factorizations order the
+  // unknowns themselves; kept so that an external ordering can be plugged in).
+  std::vector<int> q;
+  bool permuted = false;
+  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_nat;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_amd;
+  Eigen::ConjugateGradient<SpMat, Eigen::Lower, Eigen::IncompleteCholesky<double, Eigen::Lower>> cg;
+  int analyses = 0, factorizations = 0;
+  PressureSolver::PhaseTimes times;
+  static double now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+
+  void build_pattern(const FlowNetwork& net) {
+    const double t0 = now();
+    cells = net.cells;
+    face_a = net.face_a;
+    face_b = net.face_b;
+    q.resize(net.cells);
+    // A geometric nested dissection of the cell graph was tried here and
+    // filled more than CHOLMOD's METIS choice (docs/benchmarks.md).
+    permuted = false;
+    for (int i = 0; i < net.cells; ++i) q[i] = i;
+    std::vector<Eigen::Triplet<double, int>> t;
+    t.reserve(net.cells + net.interior_faces());
+    for (int i = 0; i < net.cells; ++i) t.emplace_back(q[i], q[i], 1.0);
+    for (int f = 0; f < net.interior_faces(); ++f) {
+      const int a = q[net.face_a[f]], b = q[net.face_b[f]];
+      t.emplace_back(std::max(a, b), std::min(a, b), 1.0);
+    }
+    A.resize(net.cells, net.cells);
+    A.setFromTriplets(t.begin(), t.end());
+    A.makeCompressed();
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    const auto find = [&](int row, int col) {
+      const int* b = inner + outer[col];
+      const int* e = inner + outer[col + 1];
+      return static_cast<int>(std::lower_bound(b, e, row) - inner);
+    };
+    diag_pos.resize(net.cells);
+    for (int i = 0; i < net.cells; ++i) diag_pos[i] = find(q[i], q[i]);
+    off_pos.resize(net.interior_faces());
+    for (int f = 0; f < net.interior_faces(); ++f) {
+      const int a = q[net.face_a[f]], b = q[net.face_b[f]];
+      off_pos[f] = find(std::max(a, b), std::min(a, b));
+    }
+    have_factor = false;
+    factored.clear();
+    if (backend == LinearBackend::Cholmod) {
+      // Simplicial LDL^T for small systems: with Debian's reference BLAS the
+      // supernodal factorization is slower there (measured, docs/benchmarks.md).
+      cholmod_common& c = cholmod.cholmod();
+      c.supernodal = net.cells > kSupernodalAbove ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+      if (permuted) {
+        c.nmethods = 1;
+        c.method[0].ordering = CHOLMOD_NATURAL;
+        c.postorder = 0;
+      }
+      cholmod.analyzePattern(A);
+      ++analyses;
+    } else if (backend == LinearBackend::EigenLDLT) {
+      if (permuted) ldlt_nat.analyzePattern(A); else ldlt_amd.analyzePattern(A);
+      ++analyses;
+    }
+    times.analyze = now() - t0;
+  }
+
+  bool same_topology(const FlowNetwork& net) const {
+    return cells == net.cells && face_a == net.face_a && face_b == net.face_b;
+  }
+
+  // Assembles diag(storage) + conductances into A. storage may be null (0).
+  void assemble(const FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>* storage) {
+    double* v = A.valuePtr();
+    std::fill(v, v + A.nonZeros(), 0.0);
+    for (int i = 0; i < net.cells; ++i) v[diag_pos[i]] = storage ? (*storage)[i] : 0.0;
+    for (int f = 0; f < net.interior_faces(); ++f) {
+      const double g = net.g[f];
+      v[off_pos[f]] -= g;
+      v[diag_pos[net.face_a[f]]] += g;
+      v[diag_pos[net.face_b[f]]] += g;
+    }
+    for (int b = 0; b < net.boundary_faces(); ++b) {
+      if (bc.is_prescribed(net.bsurface[b])) v[diag_pos[net.bcell[b]]] += net.bg[b];
+    }
+  }
+
+  // Solves A x = rhs (x: warm start in, solution out).
+  void solve(const Vector& rhs, Vector& x, StepResult& r) {
+    const double* v = A.valuePtr();
+    const bool changed = !have_factor || factored.size() != static_cast<std::size_t>(A.nonZeros()) ||
+                         !std::equal(factored.begin(), factored.end(), v);
+    const double t0 = now();
+    if (changed) {
+      factored.assign(v, v + A.nonZeros());
+      if (backend == LinearBackend::Cholmod) {
+        cholmod.factorize(A);
+        if (cholmod.info() != Eigen::Success) throw std::runtime_error("pressure solve: CHOLMOD factorization failed (matrix not SPD?)");
+      } else if (backend == LinearBackend::EigenLDLT) {
+        if (permuted) ldlt_nat.factorize(A); else ldlt_amd.factorize(A);
+        if ((permuted ? ldlt_nat.info() : ldlt_amd.info()) != Eigen::Success) {
+          throw std::runtime_error("pressure solve: LDLT factorization failed");
+        }
+      } else {
+        cg.setTolerance(tolerance);
+        cg.setMaxIterations(std::max(1000, 4 * static_cast<int>(A.rows())));
+        cg.compute(A);
+      }
+      have_factor = true;
+      ++factorizations;
+      r.refactorized = true;
+    }
+    const double t1 = now();
+    times.factorize = t1 - t0;
+    if (backend == LinearBackend::Cholmod) {
+      x = cholmod.solve(rhs);
+    } else if (backend == LinearBackend::EigenLDLT) {
+      if (permuted) x = ldlt_nat.solve(rhs); else x = ldlt_amd.solve(rhs);
+    } else {
+      cg.setTolerance(tolerance);
+      x = cg.solveWithGuess(rhs, x);
+      r.iterations = static_cast<int>(cg.iterations());
+      if (cg.info() != Eigen::Success) throw std::runtime_error("pressure solve: CG did not converge");
+    }
+    times.solve = now() - t1;
+  }
+  double tolerance = 1e-12;
+};
+
+PressureSolver::PressureSolver(LinearBackend backend) : impl_(std::make_unique<Impl>()) { impl_->backend = backend; }
+PressureSolver::~PressureSolver() = default;
+PressureSolver::PressureSolver(PressureSolver&&) noexcept = default;
+PressureSolver& PressureSolver::operator=(PressureSolver&&) noexcept = default;
+LinearBackend PressureSolver::backend() const { return impl_->backend; }
+int PressureSolver::analyses() const { return impl_->analyses; }
+int PressureSolver::factorizations() const { return impl_->factorizations; }
+const PressureSolver::PhaseTimes& PressureSolver::last_times() const { return impl_->times; }
+
+namespace {
+
+// Boundary in/outflow [m^3/s] for pressures p.
+void boundary_totals(const FlowNetwork& net, const BoundaryPressure& bc, const double* p, double& in, double& out) {
+  in = out = 0;
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (!bc.is_prescribed(net.bsurface[b])) continue;
+    const double q = net.bg[b] * (p[net.bcell[b]] - bc.at(net.bsurface[b]));
+    if (q > 0) out += q; else in -= q;
+  }
+}
+
+}  // namespace
+
+StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
+                                         std::vector<double>& p, const std::vector<double>* dvp_dt) {
+  if (!(dt > 0)) throw std::invalid_argument("implicit_step: dt must be > 0");
+  if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
+  Impl& s = *impl_;
+  s.tolerance = cg_tolerance;
+  s.times = {};
+  if (!s.same_topology(net)) s.build_pattern(net);
+  std::vector<double> storage(net.cells);
+  for (int i = 0; i < net.cells; ++i) storage[i] = beta * net.pore_volume[i] / dt;
+  s.assemble(net, bc, &storage);
+  const std::vector<int>& q = s.q;
+  Vector rhs(net.cells), x(net.cells);
+  for (int i = 0; i < net.cells; ++i) {
+    rhs[q[i]] = storage[i] * p[i] - (dvp_dt ? (*dvp_dt)[i] : 0.0);
+    x[q[i]] = p[i];
+  }
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
+  }
+  StepResult r;
+  s.solve(rhs, x, r);
+  double st = 0;
+  for (int i = 0; i < net.cells; ++i) {
+    st += storage[i] * (x[q[i]] - p[i]) + (dvp_dt ? (*dvp_dt)[i] : 0.0);
+    p[i] = x[q[i]];
+  }
+  boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
+  r.storage_rate = st;
+  r.balance_error = balance(r.inflow, r.outflow, st);
+  return r;
+}
+
+StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p) {
+  bool any = false;
+  for (int b = 0; b < net.boundary_faces() && !any; ++b) any = bc.is_prescribed(net.bsurface[b]) && net.bg[b] > 0;
+  if (!any) throw std::invalid_argument("steady pressure solve: no boundary face with a prescribed pressure");
+  if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
+  Impl& s = *impl_;
+  s.tolerance = cg_tolerance;
+  s.times = {};
+  if (!s.same_topology(net)) s.build_pattern(net);
+  s.assemble(net, bc, nullptr);
+  const std::vector<int>& q = s.q;
+  Vector rhs = Vector::Zero(net.cells), x(net.cells);
+  for (int i = 0; i < net.cells; ++i) x[q[i]] = p[i];
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
+  }
+  StepResult r;
+  s.solve(rhs, x, r);
+  for (int i = 0; i < net.cells; ++i) p[i] = x[q[i]];
+  boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
+  r.balance_error = balance(r.inflow, r.outflow, 0.0);
+  return r;
+}
+
+double explicit_stable_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta) {
+  std::vector<double> gsum(net.cells, 0.0);
+  for (int f = 0; f < net.interior_faces(); ++f) {
+    gsum[net.face_a[f]] += net.g[f];
+    gsum[net.face_b[f]] += net.g[f];
+  }
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (bc.is_prescribed(net.bsurface[b])) gsum[net.bcell[b]] += net.bg[b];
+  }
+  double h = 1e300;
+  for (int i = 0; i < net.cells; ++i) {
+    if (gsum[i] > 0) h = std::min(h, beta * net.pore_volume[i] / gsum[i]);
+  }
+  return h;
+}
+
+StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
+                         std::vector<double>& p, const std::vector<double>* vp_begin, double safety) {
+  if (!(beta > 0)) throw std::invalid_argument("explicit_step: needs a compressible fluid (beta > 0)");
+  if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
+  // State: the excess mass e_i = M_i - rho0 V_p,i = c p_i V_p,i of each
+  // cell (M = rho V_p, rho = rho0 + c p), so that round-off is relative to
+  // the pressure-borne mass and not to the whole water mass.
+  const double rho0 = kWaterDensity0, c = beta * rho0;
+  const double h_max = safety * explicit_stable_step(net, bc, beta);
+  const int n = std::max(1, static_cast<int>(std::ceil(dt / h_max - 1e-12)));
+  const double h = dt / n;
+  const int nc = net.cells;
+  const std::vector<double>& vp0 = vp_begin ? *vp_begin : net.pore_volume;
+  std::vector<double> e(nc), dm(nc), vp(nc);
+  for (int i = 0; i < nc; ++i) {
+    vp[i] = vp0[i];
+    e[i] = c * p[i] * vp0[i];
+  }
+  double e_start = 0, vp_change = 0;
+  for (int i = 0; i < nc; ++i) {
+    e_start += e[i];
+    vp_change += net.pore_volume[i] - vp0[i];
+  }
+  double m_in = 0, m_out = 0;
+  for (int k = 1; k <= n; ++k) {
+    for (int i = 0; i < nc; ++i) p[i] = e[i] / (c * vp[i]);
+    std::fill(dm.begin(), dm.end(), 0.0);
+    for (int f = 0; f < net.interior_faces(); ++f) {
+      const int a = net.face_a[f], b = net.face_b[f];
+      const double q = net.g[f] * (p[a] - p[b]);  // volume flux a -> b
+      const double rho = rho0 + c * (q > 0 ? p[a] : p[b]);
+      dm[a] -= rho * q * h;
+      dm[b] += rho * q * h;
+    }
+    for (int b = 0; b < net.boundary_faces(); ++b) {
+      const Surface s = net.bsurface[b];
+      if (!bc.is_prescribed(s)) continue;
+      const int i = net.bcell[b];
+      const double q = net.bg[b] * (p[i] - bc.at(s));  // outward
+      const double rho = rho0 + c * (q > 0 ? p[i] : bc.at(s));
+      dm[i] -= rho * q * h;
+      if (q > 0) m_out += rho * q * h; else m_in -= rho * q * h;
+    }
+    const double w = static_cast<double>(k) / n;  // pore volume at the sub-step end
+    for (int i = 0; i < nc; ++i) {
+      const double vp_next = (1 - w) * vp0[i] + w * net.pore_volume[i];
+      e[i] += dm[i] - rho0 * (vp_next - vp[i]);
+      vp[i] = vp_next;
+    }
+  }
+  double e_end = 0;
+  for (int i = 0; i < nc; ++i) {
+    e_end += e[i];
+    p[i] = e[i] / (c * net.pore_volume[i]);
+  }
+  const double stored = e_end - e_start + rho0 * vp_change;  // change of the cells' water mass [kg]
+  StepResult r;
+  r.substeps = n;
+  r.inflow = m_in / rho0 / dt;
+  r.outflow = m_out / rho0 / dt;
+  r.storage_rate = stored / rho0 / dt;
+  const double scale = std::max({m_in, m_out, std::abs(stored), 1e-300});
+  r.balance_error = std::abs(m_in - m_out - stored) / scale;
+  return r;
+}
+
+std::vector<double> face_fluxes(const FlowNetwork& net, const std::vector<double>& p) {
+  std::vector<double> q(net.interior_faces());
+  for (int f = 0; f < net.interior_faces(); ++f) q[f] = net.g[f] * (p[net.face_a[f]] - p[net.face_b[f]]);
+  return q;
+}
+
+std::vector<double> boundary_fluxes(const FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>& p) {
+  std::vector<double> q(net.boundary_faces(), 0.0);
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (bc.is_prescribed(net.bsurface[b])) q[b] = net.bg[b] * (p[net.bcell[b]] - bc.at(net.bsurface[b]));
+  }
+  return q;
+}
+
+std::vector<double> surface_fluxes(const FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>& p) {
+  std::vector<double> s(kSurfaceCount, 0.0);
+  const auto q = boundary_fluxes(net, bc, p);
+  for (int b = 0; b < net.boundary_faces(); ++b) s[static_cast<int>(net.bsurface[b])] += q[b];
+  return s;
+}
+
+}  // namespace dfmdem::fluid
