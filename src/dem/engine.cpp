@@ -299,8 +299,22 @@ void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq, V
   for (std::size_t e = lo; e < hi; ++e) {
     const std::uint32_t i = wl_i_[e];
     const Wall& wall = walls[wl_w_[e]];
-    const WallPoint p = wall_closest(wall, particles.x[i]);
     const double ri = particles.r[i];
+    WallPoint p;
+    if (const auto* pl = std::get_if<PlaneGeom>(&wall.geom)) {  // the common case, inline
+      p.dist = dot(particles.x[i] - pl->point, pl->normal);
+      p.n = -pl->normal;
+      p.vel = wall.velocity;
+    } else {
+      p = wall_closest(wall, particles.x[i]);
+    }
+    if (p.dist >= ri) {  // no contact (walls carry no bonds)
+      if (wstate_[e]) {
+        wstate_[e] = 0;
+        wft_[e] = Vec3{};
+      }
+      continue;
+    }
     const Vec3 vrel = p.vel - particles.v[i] - ri * cross(particles.w[i], p.n);
     Vec3 fb;
     if (!linear_contact(table_(particles.mat[i], wall.material), p.n, ri - p.dist, vrel,
