@@ -361,8 +361,9 @@ namespace {
 
 // Leapfrog update of particles [lo, hi): returns max |v|^2 after the update.
 // kReduce: add the other threads' force buffers first (fixed order, so the
-// sum is deterministic for a given thread count).
-template <bool kReduce>
+// sum is deterministic for a given thread count). kDamp: global viscous
+// damping on. kExt: add the external forces f_ext.
+template <bool kReduce, bool kDamp, bool kExt>
 double integrate_range(ParticleStore& P, std::size_t lo, std::size_t hi, double dt, const Vec3& g,
                        const std::vector<std::vector<Vec3>>& fbuf,
                        const std::vector<std::vector<Vec3>>& tbuf) {
@@ -386,13 +387,19 @@ double integrate_range(ParticleStore& P, std::size_t lo, std::size_t hi, double 
     }
     // Central-difference viscous damping: m dv/dt = F - eta (v_old + v_new) / 2.
     const double im = inv_m[i];
-    const double c = 0.5 * eta[i] * im * dt;
-    const double k2 = 1.0 / (1.0 + c), k1 = (1.0 - c) * k2;
+    double k1 = 1.0, k2 = 1.0;
+    if constexpr (kDamp) {
+      const double c = 0.5 * eta[i] * im * dt;
+      k2 = 1.0 / (1.0 + c);
+      k1 = (1.0 - c) * k2;
+    }
+    Vec3 Fi = F[i];
+    if constexpr (kExt) Fi += fext[i];
     const double free = im > 0 ? dt * k2 : 0.0;  // fixed particles feel no gravity
     const double a = im * dt * k2;
-    const double vx = k1 * v[i].x + a * (F[i].x + fext[i].x) + free * gx;
-    const double vy = k1 * v[i].y + a * (F[i].y + fext[i].y) + free * gy;
-    const double vz = k1 * v[i].z + a * (F[i].z + fext[i].z) + free * gz;
+    const double vx = k1 * v[i].x + a * Fi.x + free * gx;
+    const double vy = k1 * v[i].y + a * Fi.y + free * gy;
+    const double vz = k1 * v[i].z + a * Fi.z + free * gz;
     v[i] = {vx, vy, vz};
     x[i] = {x[i].x + dt * vx, x[i].y + dt * vy, x[i].z + dt * vz};
     const double b = dt * inv_I[i] * k2;
@@ -412,13 +419,23 @@ void DemEngine::integrate() {
   const std::size_t n = particles.size();
   const double dt = settings.dt;
   const Vec3 g = settings.gravity;
+  const bool damp = settings.damping_fraction > 0, ext = particles.external_forces_active;
+  // One instantiation per (threads > 1, damping, external forces) case.
+  using Fn = double (*)(ParticleStore&, std::size_t, std::size_t, double, const Vec3&,
+                        const std::vector<std::vector<Vec3>>&, const std::vector<std::vector<Vec3>>&);
+  static constexpr Fn kTable[8] = {
+      integrate_range<false, false, false>, integrate_range<false, false, true>,
+      integrate_range<false, true, false>,  integrate_range<false, true, true>,
+      integrate_range<true, false, false>,  integrate_range<true, false, true>,
+      integrate_range<true, true, false>,   integrate_range<true, true, true>};
+  const Fn f = kTable[(T > 1 ? 4 : 0) + (damp ? 2 : 0) + (ext ? 1 : 0)];
   if (T == 1) {
-    disp_buf_[0] = integrate_range<false>(particles, 0, n, dt, g, fbuf_, tbuf_);
+    disp_buf_[0] = f(particles, 0, n, dt, g, fbuf_, tbuf_);
   } else {
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
-      disp_buf_[t] = integrate_range<true>(particles, n * t / T, n * (t + 1) / T, dt, g, fbuf_, tbuf_);
+      disp_buf_[t] = f(particles, n * t / T, n * (t + 1) / T, dt, g, fbuf_, tbuf_);
     }
   }
   double vmax2 = 0;

@@ -38,6 +38,9 @@ struct ParticleStore {
   std::vector<Kind> kind;
   std::vector<std::uint8_t> flags;
   std::vector<std::int64_t> id;    // stable id
+  // f_ext is read by the integrator only while this is true (whoever fills
+  // f_ext sets it); keeps the array out of the hot loop of pure DEM runs.
+  bool external_forces_active = false;
 
   std::size_t size() const { return x.size(); }
 
