@@ -157,7 +157,7 @@ void DemEngine::rebuild() {
   // 2. Spatial re-sort for memory locality.
   if (settings.sort_every > 0 && builds_ % settings.sort_every == 0 && n > 1) {
     const double rmin = *std::min_element(particles.r.begin(), particles.r.end());
-    particles.permute(spatial_order(particles.x, 2.0 * (2.6 * rmin + settings.skin)));
+    particles.permute(spatial_order(particles.x, 2.6 * rmin + settings.skin));
   }
 
   // 3. New pair list, history carried over by id.

@@ -165,13 +165,35 @@ void build_pairs_brute(const std::vector<Vec3>& x, const std::vector<double>& r,
   }
 }
 
+namespace {
+
+// Spreads the low 21 bits of v to every third bit (Morton / Z-order code).
+std::uint64_t spread3(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
 std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& x, double cell) {
-  Grid g;
-  g.init(bounds(x), cell, std::max<std::size_t>(64, 4 * x.size()));
-  std::vector<std::uint32_t> all(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
-  g.fill(x, all);
-  return g.items;
+  const Box b = bounds(x);
+  const double inv = 1.0 / cell;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> key(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::uint64_t c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<std::uint64_t>(std::clamp((x[i][k] - b.lo[k]) * inv, 0.0, 2097151.0));
+    key[i] = {spread3(c[0]) | spread3(c[1]) << 1 | spread3(c[2]) << 2, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(key.begin(), key.end());  // ties keep index order: the pair compares indices
+  std::vector<std::uint32_t> order(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) order[i] = key[i].second;
+  return order;
 }
 
 }  // namespace dfmdem

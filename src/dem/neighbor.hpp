@@ -32,8 +32,9 @@ void build_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, doubl
 void build_pairs_brute(const std::vector<Vec3>& x, const std::vector<double>& r, double extra,
                        PairList& out);
 
-// A permutation ordering particles by the cell (of side `cell` [m]) holding
-// their centre, cells in z, y, x lexicographic order; stable within a cell.
+// A permutation ordering particles along a Morton (Z-order) curve through
+// cells of side `cell` [m]: particles close in space end up close in memory.
+// Stable within a cell.
 std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& x, double cell);
 
 }  // namespace dfmdem
