@@ -4,4 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
+# Tests run side by side and some use 2 OpenMP threads: passive waiting keeps
+# an oversubscribed machine from spinning in barriers (results are unchanged).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 ctest --test-dir build -LE long --output-on-failure --timeout 1500 -j "$(nproc)"

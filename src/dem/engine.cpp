@@ -231,23 +231,20 @@ void DemEngine::partition_rows() {
     while (i < n && static_cast<double>(i + pairs_.start[i]) < target) ++i;
     row_lo_[t] = i;
   }
+  // Wall entries are sorted by particle: each thread takes those of its rows.
   wall_lo_.assign(T + 1, wl_i_.size());
-  for (int t = 0; t < T; ++t) wall_lo_[t] = wl_i_.size() * t / T;
-  fbuf_.resize(T);
-  tbuf_.resize(T);
-  for (int t = 1; t < T; ++t) {
-    fbuf_[t].assign(n, Vec3{});
-    tbuf_[t].assign(n, Vec3{});
-  }
+  for (int t = 0; t < T; ++t)
+    wall_lo_[t] = static_cast<std::size_t>(
+        std::lower_bound(wl_i_.begin(), wl_i_.end(), static_cast<std::uint32_t>(row_lo_[t])) - wl_i_.begin());
+  deferred_.resize(T);
   wall_force_buf_.assign(T, std::vector<Vec3>(walls.size()));
   wall_count_buf_.assign(T, std::vector<std::size_t>(walls.size()));
-  disp_buf_.assign(T, 0.0);
 }
 
 // ---------------------------------------------------------------- forces
 
-template <bool kDashpot>
-void DemEngine::pair_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq) {
+template <bool kDashpot, bool kDefer>
+void DemEngine::pair_kernel(std::size_t lo, std::size_t hi, std::vector<DeferredForce>* deferred) {
   const Vec3* x = particles.x.data();
   const Vec3* v = particles.v.data();
   const Vec3* w = particles.w.data();
@@ -256,6 +253,8 @@ void DemEngine::pair_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq) {
   const std::uint16_t* mat = particles.mat.data();
   const std::uint32_t* J = pairs_.j.data();
   const std::uint32_t* S = pairs_.start.data();
+  Vec3* F = particles.f.data();
+  Vec3* Tq = particles.t.data();
   Vec3* ft = ft_.data();
   std::uint8_t* st = state_.data();
   const double dt = settings.dt;
@@ -283,8 +282,12 @@ void DemEngine::pair_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq) {
       if (!linear_contact(table_(mat[i], mat[j]), nrm, rs - dist, vrel, meff, dt, ft[e], st[e], fb))
         continue;
       const Vec3 tq = -cross(nrm, ft[e]);
-      F[j] += fb;
-      Tq[j] += r[j] * tq;
+      if (kDefer && (j < lo || j >= hi)) {
+        deferred->push_back({j, fb, r[j] * tq});  // another thread owns j
+      } else {
+        F[j] += fb;
+        Tq[j] += r[j] * tq;
+      }
       Fi -= fb;
       Ti += ri * tq;
     }
@@ -293,9 +296,10 @@ void DemEngine::pair_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq) {
   }
 }
 
-void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq, Vec3* wall_force,
-                            std::size_t* wall_count) {
+void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force, std::size_t* wall_count) {
   const double dt = settings.dt;
+  Vec3* F = particles.f.data();
+  Vec3* Tq = particles.t.data();
   for (std::size_t e = lo; e < hi; ++e) {
     const std::uint32_t i = wl_i_[e];
     const Wall& wall = walls[wl_w_[e]];
@@ -327,28 +331,11 @@ void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq, V
   }
 }
 
-void DemEngine::compute_forces() {
-  const int T = settings.threads;
-  const bool dashpot = table_.any_dashpot();
-#pragma omp parallel num_threads(T) if (T > 1)
-  {
-    const int t = omp_get_thread_num();
-    Vec3* F = t == 0 ? particles.f.data() : fbuf_[t].data();
-    Vec3* Tq = t == 0 ? particles.t.data() : tbuf_[t].data();
-    std::fill(F, F + particles.size(), Vec3{});
-    std::fill(Tq, Tq + particles.size(), Vec3{});
-    std::fill(wall_force_buf_[t].begin(), wall_force_buf_[t].end(), Vec3{});
-    std::fill(wall_count_buf_[t].begin(), wall_count_buf_[t].end(), 0);
-    wall_kernel(wall_lo_[t], wall_lo_[t + 1], F, Tq, wall_force_buf_[t].data(), wall_count_buf_[t].data());
-    if (dashpot)
-      pair_kernel<true>(row_lo_[t], row_lo_[t + 1], F, Tq);
-    else
-      pair_kernel<false>(row_lo_[t], row_lo_[t + 1], F, Tq);
-  }
+void DemEngine::sum_wall_forces() {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     walls[w].force = Vec3{};
     walls[w].contacts = 0;
-    for (int t = 0; t < T; ++t) {
+    for (std::size_t t = 0; t < wall_force_buf_.size(); ++t) {
       walls[w].force += wall_force_buf_[t][w];
       walls[w].contacts += wall_count_buf_[t][w];
     }
@@ -360,13 +347,9 @@ void DemEngine::compute_forces() {
 namespace {
 
 // Leapfrog update of particles [lo, hi): returns max |v|^2 after the update.
-// kReduce: add the other threads' force buffers first (fixed order, so the
-// sum is deterministic for a given thread count). kDamp: global viscous
-// damping on. kExt: add the external forces f_ext.
-template <bool kReduce, bool kDamp, bool kExt>
-double integrate_range(ParticleStore& P, std::size_t lo, std::size_t hi, double dt, const Vec3& g,
-                       const std::vector<std::vector<Vec3>>& fbuf,
-                       const std::vector<std::vector<Vec3>>& tbuf) {
+// kDamp: global viscous damping on. kExt: add the external forces f_ext.
+template <bool kDamp, bool kExt>
+double integrate_range(ParticleStore& P, std::size_t lo, std::size_t hi, double dt, const Vec3& g) {
   Vec3* __restrict x = P.x.data();
   Vec3* __restrict v = P.v.data();
   Vec3* __restrict w = P.w.data();
@@ -379,12 +362,6 @@ double integrate_range(ParticleStore& P, std::size_t lo, std::size_t hi, double 
   const double gx = g.x, gy = g.y, gz = g.z;
   double vmax2a = 0, vmax2b = 0;  // two chains: max is exact in any order
   for (std::size_t i = lo; i < hi; ++i) {
-    if constexpr (kReduce) {
-      for (std::size_t s = 1; s < fbuf.size(); ++s) {
-        F[i] += fbuf[s][i];
-        Tq[i] += tbuf[s][i];
-      }
-    }
     // Central-difference viscous damping: m dv/dt = F - eta (v_old + v_new) / 2.
     const double im = inv_m[i];
     double k1 = 1.0, k2 = 1.0;
@@ -414,32 +391,62 @@ double integrate_range(ParticleStore& P, std::size_t lo, std::size_t hi, double 
 
 }  // namespace
 
-void DemEngine::integrate() {
+using IntegrateFn = double (*)(ParticleStore&, std::size_t, std::size_t, double, const Vec3&);
+
+static IntegrateFn integrator(bool damp, bool ext) {
+  static constexpr IntegrateFn kTable[4] = {integrate_range<false, false>, integrate_range<false, true>,
+                                            integrate_range<true, false>, integrate_range<true, true>};
+  return kTable[(damp ? 2 : 0) + (ext ? 1 : 0)];
+}
+
+void DemEngine::forces_and_motion() {
   const int T = settings.threads;
   const std::size_t n = particles.size();
   const double dt = settings.dt;
   const Vec3 g = settings.gravity;
-  const bool damp = settings.damping_fraction > 0, ext = particles.external_forces_active;
-  // One instantiation per (threads > 1, damping, external forces) case.
-  using Fn = double (*)(ParticleStore&, std::size_t, std::size_t, double, const Vec3&,
-                        const std::vector<std::vector<Vec3>>&, const std::vector<std::vector<Vec3>>&);
-  static constexpr Fn kTable[8] = {
-      integrate_range<false, false, false>, integrate_range<false, false, true>,
-      integrate_range<false, true, false>,  integrate_range<false, true, true>,
-      integrate_range<true, false, false>,  integrate_range<true, false, true>,
-      integrate_range<true, true, false>,   integrate_range<true, true, true>};
-  const Fn f = kTable[(T > 1 ? 4 : 0) + (damp ? 2 : 0) + (ext ? 1 : 0)];
+  const bool dashpot = table_.any_dashpot();
+  const IntegrateFn move = integrator(settings.damping_fraction > 0, particles.external_forces_active);
+  double vmax2 = 0;
   if (T == 1) {
-    disp_buf_[0] = f(particles, 0, n, dt, g, fbuf_, tbuf_);
+    std::fill(particles.f.begin(), particles.f.end(), Vec3{});
+    std::fill(particles.t.begin(), particles.t.end(), Vec3{});
+    std::fill(wall_force_buf_[0].begin(), wall_force_buf_[0].end(), Vec3{});
+    std::fill(wall_count_buf_[0].begin(), wall_count_buf_[0].end(), 0);
+    wall_kernel(0, wl_i_.size(), wall_force_buf_[0].data(), wall_count_buf_[0].data());
+    if (dashpot) pair_kernel<true, false>(0, n, nullptr);
+    else pair_kernel<false, false>(0, n, nullptr);
+    vmax2 = move(particles, 0, n, dt, g);
   } else {
+    // Thread t owns particles [row_lo_[t], row_lo_[t+1]): it zeroes them,
+    // evaluates their rows and walls, writes forces on partners it owns
+    // directly and defers the others; after a barrier every thread adds the
+    // deferred forces on its particles (threads in order: deterministic) and
+    // integrates them.
+    std::vector<double> vmax(T, 0.0);
 #pragma omp parallel num_threads(T)
     {
       const int t = omp_get_thread_num();
-      disp_buf_[t] = f(particles, n * t / T, n * (t + 1) / T, dt, g, fbuf_, tbuf_);
+      const std::size_t lo = row_lo_[t], hi = row_lo_[t + 1];
+      std::fill(particles.f.begin() + lo, particles.f.begin() + hi, Vec3{});
+      std::fill(particles.t.begin() + lo, particles.t.begin() + hi, Vec3{});
+      std::fill(wall_force_buf_[t].begin(), wall_force_buf_[t].end(), Vec3{});
+      std::fill(wall_count_buf_[t].begin(), wall_count_buf_[t].end(), 0);
+      deferred_[t].clear();
+      wall_kernel(wall_lo_[t], wall_lo_[t + 1], wall_force_buf_[t].data(), wall_count_buf_[t].data());
+      if (dashpot) pair_kernel<true, true>(lo, hi, &deferred_[t]);
+      else pair_kernel<false, true>(lo, hi, &deferred_[t]);
+#pragma omp barrier
+      for (int s = 0; s < T; ++s)
+        for (const DeferredForce& d : deferred_[s])
+          if (d.j >= lo && d.j < hi) {
+            particles.f[d.j] += d.f;
+            particles.t[d.j] += d.t;
+          }
+      vmax[t] = move(particles, lo, hi, dt, g);
     }
+    for (int t = 0; t < T; ++t) vmax2 = std::max(vmax2, vmax[t]);
   }
-  double vmax2 = 0;
-  for (int t = 0; t < T; ++t) vmax2 = std::max(vmax2, disp_buf_[t]);
+  sum_wall_forces();
   // Bound on any particle's displacement since the last list build.
   max_disp_ += std::sqrt(vmax2) * dt;
 }
@@ -447,8 +454,7 @@ void DemEngine::integrate() {
 void DemEngine::step() {
   if (!prepared_) prepare();
   if (needs_rebuild_) rebuild();
-  compute_forces();
-  integrate();
+  forces_and_motion();
   for (auto& w : walls) advance_wall(w, settings.dt);
   time_ += settings.dt;
   ++steps_;

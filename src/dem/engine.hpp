@@ -100,12 +100,16 @@ class DemEngine {
  private:
   void rebuild();
   void partition_rows();
-  void compute_forces();
-  void integrate();
-  template <bool kDashpot>
-  void pair_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq);
-  void wall_kernel(std::size_t lo, std::size_t hi, Vec3* F, Vec3* Tq, Vec3* wall_force,
-                   std::size_t* wall_contacts);
+  // Force on a particle another thread owns, applied after the barrier.
+  struct DeferredForce {
+    std::uint32_t j;
+    Vec3 f, t;
+  };
+  void forces_and_motion();
+  template <bool kDashpot, bool kDefer>
+  void pair_kernel(std::size_t lo, std::size_t hi, std::vector<DeferredForce>* deferred);
+  void wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force, std::size_t* wall_contacts);
+  void sum_wall_forces();
 
   ContactTable table_;
   bool prepared_ = false;
@@ -128,12 +132,12 @@ class DemEngine {
   std::vector<Wall> walls_build_;
   double max_disp_ = 0;  // bound on the largest displacement since the last build [m]
   double list_extra_ = 0;
-  // Threading: row ranges per thread and per-thread force buffers.
+  // Threading: the particles (rows) each thread owns, its wall entries, the
+  // forces it defers to other owners, its wall-force sums.
   std::vector<std::size_t> row_lo_, wall_lo_;
-  std::vector<std::vector<Vec3>> fbuf_, tbuf_;
+  std::vector<std::vector<DeferredForce>> deferred_;
   std::vector<std::vector<Vec3>> wall_force_buf_;
   std::vector<std::vector<std::size_t>> wall_count_buf_;
-  std::vector<double> disp_buf_;
 };
 
 }  // namespace dfmdem
