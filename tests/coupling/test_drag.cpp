@@ -1,0 +1,95 @@
+// V5 (SPEC §13): a single fine settling in still water reaches the terminal
+// velocity of the drag balance; the drag law's Stokes-like low-Re limit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "coupling/drag.hpp"
+#include "dem/engine.hpp"
+
+namespace dfmdem {
+namespace {
+
+const FluidProperties kWater{999.75, 1.0e-3};
+
+// Independent terminal speed: bisection on m g (1 - rho_f / rho_s) = |F_d(w)|,
+// with the drag written out here from SPEC §6 (not through drag_force).
+double terminal_speed(double d, double rho_s, double phi, bool thesis) {
+  const double V = std::numbers::pi * d * d * d / 6.0, g = 9.81;
+  const double weight = (rho_s - kWater.density) * V * g;
+  auto drag = [&](double w) {
+    const double re = kWater.density * d * (thesis ? 1.0 : phi) * w / kWater.viscosity;
+    const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
+    const double chi = 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
+    return 0.5 * cd * kWater.density * std::numbers::pi * d * d / 4 * (thesis ? 1.0 : phi * phi) * w * w *
+           std::pow(phi, -chi);
+  };
+  double lo = 1e-12, hi = 100;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = std::sqrt(lo * hi);
+    (drag(mid) < weight ? lo : hi) = mid;
+  }
+  return std::sqrt(lo * hi);
+}
+
+// The DEM engine carries one fine; each step the drag (still water: w = -v)
+// and buoyancy go into f_ext. Returns the settling speed after `t_end`.
+double simulate_settling(double d, double rho_s, double phi, DragModel model, double t_end) {
+  DemEngine e;
+  Material m;
+  m.density = rho_s;
+  m.kn = 1e-3;  // no contact partner: the stiffness only sets the (irrelevant) dt limit
+  m.kt = 1e-3;
+  e.materials = {m};
+  e.particles.add({0, 0, 0}, 0.5 * d, rho_s, 0, Kind::Fine);
+  e.particles.external_forces_active = true;
+  const double V = std::numbers::pi * d * d * d / 6.0;
+  // Relaxation time of the drag m / (dF/dw); dt well below it.
+  e.settings.dt = 1e-6 * std::max(1e-3, std::min(1.0, d / 1e-4));
+  e.prepare();
+  while (e.time() < t_end) {
+    const Vec3 w = -e.particles.v[0];
+    e.particles.f_ext[0] = drag_force(model, kWater, d, phi, w).force + buoyancy(kWater.density, V, e.settings.gravity);
+    e.step();
+  }
+  return -e.particles.v[0].z;
+}
+
+TEST(V5Settling, ReachesTheTerminalVelocityOfTheDragBalance) {
+  struct Case {
+    double d, phi;
+    DragModel model;
+  };
+  for (const Case c : {Case{0.3e-3, 0.4, DragModel::DiFelice}, Case{0.3e-3, 1.0, DragModel::DiFelice},
+                       Case{2.5e-3, 0.35, DragModel::DiFelice}, Case{0.3e-3, 0.4, DragModel::Thesis},
+                       Case{50e-6, 0.9, DragModel::DiFelice}}) {
+    const double expected = terminal_speed(c.d, 2650, c.phi, c.model == DragModel::Thesis);
+    const double got = simulate_settling(c.d, 2650, c.phi, c.model, 0.3);
+    EXPECT_NEAR(got / expected, 1.0, 0.01) << "d " << c.d << " phi " << c.phi;
+  }
+}
+
+TEST(V5Settling, StokesLimitAtLowReynoldsNumber) {
+  const double d = 1e-4, w = 1e-9;  // Re ~ 1e-7
+  const DragResult r = drag_force(DragModel::DiFelice, kWater, d, 1.0, {0, 0, w});
+  EXPECT_LT(r.reynolds, 1e-6);
+  // Re -> 0: C_d -> 23.04 / Re, so F -> 0.5 * 23.04 * (pi / 4) mu d w = 9.048 mu d w,
+  // 4 % below Stokes' 3 pi mu d w (DallaValle's 24/Re is 23.04/Re).
+  const double limit = 0.5 * 23.04 * std::numbers::pi / 4 * kWater.viscosity * d * w;
+  EXPECT_NEAR(r.force.z / limit, 1.0, 1e-3);
+  EXPECT_NEAR(r.force.z / (3 * std::numbers::pi * kWater.viscosity * d * w), 0.96, 0.001);
+  // At Re = 0 exactly: no force, no NaN.
+  const DragResult zero = drag_force(DragModel::DiFelice, kWater, d, 0.5, {0, 0, 0});
+  EXPECT_EQ(zero.force, Vec3{});
+  EXPECT_EQ(zero.reynolds, 0.0);
+}
+
+TEST(V5Settling, DragOpposesTheRelativeMotion) {
+  const DragResult r = drag_force(DragModel::DiFelice, kWater, 3e-4, 0.4, {0.01, -0.02, 0.005});
+  EXPECT_GT(dot(r.force, Vec3{0.01, -0.02, 0.005}), 0.0);  // along fluid minus particle velocity
+  EXPECT_NEAR(norm(cross(r.force, Vec3{0.01, -0.02, 0.005})), 0.0, 1e-18);
+}
+
+}  // namespace
+}  // namespace dfmdem
