@@ -39,11 +39,18 @@ inline bool linear_contact(const ContactParams& p, const Vec3& n, double delta, 
   const double vn = dot(vrel, n);
   const Vec3 vt = vrel - vn * n;
   if (state & kTouching) {
-    // Rotate the stored spring into the current tangent plane, keeping |ft|.
+    // Rotate the stored spring into the current tangent plane, keeping |ft|:
+    // scale the projection by 1/sqrt(1 - e), e = (ft.n)^2 / |ft|^2. The normal
+    // turns little per step (e ~ 1e-10), where 1 + e/2 + 3e^2/8 is exact in
+    // double precision (next term < 3e-19) and saves a square root.
     const double f2 = norm2(ft);
-    const Vec3 proj = ft - dot(ft, n) * n;
-    const double p2 = norm2(proj);
-    ft = p2 > 0.0 ? proj * std::sqrt(f2 / p2) : Vec3{};
+    if (f2 > 0.0) {
+      const double fn_dot = dot(ft, n);
+      const double e = fn_dot * fn_dot / f2;
+      const Vec3 proj = ft - fn_dot * n;
+      if (e < 1e-6) ft = proj * (1.0 + e * (0.5 + 0.375 * e));
+      else ft = e < 1.0 ? proj * (1.0 / std::sqrt(1.0 - e)) : Vec3{};
+    }
   } else {
     ft = Vec3{};
   }
