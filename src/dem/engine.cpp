@@ -453,6 +453,8 @@ void DemEngine::forces_and_motion() {
 
 void DemEngine::step() {
   if (!prepared_) prepare();
+  // Particles or walls added or removed without invalidate_neighbors(): the lists are stale.
+  if (particles.size() != build_ids_.size() || walls.size() != walls_build_.size()) needs_rebuild_ = true;
   if (needs_rebuild_) rebuild();
   forces_and_motion();
   for (auto& w : walls) advance_wall(w, settings.dt);
