@@ -1,18 +1,59 @@
-// `dfmdem specimen SCENARIO.toml --out DIR` (placeholder until specimen generation lands).
+// `dfmdem specimen SCENARIO.toml --out DIR`: builds a specimen (SPEC §4) and
+// writes DIR/specimen.txt and DIR/summary.json. Exit 0: done; 2: bad input
+// (message names file, key and range); 1: runtime failure (e.g. unreachable
+// porosity: the densest porosity reached is printed and written to summary.json).
+#include <chrono>
+
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "io/specimen_scenario.hpp"
+#include "specimen/generate.hpp"
+#include "specimen/output.hpp"
 
 namespace dfmdem::cli {
 
 void register_specimen(CLI::App& app, int* exit_code) {
-  auto* sub = app.add_subcommand("specimen", "build a specimen from a grading curve (not built yet)");
+  auto* sub = app.add_subcommand("specimen", "build a specimen from a grading curve (SPEC §4)");
   static std::string scenario, out;
   sub->add_option("scenario", scenario, "scenario file (TOML)")->required();
-  sub->add_option("--out", out, "specimen directory")->required();
+  sub->add_option("--out", out, "specimen directory (specimen.txt, summary.json)")->required();
   sub->callback([exit_code] {
-    fmt::print(stderr, "dfmdem specimen: not built yet\n");
-    *exit_code = kExitRuntime;
+    const auto t0 = std::chrono::steady_clock::now();
+    SpecimenScenario sc;
+    try {
+      sc = read_specimen_scenario(scenario);
+    } catch (const std::exception& e) {  // ScenarioError, invalid_argument: bad input
+      fmt::print(stderr, "dfmdem specimen: {}\n", e.what());
+      *exit_code = kExitBadInput;
+      return;
+    }
+    try {
+      const Specimen s = generate_specimen(sc, [](const std::string& line) { fmt::print("{}\n", line); std::fflush(stdout); });
+      const SpecimenReport r = write_specimen(out, sc, s);
+      fmt::print("{}", format_report(sc, s, r));
+      fmt::print("wrote {}/specimen.txt and {}/summary.json\n", out, out);
+      if (!s.stats.equilibrium) {
+        fmt::print(stderr, "dfmdem specimen: the specimen is not in equilibrium (unbalanced force ratio {:.3e} >= {})\n",
+                   r.unbalanced_force_ratio, sc.specimen.ufr_limit);
+        *exit_code = kExitRuntime;
+        return;
+      }
+      *exit_code = kExitOk;
+    } catch (const UnreachablePorosity& u) {
+      fmt::print(stderr, "dfmdem specimen: {}\n", u.what());
+      try {
+        write_unreachable_summary(out, sc, u, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      } catch (const std::exception&) {
+      }
+      *exit_code = kExitRuntime;
+    } catch (const std::invalid_argument& e) {
+      fmt::print(stderr, "dfmdem specimen: {}\n", e.what());
+      *exit_code = kExitBadInput;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "dfmdem specimen: {}\n", e.what());
+      *exit_code = kExitRuntime;
+    }
   });
 }
 

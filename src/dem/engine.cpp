@@ -438,6 +438,20 @@ void DemEngine::remove_particle(std::size_t i) {
   needs_rebuild_ = true;
 }
 
+void DemEngine::scale_radii(double factor) {
+  if (!(factor > 0)) throw std::invalid_argument("scale_radii: factor must be > 0");
+  double grow = 0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const double r = particles.r[i];
+    particles.set_radius(i, r * factor);
+    grow = std::max(grow, particles.r[i] - r);
+  }
+  // Two spheres growing by dr each close their gap like two moving by dr.
+  max_disp_ += grow;
+  const double half = 0.5 * settings.skin;
+  if (max_disp_ > half) needs_rebuild_ = true;
+}
+
 std::size_t DemEngine::bond_touching_contacts() {
   if (!prepared_) prepare();
   rebuild();

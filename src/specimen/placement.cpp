@@ -52,7 +52,51 @@ class Occupancy {
   std::vector<double> r_;
 };
 
+// Uniform random centre for a sphere of radius r inside the container.
+Vec3 random_centre(const ContainerSpec& box, double r, std::mt19937_64& rng,
+                   std::uniform_real_distribution<double>& U) {
+  Vec3 x;
+  if (box.shape == ContainerSpec::Shape::Box) {
+    const Vec3 lo = box.lo(), hi = box.hi();
+    for (int k = 0; k < 3; ++k) x[k] = lo[k] + r + (hi[k] - lo[k] - 2 * r) * U(rng);
+  } else {
+    const double R = 0.5 * box.diameter - r;
+    const double rho = R * std::sqrt(U(rng)), phi = 2 * 3.14159265358979323846 * U(rng);
+    x = {rho * std::cos(phi), rho * std::sin(phi), r + (box.height - 2 * r) * U(rng)};
+  }
+  return x;
+}
+
 }  // namespace
+
+std::vector<PackingRecord> place_spheres(const ContainerSpec& box, std::vector<PackingRecord> spheres,
+                                         std::uint64_t seed, const PlacementOptions& opt) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  if (spheres.empty()) return spheres;
+  std::stable_sort(spheres.begin(), spheres.end(), [](const PackingRecord& a, const PackingRecord& b) { return a.r > b.r; });
+  // Cells of about one large radius: few cells per query for large and small spheres alike.
+  Occupancy occ(std::max({2 * spheres.back().r * opt.radius_scale, spheres.front().r * opt.radius_scale, 1e-9}));
+  double rmax_placed = 0;
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    const double r = spheres[k].r * opt.radius_scale;
+    bool placed = false;
+    for (std::size_t t = 0; t < opt.max_tries_per_sphere && !placed; ++t) {
+      const Vec3 x = random_centre(box, r, rng, U);
+      if (!occ.free(x, r, opt.gap, rmax_placed)) continue;
+      occ.insert(x, r, k);
+      rmax_placed = std::max(rmax_placed, r);
+      spheres[k].x = x;
+      placed = true;
+    }
+    if (!placed)
+      throw std::runtime_error(fmt::format(
+          "random placement: the container is too full ({} of {} spheres placed at radius scale {:.3g}, "
+          "radius {:.4g} m failed); lower the placement solid fraction",
+          k, spheres.size(), opt.radius_scale, spheres[k].r));
+  }
+  return spheres;
+}
 
 std::vector<PackingRecord> place_random(const ContainerSpec& box, const std::vector<PlacementClass>& classes,
                                         std::uint64_t seed, const PlacementOptions& opt) {

@@ -31,4 +31,13 @@ struct PlacementOptions {
 std::vector<PackingRecord> place_random(const ContainerSpec& box, const std::vector<PlacementClass>& classes,
                                         std::uint64_t seed, const PlacementOptions& opt = {});
 
+// Places the given spheres (their radii r, kinds and materials as set; the
+// positions are overwritten) largest first at uniformly random positions,
+// clear of the walls and of each other at radius r * opt.radius_scale.
+// Returns them in placement order (largest first) with their true radii.
+// Deterministic for a given seed; throws std::runtime_error naming how many
+// spheres could be placed when the container is too full.
+std::vector<PackingRecord> place_spheres(const ContainerSpec& box, std::vector<PackingRecord> spheres,
+                                         std::uint64_t seed, const PlacementOptions& opt = {});
+
 }  // namespace dfmdem

@@ -1,0 +1,454 @@
+#include "specimen/generate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "io/packing.hpp"
+#include "specimen/grading.hpp"
+#include "specimen/placement.hpp"
+#include "specimen/report.hpp"
+
+namespace dfmdem {
+
+SpecimenMaterials specimen_materials(const SpecimenScenario& sc) {
+  SpecimenMaterials out;
+  double d_wall = 0;
+  for (std::size_t c = 0; c < sc.grading.classes.size(); ++c) {
+    const GradingClass& k = sc.grading.classes[c];
+    const double d = class_mean_diameter(k);
+    d_wall = std::max(d_wall, d);
+    Material m = sc.materials.at(k.material).resolve(d);
+    m.name = fmt::format("{} (class {}, {})", m.name, c + 1, kind_name(k.kind));
+    out.materials.push_back(m);
+  }
+  Material w = sc.materials.at(sc.specimen.wall_material).resolve(d_wall);
+  w.name = fmt::format("{} (walls)", w.name);
+  out.wall = static_cast<std::uint16_t>(out.materials.size());
+  out.materials.push_back(w);
+  return out;
+}
+
+namespace {
+
+constexpr double kVolumeFactor = 4.0 / 3.0 * std::numbers::pi;
+constexpr double kDtFactor = 0.25;  // generation step: this share of the stability limit
+
+class Generator {
+ public:
+  Generator(const SpecimenScenario& sc, const ProgressFn& progress)
+      : sc_(sc), sp_(sc.specimen), progress_(progress), mats_(specimen_materials(sc)),
+        t0_(std::chrono::steady_clock::now()) {}
+
+  Specimen run();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  void say(const std::string& line) {
+    if (progress_) progress_(line);
+  }
+  void maybe_progress(const std::string& phase, const std::string& detail) {
+    if (sp_.progress_s <= 0 || elapsed() - last_progress_ < sp_.progress_s) return;
+    last_progress_ = elapsed();
+    say(fmt::format("specimen: {} step {} ({:.0f} s): {}", phase, steps_, elapsed(), detail));
+  }
+  void step(std::uint64_t n) {
+    e_.run(n);
+    steps_ += n;
+    if (steps_ > sp_.max_steps)
+      throw std::runtime_error(fmt::format(
+          "specimen generation used its step budget ([specimen] max_steps = {}) without finishing; "
+          "raise max_steps or grow_rate", sp_.max_steps));
+  }
+
+  std::vector<PackingRecord> sample_records(double porosity);
+  void build_engine(const std::vector<PackingRecord>& recs, double scale, bool scaled_masses);
+  void set_materials(double friction_override, bool generation_dashpot);
+  void prepare_generation(double zeta);
+  void set_damping(double zeta);
+  double grow();                      // returns the radius scale reached (1: done)
+  void remove_for_densest(double scale);
+  void relax(const std::string& phase, bool scaled_masses, std::uint64_t min_steps);
+  void to_true_masses();
+  void finish_engine();
+  double solid_volume_true() const;
+  Specimen grow_method();
+  Specimen deposit_method();
+  Specimen file_method();
+  Specimen result();
+
+  const SpecimenScenario& sc_;
+  const SpecimenSpec& sp_;
+  const ProgressFn& progress_;
+  SpecimenMaterials mats_;
+  Clock::time_point t0_;
+  double last_progress_ = 0;
+  DemEngine e_;
+  GenerationStats st_;
+  std::uint64_t steps_ = 0;
+  std::vector<double> r_true_;      // true radius by particle id [m]
+  std::vector<double> rho_true_;    // true density by material [kg/m^3]
+  std::vector<double> rho_factor_;  // inertial density factor by material [-]
+};
+
+std::vector<PackingRecord> Generator::sample_records(double porosity) {
+  const double vs = (1.0 - porosity) * sc_.container.volume();
+  const auto parts = sample_particles(sc_.grading, vs, sc_.simulation.seed);
+  std::vector<PackingRecord> recs;
+  recs.reserve(parts.size());
+  for (const auto& p : parts) {
+    PackingRecord r;
+    r.r = 0.5 * p.d;
+    r.kind = sc_.grading.classes[p.cls].kind;
+    r.has_kind = true;
+    r.material = p.cls;
+    recs.push_back(r);
+  }
+  if (recs.empty()) throw std::runtime_error("the grading and porosity give no particles");
+  return recs;
+}
+
+// Density factors: each class's m/k (smallest particle) raised to the largest one.
+void Generator::build_engine(const std::vector<PackingRecord>& recs, double scale, bool scaled_masses) {
+  const std::size_t nm = mats_.materials.size();
+  rho_true_.assign(nm, 0);
+  rho_factor_.assign(nm, 1.0);
+  std::vector<double> rmin(nm, 1e300);
+  for (const auto& r : recs) rmin[r.material] = std::min(rmin[r.material], r.r);
+  double q_ref = 0;
+  for (std::size_t m = 0; m < nm; ++m) {
+    rho_true_[m] = mats_.materials[m].density;
+    if (rmin[m] < 1e300) q_ref = std::max(q_ref, rho_true_[m] * kVolumeFactor * std::pow(rmin[m], 3) / mats_.materials[m].kn);
+  }
+  if (scaled_masses)
+    for (std::size_t m = 0; m + 1 < nm; ++m)
+      if (rmin[m] < 1e300)
+        rho_factor_[m] = std::max(1.0, q_ref / (rho_true_[m] * kVolumeFactor * std::pow(rmin[m], 3) / mats_.materials[m].kn));
+  e_ = DemEngine{};
+  e_.materials = mats_.materials;
+  e_.walls = sc_.container.walls(mats_.wall);
+  r_true_.clear();
+  double rmin_all = 1e300;
+  for (const auto& r : recs) {
+    e_.particles.add(r.x, r.r * scale, rho_true_[r.material] * rho_factor_[r.material], r.material, r.kind);
+    r_true_.push_back(r.r);
+    rmin_all = std::min(rmin_all, r.r);
+  }
+  e_.settings = sc_.dem;
+  e_.settings.threads = sc_.simulation.threads;
+  e_.settings.damping_fraction = 0;  // generation damping is set per particle (set_damping)
+  e_.settings.gravity = {0, 0, 0};
+  if (e_.settings.skin <= 0) e_.settings.skin = 0.2 * rmin_all;
+}
+
+void Generator::set_materials(double friction_override, bool generation_dashpot) {
+  for (std::size_t m = 0; m < e_.materials.size(); ++m) {
+    e_.materials[m] = mats_.materials[m];
+    if (friction_override >= 0) e_.materials[m].friction = friction_override;
+    if (generation_dashpot) e_.materials[m].restitution = std::min(e_.materials[m].restitution, sp_.restitution);
+  }
+}
+
+void Generator::set_damping(double zeta) {
+  auto& P = e_.particles;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.eta[i] = 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn);
+}
+
+void Generator::prepare_generation(double zeta) {
+  e_.settings.dt = 0;
+  e_.prepare();
+  e_.settings.dt = kDtFactor * e_.time_step_limit().dt_crit;
+  e_.refresh_time_step();
+  set_damping(zeta);
+}
+
+double Generator::solid_volume_true() const {
+  double v = 0;
+  for (std::size_t i = 0; i < e_.particles.size(); ++i) v += kVolumeFactor * std::pow(r_true_[e_.particles.id[i]], 3);
+  return v;
+}
+
+// Radius growth: grow while every overlap is below grow_overlap; stop at the
+// true radii or when the packing jams (growth too slow to finish).
+double Generator::grow() {
+  double s = e_.particles.r[0] / r_true_[e_.particles.id[0]];
+  const int kCheck = 10;
+  const std::uint64_t window = 20000;
+  std::uint64_t mark_step = steps_;
+  double mark_s = s;
+  std::uint64_t since_dt = 0;
+  while (s < 1.0) {
+    step(kCheck);
+    st_.steps_grow += kCheck;
+    const OverlapStats ov = overlap_stats(e_);
+    if (ov.max_rel < sp_.grow_overlap) {
+      const double s_new = std::min(1.0, s * (1.0 + sp_.grow_rate * kCheck));
+      e_.scale_radii(s_new / s);
+      s = s_new;
+    }
+    if (++since_dt >= 200) {  // masses grow with the radii: larger stable step
+      since_dt = 0;
+      e_.settings.dt = kDtFactor * e_.time_step_limit().dt_crit;
+      set_damping(sp_.damping > 0 ? std::max(sp_.damping, 0.1) : 0.1);
+    }
+    if (steps_ - mark_step >= window) {
+      const double rate = (s - mark_s) / static_cast<double>(steps_ - mark_step);
+      if (rate * 10.0 * window < 1.0 - s) return s;  // would not finish in ten more windows: jammed
+      mark_step = steps_;
+      mark_s = s;
+    }
+    maybe_progress("growth", fmt::format("radius scale {:.4f}, max overlap {:.2e} r, porosity {:.4f}", s, ov.max_rel,
+                                         1.0 - solid_volume_true() * s * s * s / sc_.container.volume()));
+  }
+  // Exact true radii (the products of growth factors drift by round-off).
+  for (std::size_t i = 0; i < e_.particles.size(); ++i) e_.particles.set_radius(i, r_true_[e_.particles.id[i]]);
+  e_.invalidate_neighbors();
+  return 1.0;
+}
+
+// Densest mode: drop random spheres of every class so that the rest fits at full size.
+void Generator::remove_for_densest(double scale) {
+  auto& P = e_.particles;
+  const double keep = std::pow(scale, 3) * 0.985;
+  std::vector<double> vol(mats_.materials.size(), 0), target;
+  for (std::size_t i = 0; i < P.size(); ++i) vol[P.mat[i]] += kVolumeFactor * std::pow(r_true_[P.id[i]], 3);
+  for (double v : vol) target.push_back(v * keep);
+  std::vector<std::int64_t> ids(P.id.begin(), P.id.end());
+  std::sort(ids.begin(), ids.end());
+  std::mt19937_64 rng(sc_.simulation.seed ^ 0x9e3779b97f4a7c15ULL ^ st_.removed);
+  for (std::size_t k = ids.size(); k > 1; --k) std::swap(ids[k - 1], ids[rng() % k]);  // own Fisher-Yates: portable
+  for (std::int64_t id : ids) {
+    const std::int64_t i = P.index_of(id);
+    const std::uint16_t m = P.mat[static_cast<std::size_t>(i)];
+    const double v = kVolumeFactor * std::pow(r_true_[id], 3);
+    if (vol[m] - 0.5 * v < target[m]) continue;
+    vol[m] -= v;
+    e_.remove_particle(static_cast<std::size_t>(i));
+    ++st_.removed;
+  }
+}
+
+// Relaxation to equilibrium: checks the unbalanced force ratio every 200 steps
+// and stops after three checks in a row below the limit.
+void Generator::relax(const std::string& phase, bool scaled_masses, std::uint64_t min_steps) {
+  const std::uint64_t kCheck = 200;
+  const std::uint64_t start = steps_;
+  int quiet = 0;
+  while (quiet < 3 || steps_ - start < min_steps) {
+    step(kCheck);
+    (scaled_masses ? st_.steps_relax : st_.steps_verify) += kCheck;
+    const double ufr = e_.unbalanced_force_ratio();
+    quiet = ufr < sp_.ufr_limit ? quiet + 1 : 0;
+    maybe_progress(phase, fmt::format("unbalanced force ratio {:.3e}, kinetic energy {:.3e} J", ufr, e_.kinetic_energy()));
+  }
+}
+
+// Real weights as external forces while masses are scaled.
+void apply_weights(DemEngine& e, const std::vector<double>& rho_true, const Vec3& g) {
+  auto& P = e.particles;
+  for (std::size_t i = 0; i < P.size(); ++i) P.f_ext[i] = (rho_true[P.mat[i]] * kVolumeFactor * std::pow(P.r[i], 3)) * g;
+}
+
+void Generator::to_true_masses() {
+  auto& P = e_.particles;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    P.m[i] = rho_true_[P.mat[i]] * kVolumeFactor * std::pow(P.r[i], 3);
+    P.set_radius(i, P.r[i]);  // refreshes 1/m and 1/I from the new mass
+    P.v[i] = Vec3{};
+    P.w[i] = Vec3{};
+    P.f_ext[i] = Vec3{};
+  }
+  std::fill(rho_factor_.begin(), rho_factor_.end(), 1.0);
+}
+
+// The engine a run starts from: scenario materials and [dem] settings.
+void Generator::finish_engine() {
+  e_.materials = mats_.materials;
+  const std::uint64_t keep_seed = 0;
+  (void)keep_seed;
+  const double skin = e_.settings.skin;
+  e_.settings = sc_.dem;
+  e_.settings.threads = sc_.simulation.threads;
+  if (e_.settings.skin <= 0) e_.settings.skin = skin;
+  if (!sp_.gravity) e_.settings.gravity = {0, 0, 0};
+  e_.prepare();
+  st_.equilibrium = e_.unbalanced_force_ratio() < sp_.ufr_limit;
+}
+
+Specimen Generator::result() {
+  st_.wall_time = elapsed();
+  Specimen s;
+  s.engine = std::move(e_);
+  s.stats = st_;
+  return s;
+}
+
+Specimen Generator::grow_method() {
+  st_.method = "grow";
+  const double V = sc_.container.volume();
+  double n0 = sp_.densest ? 0.30 : sp_.porosity;  // densest: start dense, remove spheres while jammed
+  auto recs = sample_records(n0);
+  double vs = 0;
+  for (const auto& r : recs) vs += kVolumeFactor * r.r * r.r * r.r;
+  const double phi = vs / V;
+  const double s0 = std::min(1.0, std::cbrt(sp_.place_solid_fraction / phi));
+  PlacementOptions po;
+  po.radius_scale = s0;
+  po.max_tries_per_sphere = 5000;
+  recs = place_spheres(sc_.container, recs, sc_.simulation.seed + 1, po);
+  st_.radius_scale_start = s0;
+  st_.porosity_placed = 1.0 - phi * s0 * s0 * s0;
+  say(fmt::format("specimen: {} spheres sampled (solid fraction {:.4f}), placed at radius scale {:.3f}", recs.size(), phi, s0));
+
+  build_engine(recs, s0, true);
+  set_materials(sp_.grow_friction, true);
+  prepare_generation(std::max(sp_.damping, 0.1));
+  st_.dt_generation = e_.settings.dt;
+  for (;;) {
+    const double s = grow();
+    if (s >= 1.0) break;
+    const double densest = 1.0 - solid_volume_true() * s * s * s / V;
+    if (!sp_.densest) {
+      throw UnreachablePorosity(
+          fmt::format("{}: [specimen] porosity = {:.4f} is not reachable: the radius growth jammed at radius scale {:.4f}, "
+                      "i.e. at porosity {:.4f}, the densest this generator reached for this grading and container. "
+                      "Hint: set porosity >= {:.3f}, or porosity = \"densest\"; a lower grow_friction (now {}) or "
+                      "grow_rate (now {:.2g}) packs slightly denser.",
+                      sc_.file, sp_.porosity, s, densest, densest + 0.005, sp_.grow_friction, sp_.grow_rate),
+          densest);
+    }
+    remove_for_densest(s);
+    say(fmt::format("specimen: jammed at porosity {:.4f}; {} spheres removed so far, growing on", densest, st_.removed));
+  }
+  st_.porosity_target = sp_.densest ? 1.0 - solid_volume_true() / V : sp_.porosity;
+  say(fmt::format("specimen: radii at full size after {} steps ({:.0f} s); relaxing with friction", st_.steps_grow, elapsed()));
+
+  // Real friction, true weights (masses still scaled), to equilibrium.
+  set_materials(-1, true);
+  prepare_generation(sp_.damping);
+  if (sp_.gravity) apply_weights(e_, rho_true_, sc_.dem.gravity);
+  relax("relaxation", true, 2000);
+  // Verification with the true masses and the true gravity.
+  to_true_masses();
+  e_.settings.gravity = sp_.gravity ? sc_.dem.gravity : Vec3{0, 0, 0};
+  prepare_generation(sp_.damping);
+  st_.dt_verify = e_.settings.dt;
+  relax("verification", false, 2000);
+  finish_engine();
+  return result();
+}
+
+Specimen Generator::deposit_method() {
+  st_.method = "deposit";
+  if (sp_.densest) throw std::runtime_error("porosity = \"densest\" needs method = \"grow\"");
+  const double V = sc_.container.volume();
+  auto recs = sample_records(sp_.porosity);
+  double vs = 0;
+  for (const auto& r : recs) vs += kVolumeFactor * r.r * r.r * r.r;
+  const double H = sc_.container.hi().z;
+  ContainerSpec cloud = sc_.container;
+  const double Hc = std::max(H, H * (vs / V) / sp_.cloud_solid_fraction);
+  if (cloud.shape == ContainerSpec::Shape::Box) cloud.size.z = Hc;
+  else cloud.height = Hc;
+  recs = place_spheres(cloud, recs, sc_.simulation.seed + 1, PlacementOptions{});
+  st_.porosity_placed = 1.0 - vs / V;
+  build_engine(recs, 1.0, false);
+  e_.walls = cloud.walls(mats_.wall);
+  set_materials(-1, true);
+  e_.settings.gravity = sc_.dem.gravity;
+  prepare_generation(sp_.damping);
+  st_.dt_generation = st_.dt_verify = e_.settings.dt;
+  say(fmt::format("specimen: {} spheres falling from a cloud {:.4g} m high", recs.size(), Hc));
+  relax("deposition", false, 5000);
+  double top = 0;
+  for (std::size_t i = 0; i < e_.particles.size(); ++i) top = std::max(top, e_.particles.x[i].z + e_.particles.r[i]);
+  Wall& lid = e_.walls[cloud.shape == ContainerSpec::Shape::Box ? 5 : 1];
+  std::get<PlaneGeom>(lid.geom).point.z = std::max(top, H);
+  e_.invalidate_neighbors();
+  if (top > H) {
+    if (!sp_.compact)
+      throw UnreachablePorosity(fmt::format("{}: the deposit stands {:.4g} m high, above the container ({:.4g} m): porosity {:.4f} "
+                                            "is not reached without compaction (densest by deposition: {:.4f}). Hint: set compact = true",
+                                            sc_.file, top, H, sp_.porosity, 1.0 - vs / (V * top / H)), 1.0 - vs / (V * top / H));
+    double dmin = 1e300;
+    for (double r : r_true_) dmin = std::min(dmin, 2 * r);
+    const double speed = 0.02 * dmin / (100 * e_.settings.dt);
+    lid.velocity = {0, 0, -speed};
+    while (std::get<PlaneGeom>(lid.geom).point.z > H) {
+      const double left = std::get<PlaneGeom>(lid.geom).point.z - H;
+      step(std::max<std::uint64_t>(1, std::min<std::uint64_t>(100, static_cast<std::uint64_t>(left / (speed * e_.settings.dt)))));
+      st_.steps_relax += 100;
+      const OverlapStats ov = overlap_stats(e_);
+      if (ov.max_rel > 2 * sp_.overlap_limit) {
+        const double z = std::get<PlaneGeom>(lid.geom).point.z;
+        throw UnreachablePorosity(fmt::format("{}: compaction jammed with the lid at {:.4g} m (container {:.4g} m): porosity {:.4f} "
+                                              "is not reachable this way; densest reached {:.4f}. Hint: method = \"grow\"",
+                                              sc_.file, z, H, sp_.porosity, 1.0 - vs / (V * z / H)), 1.0 - vs / (V * z / H));
+      }
+      maybe_progress("compaction", fmt::format("lid at {:.5g} m, max overlap {:.2e} r", std::get<PlaneGeom>(lid.geom).point.z, ov.max_rel));
+    }
+    lid.velocity = {};
+    std::get<PlaneGeom>(lid.geom).point.z = H;
+    e_.invalidate_neighbors();
+    relax("relaxation", false, 2000);
+  }
+  st_.porosity_target = sp_.porosity;
+  e_.walls = sc_.container.walls(mats_.wall);
+  e_.invalidate_neighbors();
+  finish_engine();
+  return result();
+}
+
+Specimen Generator::file_method() {
+  st_.method = "file";
+  const Packing pk = read_packing(sp_.packing, 0.0);
+  const double cut = bimodal_radius_cut(pk.spheres);
+  std::vector<PackingRecord> recs = pk.spheres;
+  for (auto& r : recs) {
+    if (!r.has_kind) r.kind = (cut > 0 && r.r <= cut) ? Kind::Fine : Kind::Coarse;
+    if (r.material >= mats_.wall) {
+      // Not one of this scenario's classes: the first class of the same kind.
+      std::uint16_t m = 0;
+      for (std::size_t c = 0; c < sc_.grading.classes.size(); ++c)
+        if (sc_.grading.classes[c].kind == r.kind) { m = static_cast<std::uint16_t>(c); break; }
+      r.material = m;
+    }
+  }
+  build_engine(recs, 1.0, false);
+  st_.porosity_target = sp_.porosity;
+  e_.settings.gravity = sp_.gravity ? sc_.dem.gravity : Vec3{0, 0, 0};
+  // One force evaluation at the loaded positions (for the balance report), positions restored.
+  set_materials(-1, false);
+  prepare_generation(0);
+  const auto x = e_.particles.x;
+  step(1);
+  e_.particles.x = x;
+  for (auto& v : e_.particles.v) v = Vec3{};
+  for (auto& w : e_.particles.w) w = Vec3{};
+  finish_engine();
+  return result();
+}
+
+Specimen Generator::run() {
+  switch (sp_.method) {
+    case SpecimenSpec::Method::Grow: return grow_method();
+    case SpecimenSpec::Method::Deposit: return deposit_method();
+    case SpecimenSpec::Method::File: return file_method();
+  }
+  return grow_method();
+}
+
+}  // namespace
+
+Specimen generate_specimen(const SpecimenScenario& sc, const ProgressFn& progress) {
+  Generator g(sc, progress);
+  return g.run();
+}
+
+}  // namespace dfmdem

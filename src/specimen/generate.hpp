@@ -1,0 +1,71 @@
+#pragma once
+// Specimen generation (SPEC §4): from a scenario's grading, container and
+// target porosity to a DEM packing in equilibrium.
+//
+// Method (a) "grow": the particle list is sampled from the grading for the
+// solid volume (1 - n0) V; the spheres are placed at random, non-overlapping,
+// at a reduced radius (all sizes scaled alike, so fines sit in the pores
+// between the coarse from the start, everywhere in the height); the radii then
+// grow back to their true values with low friction and no gravity; finally the
+// real friction and gravity act and the packing relaxes until the unbalanced
+// force ratio is below the limit. While the radii grow and the packing relaxes
+// the lighter particles get a larger inertial mass (density scaling: every
+// class's m/k is raised to the slowest class's, which allows a larger step);
+// weights stay the true ones (applied as external forces), and a last
+// verification phase runs with the true masses and the true gravity.
+// Method (b) "deposit": the spheres fall under gravity from a loose cloud
+// above the base (true masses), then the lid is lowered to the container
+// height if the deposit stands higher. Method (c) "file": a packing file.
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dem/engine.hpp"
+#include "io/specimen_scenario.hpp"
+
+namespace dfmdem {
+
+// The DEM materials of a specimen: one per grading class (its scenario
+// material resolved at the class's mean diameter, SPEC §3.4), then the walls'
+// (resolved at the largest class mean diameter). The packing file's material
+// column holds these indices; later runs rebuild the same list from the scenario.
+struct SpecimenMaterials {
+  std::vector<Material> materials;
+  std::uint16_t wall = 0;
+};
+SpecimenMaterials specimen_materials(const SpecimenScenario& sc);
+
+// n0 cannot be reached: the growth jammed (or the deposit/compaction stopped)
+// at `densest` porosity.
+struct UnreachablePorosity : std::runtime_error {
+  UnreachablePorosity(const std::string& what, double densest_porosity)
+      : std::runtime_error(what), densest(densest_porosity) {}
+  double densest;  // densest porosity reached [-]
+};
+
+struct GenerationStats {
+  std::string method;
+  double porosity_target = 0;      // n0 asked for (densest: the final one) [-]
+  double porosity_placed = 0;      // container porosity of the reduced-radius placement [-]
+  double radius_scale_start = 1;   // radius scale of the placement [-]
+  std::size_t removed = 0;         // spheres removed to reach the densest state
+  std::uint64_t steps_grow = 0, steps_relax = 0, steps_verify = 0;
+  double dt_generation = 0, dt_verify = 0;  // [s]
+  bool equilibrium = false;        // ufr below the limit at the end
+  double wall_time = 0;            // [s]
+};
+
+using ProgressFn = std::function<void(const std::string&)>;
+
+struct Specimen {
+  DemEngine engine;  // true masses, scenario materials per class, container walls
+  GenerationStats stats;
+};
+
+// Builds the specimen. Throws UnreachablePorosity (densest porosity and a
+// hint in the message), std::runtime_error on other failures.
+Specimen generate_specimen(const SpecimenScenario& sc, const ProgressFn& progress = {});
+
+}  // namespace dfmdem

@@ -1,0 +1,63 @@
+#include "specimen/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace dfmdem {
+
+OverlapStats overlap_stats(const DemEngine& e) {
+  OverlapStats s;
+  double sum = 0;
+  const auto& P = e.particles;
+  e.for_each_contact([&](const ContactView& c) {
+    const double rs = c.j >= 0 ? std::min(P.r[c.i], P.r[static_cast<std::size_t>(c.j)]) : P.r[c.i];
+    const double rel = std::max(c.delta, 0.0) / rs;
+    s.max_rel = std::max(s.max_rel, rel);
+    sum += rel;
+    ++s.contacts;
+  });
+  s.mean_rel = s.contacts ? sum / static_cast<double>(s.contacts) : 0.0;
+  return s;
+}
+
+SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int layers) {
+  SpecimenReport r;
+  const auto& P = e.particles;
+  const double H = c.hi().z - c.lo().z, z0 = c.lo().z;
+  r.fines_share_layers.assign(static_cast<std::size_t>(layers), 0.0);
+  double vs = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    vs += 4.0 / 3.0 * std::numbers::pi * P.r[i] * P.r[i] * P.r[i];
+    r.height = std::max(r.height, P.x[i].z + P.r[i]);
+    if (P.kind[i] == Kind::Fine) {
+      ++r.count_fine;
+      r.mass_fine += P.m[i];
+      const int k = std::clamp(static_cast<int>(std::floor((P.x[i].z - z0) / H * layers)), 0, layers - 1);
+      r.fines_share_layers[static_cast<std::size_t>(k)] += P.m[i];
+    } else {
+      ++r.count_coarse;
+      r.mass_coarse += P.m[i];
+    }
+  }
+  for (double& f : r.fines_share_layers) f = r.mass_fine > 0 ? f / r.mass_fine : 0.0;
+  const double V = c.volume();
+  r.porosity = 1.0 - vs / V;
+  const double top = std::min(r.height, H + z0) - z0;
+  r.porosity_below_top = top > 0 ? 1.0 - vs / (V * top / H) : 1.0;
+  r.fines_content = (r.mass_fine + r.mass_coarse) > 0 ? r.mass_fine / (r.mass_fine + r.mass_coarse) : 0.0;
+  std::size_t pairs = 0, cc = 0;
+  e.for_each_contact([&](const ContactView& v) {
+    if (v.j < 0) return;
+    ++pairs;
+    if (P.kind[v.i] != Kind::Fine && P.kind[static_cast<std::size_t>(v.j)] != Kind::Fine) ++cc;
+  });
+  r.coordination = P.size() ? 2.0 * static_cast<double>(pairs) / static_cast<double>(P.size()) : 0.0;
+  r.coordination_coarse = r.count_coarse ? 2.0 * static_cast<double>(cc) / static_cast<double>(r.count_coarse) : 0.0;
+  r.overlap = overlap_stats(e);
+  r.unbalanced_force_ratio = e.unbalanced_force_ratio();
+  r.kinetic_energy = e.kinetic_energy();
+  return r;
+}
+
+}  // namespace dfmdem
