@@ -219,10 +219,17 @@ std::vector<SampledParticle> sample_particles(const Grading& g, double solid_vol
     for (;;) {
       const double d = class_sample_diameter(k, unit_uniform(rng()));
       const double v = kSixthPi * d * d * d;
-      if (vol + 0.5 * v > target) break;  // adding it would overshoot more than stopping undershoots
+      if (vol + v > target) break;
       vol += v;
       out.push_back({d, static_cast<std::uint16_t>(c)});
     }
+    // Closing particle: the diameter in the class range that brings the class
+    // volume nearest to its target (one particle of the class; keeps the
+    // porosity and the fines content exact to the class's size resolution).
+    const double deficit = target - vol;
+    const double d_fit = std::clamp(std::cbrt(deficit / kSixthPi), k.d_min, k.d_max);
+    const double v_fit = kSixthPi * d_fit * d_fit * d_fit;
+    if (std::abs(vol + v_fit - target) < deficit) out.push_back({d_fit, static_cast<std::uint16_t>(c)});
   }
   return out;
 }

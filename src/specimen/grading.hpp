@@ -77,8 +77,9 @@ struct SampledParticle {
 };
 
 // Draws particles class by class until each class holds its mass fraction of
-// `solid_volume` [m^3]: a particle is kept while it brings the class volume
-// closer to its target. Deterministic for a given seed (own uniform mapping
+// `solid_volume` [m^3]: random draws while they fit, then one closing particle
+// whose diameter (clamped to the class range) brings the class volume nearest
+// to its target. Deterministic for a given seed (own uniform mapping
 // of mt19937_64, so the result does not depend on the standard library).
 std::vector<SampledParticle> sample_particles(const Grading& g, double solid_volume, std::uint64_t seed);
 
