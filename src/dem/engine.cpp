@@ -438,10 +438,11 @@ void DemEngine::remove_particle(std::size_t i) {
   needs_rebuild_ = true;
 }
 
-void DemEngine::scale_radii(double factor) {
+void DemEngine::scale_radii(double factor, int only_kind) {
   if (!(factor > 0)) throw std::invalid_argument("scale_radii: factor must be > 0");
   double grow = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (only_kind >= 0 && static_cast<int>(particles.kind[i]) != only_kind) continue;
     const double r = particles.r[i];
     particles.set_radius(i, r * factor);
     grow = std::max(grow, particles.r[i] - r);

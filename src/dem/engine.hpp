@@ -80,10 +80,11 @@ class DemEngine {
   // Call after adding, removing, resizing or moving particles by hand.
   void invalidate_neighbors() { needs_rebuild_ = true; }
   void remove_particle(std::size_t i);
-  // Multiplies every radius by `factor` (mass and inertia follow, density
-  // kept). A growth counts like motion towards the neighbour-list trigger, so
-  // the Verlet list stays valid without a rebuild per call (radius growth).
-  void scale_radii(double factor);
+  // Multiplies every radius (only_kind >= 0: of that Kind only) by `factor`
+  // (mass and inertia follow, density kept). A growth counts like motion
+  // towards the neighbour-list trigger, so the Verlet list stays valid without
+  // a rebuild per call (specimen generation by radius growth).
+  void scale_radii(double factor, int only_kind = -1);
 
   double time() const { return time_; }
   void set_time(double t) { time_ = t; }

@@ -95,14 +95,19 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
     p.porosity = s.number_required("porosity", "-", 0.05, 0.95,
         "target porosity n0 = void / container volume, or \"densest\"");
   }
-  if (p.method == SpecimenSpec::Method::File)
+  if (p.method == SpecimenSpec::Method::File) {
     p.packing = resolve_path(sc.file, s.text("packing", "", "packing file to load (x y z r [kind] [material]), relative to the scenario"));
+    p.relax_loaded = s.boolean("relax", true, "file: relax the loaded packing to equilibrium (false: keep positions as read)");
+  }
   p.wall_material = material_index(mats, s.text("wall_material", mats.front().base.name, "material of the container walls"),
                                    s.where("wall_material"));
   p.place_solid_fraction = s.number("place_solid_fraction", p.place_solid_fraction, "-", 0.01, 0.45,
       "grow: solid fraction of the random placement at reduced radius");
   p.grow_friction = s.number("grow_friction", p.grow_friction, "-", 0, 10, "grow: friction while the radii grow");
   p.grow_rate = s.number("grow_rate", p.grow_rate, "-", 1e-8, 1e-2, "grow: largest relative radius increase per step");
+  p.coarse_first = s.choice("grow_order", "coarse-first", {"coarse-first", "together"},
+      "grow: \"coarse-first\" grows the coarse skeleton with the fines at half size in its pores, then the fines; "
+      "\"together\" grows all radii alike") == "coarse-first";
   p.grow_overlap = s.number("grow_overlap", p.grow_overlap, "-", 1e-5, 0.1,
       "grow: growth pauses while an overlap exceeds this share of the smaller radius");
   p.cloud_solid_fraction = s.number("cloud_solid_fraction", p.cloud_solid_fraction, "-", 0.01, 0.45,
@@ -110,7 +115,11 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
   p.compact = s.boolean("compact", p.compact, "deposit: lower the lid to the container height after deposition");
   p.restitution = s.number("restitution", p.restitution, "-", 0.01, 1,
       "normal dashpot restitution during generation (a numerical device; the run uses [[materials]])");
-  p.damping = s.number("damping", p.damping, "-", 0, 1, "global viscous damping ratio during generation");
+  p.damping = s.number("damping", p.damping, "-", 0, 1,
+      "global viscous damping during relaxation under gravity, as a share of one contact's critical damping "
+      "(small: it also brakes falling particles)");
+  p.grow_damping = s.number("grow_damping", p.grow_damping, "-", 0, 1,
+      "global viscous damping while the radii grow, as a share of one contact's critical damping");
   p.gravity = s.boolean("gravity", p.gravity, "relax to equilibrium under the [dem] gravity");
   p.ufr_limit = s.number("ufr", p.ufr_limit, "-", 1e-6, 1, "unbalanced force ratio that counts as equilibrium");
   p.overlap_limit = s.number("overlap_limit", p.overlap_limit, "-", 1e-6, 0.5,

@@ -37,18 +37,21 @@ struct SpecimenSpec {
   double porosity = 0.4;       // target n0 = void / container volume [-]
   bool densest = false;        // porosity = "densest": the densest the generator reaches
   std::string packing;         // method "file": packing to load (path as given, resolved)
+  bool relax_loaded = true;    // method "file": relax the loaded packing to equilibrium (false: keep it as read)
   std::uint16_t wall_material = 0;  // index into [[materials]]
   // Method "grow" (a).
   double place_solid_fraction = 0.30;  // solid fraction of the reduced-radius random placement [-]
   double grow_friction = 0.0;   // friction coefficient while the radii grow [-]
   double grow_rate = 2e-5;      // largest relative radius increase per step [-]
+  bool coarse_first = true;     // grow the coarse skeleton first (fines small in its pores), then the fines
   double grow_overlap = 0.005;  // growth pauses while an overlap exceeds this share of the smaller radius [-]
   // Method "deposit" (b).
   double cloud_solid_fraction = 0.25;  // solid fraction of the loose cloud above the base [-]
   bool compact = true;          // lower the lid to the container height after deposition
   // Relaxation and acceptance (all methods that move particles).
   double restitution = 0.3;     // normal dashpot during generation (numerical device) [-]
-  double damping = 0.05;        // global viscous damping ratio during generation [-]
+  double damping = 0.005;       // global viscous damping ratio (of one contact's critical) while relaxing under gravity [-]
+  double grow_damping = 0.1;    // the same while the radii grow (no gravity) [-]
   bool gravity = true;          // relax to equilibrium under [dem] gravity
   double ufr_limit = 0.01;      // unbalanced force ratio at equilibrium [-]
   double overlap_limit = 0.01;  // largest overlap / smaller radius accepted [-]

@@ -71,8 +71,9 @@ class Generator {
   void set_materials(double friction_override, bool generation_dashpot);
   void prepare_generation(double zeta);
   void set_damping(double zeta);
-  double grow();                      // returns the radius scale reached (1: done)
-  void remove_for_densest(double scale);
+  double grow(int kind);              // returns the radius scale reached (1: done)
+  double porosity_now(int kind) const;
+  void grow_attempt(double n0);
   void relax(const std::string& phase, bool scaled_masses, std::uint64_t min_steps);
   void to_true_masses();
   void finish_engine();
@@ -174,14 +175,30 @@ double Generator::solid_volume_true() const {
   return v;
 }
 
-// Radius growth: grow while every overlap is below grow_overlap; stop at the
-// true radii or when the packing jams (growth too slow to finish).
-double Generator::grow() {
-  double s = e_.particles.r[0] / r_true_[e_.particles.id[0]];
+// Porosity with the growing spheres at their current radii and the others at full size.
+double Generator::porosity_now(int kind) const {
+  const auto& P = e_.particles;
+  double v = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const bool growing = kind < 0 || static_cast<int>(P.kind[i]) == kind;
+    v += kVolumeFactor * std::pow(growing ? P.r[i] : r_true_[P.id[i]], 3);
+  }
+  return 1.0 - v / sc_.container.volume();
+}
+
+// Radius growth of the spheres of `kind` (-1: all): grow while every overlap
+// is below grow_overlap; stop at the true radii or when the packing jams (the
+// porosity falls by less than 5e-4 over 20,000 steps). Returns the scale reached.
+double Generator::grow(int kind) {
+  auto& P = e_.particles;
+  std::size_t first = 0;
+  while (first < P.size() && kind >= 0 && static_cast<int>(P.kind[first]) != kind) ++first;
+  if (first == P.size()) return 1.0;
+  double s = P.r[first] / r_true_[P.id[first]];
   const int kCheck = 10;
   const std::uint64_t window = 20000;
   std::uint64_t mark_step = steps_;
-  double mark_s = s;
+  double mark_n = porosity_now(kind);
   std::uint64_t since_dt = 0;
   while (s < 1.0) {
     step(kCheck);
@@ -189,49 +206,28 @@ double Generator::grow() {
     const OverlapStats ov = overlap_stats(e_);
     if (ov.max_rel < sp_.grow_overlap) {
       const double s_new = std::min(1.0, s * (1.0 + sp_.grow_rate * kCheck));
-      e_.scale_radii(s_new / s);
+      e_.scale_radii(s_new / s, kind);
       s = s_new;
     }
     if (++since_dt >= 200) {  // masses grow with the radii: larger stable step
       since_dt = 0;
       e_.settings.dt = kDtFactor * e_.time_step_limit().dt_crit;
-      set_damping(sp_.damping > 0 ? std::max(sp_.damping, 0.1) : 0.1);
+      set_damping(sp_.grow_damping);
     }
     if (steps_ - mark_step >= window) {
-      const double rate = (s - mark_s) / static_cast<double>(steps_ - mark_step);
-      if (rate * 10.0 * window < 1.0 - s) return s;  // would not finish in ten more windows: jammed
+      const double n = porosity_now(kind);
+      if (mark_n - n < 5e-4) return s;  // jammed
       mark_step = steps_;
-      mark_s = s;
+      mark_n = n;
     }
-    maybe_progress("growth", fmt::format("radius scale {:.4f}, max overlap {:.2e} r, porosity {:.4f}", s, ov.max_rel,
-                                         1.0 - solid_volume_true() * s * s * s / sc_.container.volume()));
+    maybe_progress(kind < 0 ? "growth" : fmt::format("growth ({})", kind_name(static_cast<Kind>(kind))),
+                   fmt::format("radius scale {:.4f}, max overlap {:.2e} r, porosity {:.4f}", s, ov.max_rel, porosity_now(-1)));
   }
   // Exact true radii (the products of growth factors drift by round-off).
-  for (std::size_t i = 0; i < e_.particles.size(); ++i) e_.particles.set_radius(i, r_true_[e_.particles.id[i]]);
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (kind < 0 || static_cast<int>(P.kind[i]) == kind) P.set_radius(i, r_true_[P.id[i]]);
   e_.invalidate_neighbors();
   return 1.0;
-}
-
-// Densest mode: drop random spheres of every class so that the rest fits at full size.
-void Generator::remove_for_densest(double scale) {
-  auto& P = e_.particles;
-  const double keep = std::pow(scale, 3) * 0.985;
-  std::vector<double> vol(mats_.materials.size(), 0), target;
-  for (std::size_t i = 0; i < P.size(); ++i) vol[P.mat[i]] += kVolumeFactor * std::pow(r_true_[P.id[i]], 3);
-  for (double v : vol) target.push_back(v * keep);
-  std::vector<std::int64_t> ids(P.id.begin(), P.id.end());
-  std::sort(ids.begin(), ids.end());
-  std::mt19937_64 rng(sc_.simulation.seed ^ 0x9e3779b97f4a7c15ULL ^ st_.removed);
-  for (std::size_t k = ids.size(); k > 1; --k) std::swap(ids[k - 1], ids[rng() % k]);  // own Fisher-Yates: portable
-  for (std::int64_t id : ids) {
-    const std::int64_t i = P.index_of(id);
-    const std::uint16_t m = P.mat[static_cast<std::size_t>(i)];
-    const double v = kVolumeFactor * std::pow(r_true_[id], 3);
-    if (vol[m] - 0.5 * v < target[m]) continue;
-    vol[m] -= v;
-    e_.remove_particle(static_cast<std::size_t>(i));
-    ++st_.removed;
-  }
 }
 
 // Relaxation to equilibrium: checks the unbalanced force ratio every 200 steps
@@ -270,8 +266,6 @@ void Generator::to_true_masses() {
 // The engine a run starts from: scenario materials and [dem] settings.
 void Generator::finish_engine() {
   e_.materials = mats_.materials;
-  const std::uint64_t keep_seed = 0;
-  (void)keep_seed;
   const double skin = e_.settings.skin;
   e_.settings = sc_.dem;
   e_.settings.threads = sc_.simulation.threads;
@@ -289,44 +283,93 @@ Specimen Generator::result() {
   return s;
 }
 
-Specimen Generator::grow_method() {
-  st_.method = "grow";
+// One growth attempt at porosity n0: sampling, placement, growth to full size
+// and a settling of the overlaps without gravity. Throws UnreachablePorosity
+// when the packing jams first.
+void Generator::grow_attempt(double n0) {
   const double V = sc_.container.volume();
-  double n0 = sp_.densest ? 0.30 : sp_.porosity;  // densest: start dense, remove spheres while jammed
   auto recs = sample_records(n0);
   double vs = 0;
   for (const auto& r : recs) vs += kVolumeFactor * r.r * r.r * r.r;
   const double phi = vs / V;
-  const double s0 = std::min(1.0, std::cbrt(sp_.place_solid_fraction / phi));
+  double s0 = std::min(1.0, std::cbrt(sp_.place_solid_fraction / phi));
   PlacementOptions po;
-  po.radius_scale = s0;
   po.max_tries_per_sphere = 5000;
-  recs = place_spheres(sc_.container, recs, sc_.simulation.seed + 1, po);
+  for (;;) {  // small containers (strong wall exclusion) may need a smaller start
+    po.radius_scale = s0;
+    try {
+      recs = place_spheres(sc_.container, recs, sc_.simulation.seed + 1, po);
+      break;
+    } catch (const std::runtime_error& ex) {
+      if (s0 < 0.3) throw;
+      say(fmt::format("specimen: {}; retrying at radius scale {:.3f}", ex.what(), 0.9 * s0));
+      s0 *= 0.9;
+    }
+  }
   st_.radius_scale_start = s0;
   st_.porosity_placed = 1.0 - phi * s0 * s0 * s0;
-  say(fmt::format("specimen: {} spheres sampled (solid fraction {:.4f}), placed at radius scale {:.3f}", recs.size(), phi, s0));
-
+  st_.porosity_target = 1.0 - phi;
+  (void)phi;
+  say(fmt::format("specimen: {} spheres sampled for porosity {:.4f}, placed at radius scale {:.3f}", recs.size(),
+                  1.0 - phi, s0));
   build_engine(recs, s0, true);
   set_materials(sp_.grow_friction, true);
-  prepare_generation(std::max(sp_.damping, 0.1));
+  prepare_generation(sp_.grow_damping);
   st_.dt_generation = e_.settings.dt;
-  for (;;) {
-    const double s = grow();
-    if (s >= 1.0) break;
-    const double densest = 1.0 - solid_volume_true() * s * s * s / V;
-    if (!sp_.densest) {
-      throw UnreachablePorosity(
-          fmt::format("{}: [specimen] porosity = {:.4f} is not reachable: the radius growth jammed at radius scale {:.4f}, "
-                      "i.e. at porosity {:.4f}, the densest this generator reached for this grading and container. "
-                      "Hint: set porosity >= {:.3f}, or porosity = \"densest\"; a lower grow_friction (now {}) or "
-                      "grow_rate (now {:.2g}) packs slightly denser.",
-                      sc_.file, sp_.porosity, s, densest, densest + 0.005, sp_.grow_friction, sp_.grow_rate),
-          densest);
-    }
-    remove_for_densest(s);
-    say(fmt::format("specimen: jammed at porosity {:.4f}; {} spheres removed so far, growing on", densest, st_.removed));
+  double s = 1.0;
+  int jam_kind = -1;
+  if (sp_.coarse_first) {
+    e_.scale_radii(0.5, static_cast<int>(Kind::Fine));  // fines at half their placed size while the skeleton forms
+    s = grow(static_cast<int>(Kind::Coarse));
+    if (s >= 1.0) s = grow(static_cast<int>(Kind::Fine));
+    else jam_kind = static_cast<int>(Kind::Coarse);
+    if (s < 1.0 && jam_kind < 0) jam_kind = static_cast<int>(Kind::Fine);
+  } else {
+    s = grow(-1);
   }
-  st_.porosity_target = sp_.densest ? 1.0 - solid_volume_true() / V : sp_.porosity;
+  double densest = porosity_now(jam_kind);
+  if (s >= 1.0) {
+    // At full size: let the growth overlaps settle (still no gravity, low friction).
+    const std::uint64_t start = steps_;
+    double ov = overlap_stats(e_).max_rel;
+    while (ov > sp_.grow_overlap && steps_ - start < 20000) {
+      step(100);
+      st_.steps_grow += 100;
+      ov = overlap_stats(e_).max_rel;
+    }
+    if (ov <= sp_.overlap_limit) return;
+    s = 1.0 / (1.0 + 0.5 * ov);  // jammed at full size: credit the overlap as missing room
+    densest = 1.0 - (1.0 - n0) * s * s * s;
+  }
+  throw UnreachablePorosity(
+      fmt::format("{}: [specimen] porosity = {:.4f} is not reachable: the radius growth jammed at radius scale {:.4f} "
+                  "({}), i.e. at porosity {:.4f}, the densest this generator reached for this grading and container. "
+                  "Hint: set porosity >= {:.3f}, or porosity = \"densest\"; a lower grow_friction (now {}) or "
+                  "grow_rate (now {:.2g}) packs slightly denser.",
+                  sc_.file, n0, s, jam_kind < 0 ? "all spheres" : kind_name(static_cast<Kind>(jam_kind)), densest,
+                  densest + 0.005, sp_.grow_friction, sp_.grow_rate),
+      densest);
+}
+
+Specimen Generator::grow_method() {
+  st_.method = "grow";
+  if (!sp_.densest) {
+    grow_attempt(sp_.porosity);
+  } else {
+    // Densest: start dense; after each jam retry just above the porosity it jammed at.
+    double n0 = 0.30;
+    for (int attempt = 1;; ++attempt) {
+      try {
+        grow_attempt(n0);
+        break;
+      } catch (const UnreachablePorosity& u) {
+        if (attempt >= 6) throw;
+        n0 = std::max(u.densest, n0) + 0.005;
+        ++st_.attempts;
+        say(fmt::format("specimen: jammed at porosity {:.4f}; densest mode retries at {:.4f}", u.densest, n0));
+      }
+    }
+  }
   say(fmt::format("specimen: radii at full size after {} steps ({:.0f} s); relaxing with friction", st_.steps_grow, elapsed()));
 
   // Real friction, true weights (masses still scaled), to equilibrium.
@@ -362,10 +405,19 @@ Specimen Generator::deposit_method() {
   e_.walls = cloud.walls(mats_.wall);
   set_materials(-1, true);
   e_.settings.gravity = sc_.dem.gravity;
-  prepare_generation(sp_.damping);
+  prepare_generation(0.0);  // free fall: only the contact dashpot dissipates
   st_.dt_generation = st_.dt_verify = e_.settings.dt;
   say(fmt::format("specimen: {} spheres falling from a cloud {:.4g} m high", recs.size(), Hc));
-  relax("deposition", false, 5000);
+  // Free fall of the cloud (1.5 x the fall time from its top), then damped relaxation.
+  const double t_fall = 1.5 * std::sqrt(2.0 * Hc / std::max(norm(sc_.dem.gravity), 1e-9));
+  while (e_.time() < t_fall) {
+    step(200);
+    st_.steps_relax += 200;
+    maybe_progress("deposition", fmt::format("t = {:.4g} of {:.4g} s", e_.time(), t_fall));
+  }
+  set_damping(std::max(sp_.damping, 0.05));
+  relax("deposition", false, 2000);
+  set_damping(sp_.damping);
   double top = 0;
   for (std::size_t i = 0; i < e_.particles.size(); ++i) top = std::max(top, e_.particles.x[i].z + e_.particles.r[i]);
   Wall& lid = e_.walls[cloud.shape == ContainerSpec::Shape::Box ? 5 : 1];
@@ -423,12 +475,21 @@ Specimen Generator::file_method() {
   build_engine(recs, 1.0, false);
   st_.porosity_target = sp_.porosity;
   e_.settings.gravity = sp_.gravity ? sc_.dem.gravity : Vec3{0, 0, 0};
+  if (sp_.relax_loaded) {  // the file holds no tangential springs: relax to equilibrium
+    set_materials(-1, true);
+    prepare_generation(sp_.damping);
+    st_.dt_verify = e_.settings.dt;
+    relax("relaxation", false, 2000);
+    finish_engine();
+    return result();
+  }
   // One force evaluation at the loaded positions (for the balance report), positions restored.
   set_materials(-1, false);
   prepare_generation(0);
-  const auto x = e_.particles.x;
-  step(1);
-  e_.particles.x = x;
+  std::vector<Vec3> x_by_id(e_.particles.next_id());
+  for (std::size_t i = 0; i < e_.particles.size(); ++i) x_by_id[e_.particles.id[i]] = e_.particles.x[i];
+  step(1);  // (may re-sort the particles: restore by id)
+  for (std::size_t i = 0; i < e_.particles.size(); ++i) e_.particles.x[i] = x_by_id[e_.particles.id[i]];
   for (auto& v : e_.particles.v) v = Vec3{};
   for (auto& w : e_.particles.w) w = Vec3{};
   finish_engine();

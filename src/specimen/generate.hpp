@@ -50,7 +50,7 @@ struct GenerationStats {
   double porosity_target = 0;      // n0 asked for (densest: the final one) [-]
   double porosity_placed = 0;      // container porosity of the reduced-radius placement [-]
   double radius_scale_start = 1;   // radius scale of the placement [-]
-  std::size_t removed = 0;         // spheres removed to reach the densest state
+  int attempts = 0;                // densest mode: growth attempts that jammed before the final one
   std::uint64_t steps_grow = 0, steps_relax = 0, steps_verify = 0;
   double dt_generation = 0, dt_verify = 0;  // [s]
   bool equilibrium = false;        // ufr below the limit at the end

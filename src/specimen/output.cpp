@@ -62,7 +62,7 @@ JsonObject specimen_summary(const SpecimenScenario& sc, const Specimen& s, const
       {"d60_target", grading_diameter_at(sc.grading, 0.6)},
       {"radius_scale_start", st.radius_scale_start},
       {"porosity_placed", st.porosity_placed},
-      {"removed", static_cast<std::int64_t>(st.removed)},
+      {"densest_attempts_jammed", static_cast<std::int64_t>(st.attempts)},
       {"steps", static_cast<std::int64_t>(st.steps_grow + st.steps_relax + st.steps_verify)},
       {"steps_grow", static_cast<std::int64_t>(st.steps_grow)},
       {"steps_relax", static_cast<std::int64_t>(st.steps_relax)},

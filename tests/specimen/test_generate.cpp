@@ -1,0 +1,227 @@
+// Specimen generation on small containers (the full S2-S4 checks are in
+// tests/long): target porosity, fines content, equilibrium, overlaps, fines
+// spread over the height, reproducibility, unreachable targets, methods b, c.
+#include <gtest/gtest.h>
+
+#include "io/packing.hpp"
+#include "spec_helpers.hpp"
+#include "specimen/grading.hpp"
+#include "specimen/report.hpp"
+
+namespace dfmdem {
+namespace {
+
+// S4-like grading, scaled down: coarse 2-2.5 mm, fines 0.5 mm, FC 15 %, in a
+// cylinder D 12 mm x H 15 mm at n0 = 0.42 (about 2,400 spheres).
+const char* kSmallCylinder = R"(
+[simulation]
+seed = 3
+[container]
+shape = "cylinder"
+diameter = "12 mm"
+height = "15 mm"
+[[materials]]
+name = "hard"
+density = 2600
+young = "5 GPa"
+poisson = 0.1
+friction = 0.9
+[grading]
+[[grading.class]]
+kind = "coarse"
+d_min = "2 mm"
+d_max = "2.5 mm"
+fraction = 0.85
+[[grading.class]]
+kind = "fine"
+d_min = "0.5 mm"
+fraction = 0.15
+[specimen]
+porosity = 0.42
+progress = 0
+[plate]
+hole = "1.5 mm"
+pitch = "2 mm"
+[dem]
+dt = "2e-7 s"
+)";
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return s.replace(p, from.size(), to);
+}
+
+TEST(Generate, GrowMethodMeetsPorosityFinesEquilibriumAndOverlap) {
+  const SpecimenScenario sc = test::scenario_from(kSmallCylinder);
+  const Specimen s = generate_specimen(sc);
+  const test::Checked c = test::check_specimen(s, sc);
+  EXPECT_NEAR(c.porosity, 0.42, 0.005);
+  EXPECT_NEAR(c.fines_content, 0.15, 0.003);
+  EXPECT_LT(c.max_overlap_rel, 0.01);
+  EXPECT_LT(s.engine.unbalanced_force_ratio(), 0.01);
+  EXPECT_TRUE(s.stats.equilibrium);
+  // Counts within 3 % of (1 - n0) V over the grading's mean particle volume.
+  const auto n = expected_counts(sc.grading, (1 - 0.42) * sc.container.volume());
+  EXPECT_NEAR(c.coarse / n[0], 1.0, 0.03);
+  EXPECT_NEAR(c.fine / n[1], 1.0, 0.03);
+  for (std::size_t k = 0; k < c.layer_share.size(); ++k) EXPECT_NEAR(c.layer_share[k], 0.2, 0.05) << "layer " << k;
+  // The report agrees with the independent computation.
+  const SpecimenReport r = measure_specimen(s.engine, sc.container, 5);
+  EXPECT_NEAR(r.porosity, c.porosity, 1e-12);
+  EXPECT_NEAR(r.fines_content, c.fines_content, 1e-12);
+  EXPECT_NEAR(r.overlap.max_rel, c.max_overlap_rel, 1e-9);
+  EXPECT_EQ(r.count_fine, c.fine);
+  EXPECT_GT(r.coordination, 0.5);
+}
+
+TEST(Generate, SameSeedSameSpecimenBitForBit) {
+  std::string text = replaced(kSmallCylinder, "height = \"15 mm\"", "height = \"8 mm\"");
+  text = replaced(text, "seed = 3", "seed = 9");
+  const SpecimenScenario sc = test::scenario_from(text);
+  const Specimen a = generate_specimen(sc), b = generate_specimen(sc);
+  ASSERT_EQ(a.engine.particles.size(), b.engine.particles.size());
+  for (std::size_t i = 0; i < a.engine.particles.size(); ++i) {
+    ASSERT_EQ(a.engine.particles.id[i], b.engine.particles.id[i]);
+    ASSERT_EQ(a.engine.particles.x[i], b.engine.particles.x[i]) << "particle " << i;
+    ASSERT_EQ(a.engine.particles.r[i], b.engine.particles.r[i]);
+  }
+  const SpecimenScenario other = test::scenario_from(replaced(text, "seed = 9", "seed = 10"));
+  const Specimen c = generate_specimen(other);
+  bool differs = c.engine.particles.size() != a.engine.particles.size();
+  for (std::size_t i = 0; !differs && i < a.engine.particles.size(); ++i) differs = !(a.engine.particles.x[i] == c.engine.particles.x[i]);
+  EXPECT_TRUE(differs);
+}
+
+// S2's sizes in a small box: 0.25 cannot be reached; the error gives the densest porosity and a hint.
+const char* kSmallBox = R"(
+[container]
+shape = "box"
+size = ["5 mm", "5 mm", "7 mm"]
+[[materials]]
+name = "coarse"
+kn = 4.5e8
+kt = 8e7
+[[materials]]
+name = "fine"
+kn = 8e5
+kt = 1.8e5
+[grading]
+[[grading.class]]
+kind = "coarse"
+d_min = "1.6 mm"
+d_max = "1.8 mm"
+fraction = 0.95
+material = "coarse"
+[[grading.class]]
+kind = "fine"
+d_min = "0.26 mm"
+d_max = "0.34 mm"
+fraction = 0.05
+material = "fine"
+[specimen]
+porosity = 0.25
+progress = 0
+[dem]
+dt = "1e-7 s"
+)";
+
+TEST(Generate, UnreachablePorosityReportsTheDensest) {
+  const SpecimenScenario sc = test::scenario_from(kSmallBox);
+  try {
+    generate_specimen(sc);
+    FAIL() << "n0 = 0.25 was reached";
+  } catch (const UnreachablePorosity& u) {
+    EXPECT_GT(u.densest, 0.3);
+    EXPECT_LT(u.densest, 0.55);
+    const std::string m = u.what();
+    EXPECT_NE(m.find("test.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find("porosity = 0.2500 is not reachable"), std::string::npos) << m;
+    EXPECT_NE(m.find("densest"), std::string::npos) << m;
+    EXPECT_NE(m.find("Hint"), std::string::npos) << m;
+  }
+}
+
+TEST(Generate, DensestModeReachesAndReportsItsPorosity) {
+  double jammed = 0;  // the densest porosity the failed 0.25 attempt reports
+  try {
+    generate_specimen(test::scenario_from(kSmallBox));
+  } catch (const UnreachablePorosity& u) {
+    jammed = u.densest;
+  }
+  const SpecimenScenario sc = test::scenario_from(replaced(kSmallBox, "porosity = 0.25", "porosity = \"densest\""));
+  const Specimen s = generate_specimen(sc);
+  const test::Checked c = test::check_specimen(s, sc);
+  EXPECT_GT(s.stats.attempts, 0);
+  EXPECT_NEAR(s.stats.porosity_target, c.porosity, 1e-9);
+  // Retries step 0.005 above each jam; with three coarse spheres across this
+  // box the jamming porosity of one sample scatters by a few hundredths.
+  EXPECT_NEAR(c.porosity, jammed, 0.05);
+  EXPECT_NEAR(c.fines_content, 0.05, 0.003);
+  EXPECT_LT(c.max_overlap_rel, 0.01);
+  EXPECT_TRUE(s.stats.equilibrium);
+}
+
+TEST(Generate, DepositionSettlesBelowTheLid) {
+  const SpecimenScenario sc = test::scenario_from(R"(
+[container]
+shape = "box"
+size = ["6 mm", "6 mm", "8 mm"]
+[[materials]]
+kn = 1e5
+kt = 5e4
+[grading]
+[[grading.class]]
+d_min = "1.6 mm"
+d_max = "1.8 mm"
+fraction = 1
+[specimen]
+method = "deposit"
+porosity = 0.6
+progress = 0
+)");
+  const Specimen s = generate_specimen(sc);
+  const test::Checked c = test::check_specimen(s, sc);
+  EXPECT_NEAR(c.porosity, 0.6, 0.005);
+  EXPECT_LT(c.max_overlap_rel, 0.01);
+  EXPECT_TRUE(s.stats.equilibrium);
+  const SpecimenReport r = measure_specimen(s.engine, sc.container, 5);
+  EXPECT_LT(r.height, 8e-3);  // settled under the lid
+  EXPECT_GT(r.porosity_below_top, 0.3);
+}
+
+TEST(Generate, FileMethodLoadsAPackingUnchanged) {
+  const SpecimenScenario sc = test::scenario_from(replaced(kSmallCylinder, "height = \"15 mm\"", "height = \"8 mm\""));
+  const Specimen s = generate_specimen(sc);
+  std::vector<PackingRecord> recs;
+  for (std::size_t i = 0; i < s.engine.particles.size(); ++i)
+    recs.push_back({s.engine.particles.x[i], s.engine.particles.r[i], s.engine.particles.kind[i], true, s.engine.particles.mat[i]});
+  const std::string path = ::testing::TempDir() + "dfmdem_specimen_in.txt";
+  write_packing(path, recs);
+  std::string text = replaced(kSmallCylinder, "height = \"15 mm\"", "height = \"8 mm\"");
+  text = replaced(text, "porosity = 0.42", "porosity = 0.42\nmethod = \"file\"\npacking = \"" + path + "\"");
+  // As read: positions exactly those of the file.
+  const SpecimenScenario sf = test::scenario_from(replaced(text, "method = \"file\"", "method = \"file\"\nrelax = false"));
+  const Specimen l = generate_specimen(sf);
+  ASSERT_EQ(l.engine.particles.size(), recs.size());
+  const Packing back = read_packing(path);
+  for (std::size_t k = 0; k < recs.size(); ++k) {  // particle ids follow the file's order
+    const auto i = static_cast<std::size_t>(l.engine.particles.index_of(static_cast<std::int64_t>(k)));
+    EXPECT_EQ(l.engine.particles.x[i], back.spheres[k].x);
+    EXPECT_EQ(l.engine.particles.kind[i], recs[k].kind);
+  }
+  EXPECT_NEAR(test::check_specimen(l, sf).porosity, test::check_specimen(s, sc).porosity, 1e-9);
+  // Relaxed (default): the tangential springs the file cannot hold build up
+  // again; equilibrium after small displacements.
+  const Specimen m = generate_specimen(test::scenario_from(text));
+  EXPECT_LT(m.engine.unbalanced_force_ratio(), 0.01);
+  double moved = 0;
+  for (std::size_t k = 0; k < recs.size(); ++k) {
+    const auto i = static_cast<std::size_t>(m.engine.particles.index_of(static_cast<std::int64_t>(k)));
+    moved = std::max(moved, norm(m.engine.particles.x[i] - back.spheres[k].x) / back.spheres[k].r);
+  }
+  EXPECT_LT(moved, 0.5);
+}
+
+}  // namespace
+}  // namespace dfmdem
