@@ -74,10 +74,9 @@ class Generator {
   double grow(int kind);              // returns the radius scale reached (1: done)
   double porosity_now(int kind) const;
   void grow_attempt(double n0);
-  void relax(const std::string& phase, bool scaled_masses, std::uint64_t min_steps);
+  void relax(const std::string& phase, std::uint64_t min_steps);
   void to_true_masses();
   void finish_engine();
-  double solid_volume_true() const;
   Specimen grow_method();
   Specimen deposit_method();
   Specimen file_method();
@@ -142,7 +141,6 @@ void Generator::build_engine(const std::vector<PackingRecord>& recs, double scal
   }
   e_.settings = sc_.dem;
   e_.settings.threads = sc_.simulation.threads;
-  e_.settings.damping_fraction = 0;  // generation damping is set per particle (set_damping)
   e_.settings.gravity = {0, 0, 0};
   if (e_.settings.skin <= 0) e_.settings.skin = 0.2 * rmin_all;
 }
@@ -163,17 +161,15 @@ void Generator::set_damping(double zeta) {
 
 void Generator::prepare_generation(double zeta) {
   e_.settings.dt = 0;
+  // Damping on (the engine skips the damping terms at 0); the per-particle
+  // coefficients are then replaced by the generation's (set_damping).
+  e_.settings.damping_fraction = 1.0;
   e_.prepare();
   e_.settings.dt = kDtFactor * e_.time_step_limit().dt_crit;
   e_.refresh_time_step();
   set_damping(zeta);
 }
 
-double Generator::solid_volume_true() const {
-  double v = 0;
-  for (std::size_t i = 0; i < e_.particles.size(); ++i) v += kVolumeFactor * std::pow(r_true_[e_.particles.id[i]], 3);
-  return v;
-}
 
 // Porosity with the growing spheres at their current radii and the others at full size.
 double Generator::porosity_now(int kind) const {
@@ -232,23 +228,17 @@ double Generator::grow(int kind) {
 
 // Relaxation to equilibrium: checks the unbalanced force ratio every 200 steps
 // and stops after three checks in a row below the limit.
-void Generator::relax(const std::string& phase, bool scaled_masses, std::uint64_t min_steps) {
+void Generator::relax(const std::string& phase, std::uint64_t min_steps) {
   const std::uint64_t kCheck = 200;
   const std::uint64_t start = steps_;
   int quiet = 0;
   while (quiet < 3 || steps_ - start < min_steps) {
     step(kCheck);
-    (scaled_masses ? st_.steps_relax : st_.steps_verify) += kCheck;
+    st_.steps_relax += kCheck;
     const double ufr = e_.unbalanced_force_ratio();
     quiet = ufr < sp_.ufr_limit ? quiet + 1 : 0;
     maybe_progress(phase, fmt::format("unbalanced force ratio {:.3e}, kinetic energy {:.3e} J", ufr, e_.kinetic_energy()));
   }
-}
-
-// Real weights as external forces while masses are scaled.
-void apply_weights(DemEngine& e, const std::vector<double>& rho_true, const Vec3& g) {
-  auto& P = e.particles;
-  for (std::size_t i = 0; i < P.size(); ++i) P.f_ext[i] = (rho_true[P.mat[i]] * kVolumeFactor * std::pow(P.r[i], 3)) * g;
 }
 
 void Generator::to_true_masses() {
@@ -258,7 +248,6 @@ void Generator::to_true_masses() {
     P.set_radius(i, P.r[i]);  // refreshes 1/m and 1/I from the new mass
     P.v[i] = Vec3{};
     P.w[i] = Vec3{};
-    P.f_ext[i] = Vec3{};
   }
   std::fill(rho_factor_.begin(), rho_factor_.end(), 1.0);
 }
@@ -372,17 +361,13 @@ Specimen Generator::grow_method() {
   }
   say(fmt::format("specimen: radii at full size after {} steps ({:.0f} s); relaxing with friction", st_.steps_grow, elapsed()));
 
-  // Real friction, true weights (masses still scaled), to equilibrium.
-  set_materials(-1, true);
-  prepare_generation(sp_.damping);
-  if (sp_.gravity) apply_weights(e_, rho_true_, sc_.dem.gravity);
-  relax("relaxation", true, 2000);
-  // Verification with the true masses and the true gravity.
+  // True masses, real friction and gravity, to equilibrium.
   to_true_masses();
+  set_materials(-1, true);
   e_.settings.gravity = sp_.gravity ? sc_.dem.gravity : Vec3{0, 0, 0};
   prepare_generation(sp_.damping);
-  st_.dt_verify = e_.settings.dt;
-  relax("verification", false, 2000);
+  st_.dt_relax = e_.settings.dt;
+  relax("relaxation", 2000);
   finish_engine();
   return result();
 }
@@ -406,7 +391,7 @@ Specimen Generator::deposit_method() {
   set_materials(-1, true);
   e_.settings.gravity = sc_.dem.gravity;
   prepare_generation(0.0);  // free fall: only the contact dashpot dissipates
-  st_.dt_generation = st_.dt_verify = e_.settings.dt;
+  st_.dt_generation = st_.dt_relax = e_.settings.dt;
   say(fmt::format("specimen: {} spheres falling from a cloud {:.4g} m high", recs.size(), Hc));
   // Free fall of the cloud (1.5 x the fall time from its top), then damped relaxation.
   const double t_fall = 1.5 * std::sqrt(2.0 * Hc / std::max(norm(sc_.dem.gravity), 1e-9));
@@ -416,7 +401,7 @@ Specimen Generator::deposit_method() {
     maybe_progress("deposition", fmt::format("t = {:.4g} of {:.4g} s", e_.time(), t_fall));
   }
   set_damping(std::max(sp_.damping, 0.05));
-  relax("deposition", false, 2000);
+  relax("deposition", 2000);
   set_damping(sp_.damping);
   double top = 0;
   for (std::size_t i = 0; i < e_.particles.size(); ++i) top = std::max(top, e_.particles.x[i].z + e_.particles.r[i]);
@@ -448,7 +433,7 @@ Specimen Generator::deposit_method() {
     lid.velocity = {};
     std::get<PlaneGeom>(lid.geom).point.z = H;
     e_.invalidate_neighbors();
-    relax("relaxation", false, 2000);
+    relax("relaxation", 2000);
   }
   st_.porosity_target = sp_.porosity;
   e_.walls = sc_.container.walls(mats_.wall);
@@ -478,8 +463,8 @@ Specimen Generator::file_method() {
   if (sp_.relax_loaded) {  // the file holds no tangential springs: relax to equilibrium
     set_materials(-1, true);
     prepare_generation(sp_.damping);
-    st_.dt_verify = e_.settings.dt;
-    relax("relaxation", false, 2000);
+    st_.dt_relax = e_.settings.dt;
+    relax("relaxation", 2000);
     finish_engine();
     return result();
   }

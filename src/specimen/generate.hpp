@@ -8,11 +8,12 @@
 // between the coarse from the start, everywhere in the height); the radii then
 // grow back to their true values with low friction and no gravity; finally the
 // real friction and gravity act and the packing relaxes until the unbalanced
-// force ratio is below the limit. While the radii grow and the packing relaxes
-// the lighter particles get a larger inertial mass (density scaling: every
-// class's m/k is raised to the slowest class's, which allows a larger step);
-// weights stay the true ones (applied as external forces), and a last
-// verification phase runs with the true masses and the true gravity.
+// force ratio is below the limit. While the radii grow (no gravity) the
+// lighter particles get a larger inertial mass (density scaling: every class's
+// m/k is raised to the slowest class's, which allows a larger step); the
+// relaxation under gravity runs with the true masses. With grow_order =
+// "coarse-first" (default) the coarse grow first, the fines at half size in
+// their pores, then the fines grow.
 // Method (b) "deposit": the spheres fall under gravity from a loose cloud
 // above the base (true masses), then the lid is lowered to the container
 // height if the deposit stands higher. Method (c) "file": a packing file.
@@ -51,8 +52,9 @@ struct GenerationStats {
   double porosity_placed = 0;      // container porosity of the reduced-radius placement [-]
   double radius_scale_start = 1;   // radius scale of the placement [-]
   int attempts = 0;                // densest mode: growth attempts that jammed before the final one
-  std::uint64_t steps_grow = 0, steps_relax = 0, steps_verify = 0;
-  double dt_generation = 0, dt_verify = 0;  // [s]
+  std::uint64_t steps_grow = 0, steps_relax = 0;
+  double dt_generation = 0;  // step while the radii grow (scaled masses) [s]
+  double dt_relax = 0;       // step of the relaxation (true masses) [s]
   bool equilibrium = false;        // ufr below the limit at the end
   double wall_time = 0;            // [s]
 };

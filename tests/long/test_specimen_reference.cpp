@@ -1,0 +1,109 @@
+// Reference specimens of SPEC §12 from the committed scenario files (issue 3
+// checks; label "long": ctest --test-dir build -L long -R Specimen, or
+// build/tests/test_long --gtest_filter='Specimen*'). Every check is computed
+// from positions and radii (tests/specimen/spec_helpers.hpp), not from the
+// generator's own report. Each case prints its numbers and wall time.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "../specimen/spec_helpers.hpp"
+#include "specimen/report.hpp"
+
+namespace dfmdem {
+namespace {
+
+std::string scenario(const std::string& name) { return std::string(DFMDEM_SOURCE_DIR) + "/scenarios/" + name; }
+
+struct Outcome {
+  test::Checked c;
+  SpecimenReport r;
+  double wall = 0;
+};
+
+Outcome build(const SpecimenScenario& sc) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Specimen s = generate_specimen(sc, [](const std::string& l) { std::printf("%s\n", l.c_str()); std::fflush(stdout); });
+  Outcome o;
+  o.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  o.c = test::check_specimen(s, sc);
+  o.r = measure_specimen(s.engine, sc.container, 5);
+  std::printf("RESULT %s: porosity %.4f, FC %.4f, %zu coarse + %zu fines = %zu, ufr %.3e, max overlap %.3e, "
+              "layers %.3f %.3f %.3f %.3f %.3f, coordination %.3f, wall %.1f s\n",
+              sc.simulation.name.c_str(), o.c.porosity, o.c.fines_content, o.c.coarse, o.c.fine, o.c.coarse + o.c.fine,
+              o.r.unbalanced_force_ratio, o.c.max_overlap_rel, o.c.layer_share[0], o.c.layer_share[1],
+              o.c.layer_share[2], o.c.layer_share[3], o.c.layer_share[4], o.r.coordination, o.wall);
+  return o;
+}
+
+void expect_specimen_checks(const Outcome& o, double n0, double fc) {
+  EXPECT_NEAR(o.c.porosity, n0, 0.005);
+  EXPECT_NEAR(o.c.fines_content, fc, 0.003);
+  EXPECT_LT(o.r.unbalanced_force_ratio, 0.01);
+  EXPECT_LT(o.c.max_overlap_rel, 0.01);
+  for (std::size_t k = 0; k < o.c.layer_share.size(); ++k) EXPECT_NEAR(o.c.layer_share[k], 0.2, 0.05) << "layer " << k + 1;
+}
+
+class SpecimenS3 : public ::testing::TestWithParam<std::pair<const char*, double>> {};
+
+TEST_P(SpecimenS3, CylinderAtTargetPorosity) {
+  const auto [file, n0] = GetParam();
+  const SpecimenScenario sc = read_specimen_scenario(scenario(file));
+  expect_specimen_checks(build(sc), n0, 0.15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Porosity, SpecimenS3,
+                         ::testing::Values(std::make_pair("s3-n040-i2.0.toml", 0.40), std::make_pair("s3-n035-i2.0.toml", 0.35),
+                                           std::make_pair("s3-n030-i2.0.toml", 0.30)));
+
+class SpecimenS4 : public ::testing::TestWithParam<std::tuple<const char*, double, double>> {};
+
+TEST_P(SpecimenS4, CylinderCountsMatchTheThesis) {
+  const auto [file, fc, thesis_count] = GetParam();
+  const SpecimenScenario sc = read_specimen_scenario(scenario(file));
+  const Outcome o = build(sc);
+  expect_specimen_checks(o, 0.40, fc);
+  EXPECT_NEAR((o.c.coarse + o.c.fine) / thesis_count, 1.0, 0.03);
+}
+
+INSTANTIATE_TEST_SUITE_P(FinesContent, SpecimenS4,
+                         ::testing::Values(std::make_tuple("s4-C100-FC15-1.toml", 0.15, 8504.0),
+                                           std::make_tuple("s4-C100-FC20-1.toml", 0.20, 11236.0),
+                                           std::make_tuple("s4-C100-FC25-1.toml", 0.25, 13966.0),
+                                           std::make_tuple("s4-C100-FC30-1.toml", 0.30, 16701.0)));
+
+// S2: the thesis' 0.25 is unreachable; the densest porosity is reported (and
+// asking for 0.25 says so, with that porosity).
+TEST(SpecimenS2, BoxDensestPorosityIsReported) {
+  const SpecimenScenario sc = read_specimen_scenario(scenario("s2-box-fc05.toml"));
+  ASSERT_TRUE(sc.specimen.densest);
+  const Outcome o = build(sc);
+  EXPECT_GT(o.c.porosity, 0.30);  // the coarse alone would leave 0.29 at the thesis' counts
+  EXPECT_LT(o.c.porosity, 0.50);
+  EXPECT_NEAR(o.c.fines_content, 0.05, 0.003);
+  EXPECT_LT(o.r.unbalanced_force_ratio, 0.01);
+  EXPECT_LT(o.c.max_overlap_rel, 0.01);
+  SpecimenScenario thesis = sc;
+  thesis.specimen.densest = false;
+  thesis.specimen.porosity = 0.25;
+  try {
+    generate_specimen(thesis);
+    ADD_FAILURE() << "porosity 0.25 was reached";
+  } catch (const UnreachablePorosity& u) {
+    std::printf("RESULT s2 0.25: unreachable, densest %.4f\n", u.densest);
+    EXPECT_GT(u.densest, 0.30);
+  }
+}
+
+TEST(SpecimenS2, BoxFines30AtPorosity040) {
+  const SpecimenScenario sc = read_specimen_scenario(scenario("s2-box-fc30.toml"));
+  const Outcome o = build(sc);
+  EXPECT_NEAR(o.c.porosity, 0.40, 0.005);
+  EXPECT_NEAR(o.c.fines_content, 0.30, 0.003);
+  EXPECT_LT(o.r.unbalanced_force_ratio, 0.01);
+  EXPECT_LT(o.c.max_overlap_rel, 0.01);
+}
+
+}  // namespace
+}  // namespace dfmdem
