@@ -43,8 +43,9 @@ void BM_NeighborBuild(benchmark::State& state) {
   }
   state.counters["particles"] = static_cast<double>(x.size());
   state.counters["pairs"] = static_cast<double>(list.pairs());
-  state.counters["ns_per_particle"] =
-      benchmark::Counter(static_cast<double>(x.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_particle"] = benchmark::Counter(
+      static_cast<double>(x.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_NeighborBuild)->Arg(1)->Arg(5)->Arg(8)->Unit(benchmark::kMillisecond);
 

@@ -1,8 +1,8 @@
 // `dfmdem run [SCENARIO.toml] --out DIR` and `dfmdem plot DIR`.
 // With no scenario, runs the embedded default (io/run_scenario.cpp).
-#include <filesystem>
-
 #include <fmt/format.h>
+
+#include <filesystem>
 
 #include "commands.hpp"
 #include "coupling/dem_run.hpp"
@@ -11,13 +11,17 @@
 
 namespace dfmdem::cli {
 
-std::string plot_script() { return std::string(DFMDEM_SOURCE_DIR) + "/python/dfmdem_plot.py"; }
+std::string plot_script() {
+  return std::string(DFMDEM_SOURCE_DIR) + "/python/dfmdem_plot.py";
+}
 
 namespace {
 
 ScenarioReader open_scenario(const std::string& path) {
-  if (path.empty()) return ScenarioReader::from_string(default_scenario_toml(), "<embedded default scenario>");
-  if (!std::filesystem::exists(path)) throw ScenarioError(fmt::format("scenario file {} does not exist", path));
+  if (path.empty())
+    return ScenarioReader::from_string(default_scenario_toml(), "<embedded default scenario>");
+  if (!std::filesystem::exists(path))
+    throw ScenarioError(fmt::format("scenario file {} does not exist", path));
   return ScenarioReader::from_file(path);
 }
 
@@ -33,7 +37,9 @@ int run_command(const std::string& scenario, const std::string& out) {
     const std::string kind = scenario_kind(scenario);
     if (kind == "seepage") return run_seepage_scenario(scenario, out);
     if (kind == "suffusion") {
-      fmt::print(stderr, "{}: kind = \"suffusion\" runs need the fluid coupling, which is not built yet\n", scenario);
+      fmt::print(stderr,
+                 "{}: kind = \"suffusion\" runs need the fluid coupling, which is not built yet\n",
+                 scenario);
       return kExitRuntime;
     }
     ScenarioReader r = open_scenario(scenario);
@@ -43,7 +49,8 @@ int run_command(const std::string& scenario, const std::string& out) {
     fmt::print(stderr, "dfmdem run: {}\n", e.what());
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {
-    fmt::print(stderr, "dfmdem run: {}: {}\n", scenario.empty() ? "<embedded default scenario>" : scenario, e.what());
+    fmt::print(stderr, "dfmdem run: {}: {}\n",
+               scenario.empty() ? "<embedded default scenario>" : scenario, e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "dfmdem run: {}\n", e.what());
@@ -63,7 +70,8 @@ void register_run(CLI::App& app, int* exit_code) {
   auto* plot = app.add_subcommand("plot", "(re)draw the PNG plots of a run directory");
   static std::string dir;
   plot->add_option("dir", dir, "run directory")->required()->check(CLI::ExistingDirectory);
-  plot->callback([exit_code] { *exit_code = make_plots(plot_script(), dir) ? kExitOk : kExitRuntime; });
+  plot->callback(
+      [exit_code] { *exit_code = make_plots(plot_script(), dir) ? kExitOk : kExitRuntime; });
 }
 
 }  // namespace dfmdem::cli

@@ -12,10 +12,10 @@ inline constexpr int kExitBadInput = 2;
 
 // Every register_* adds its subcommand(s) to app (or to the "bench" group) and
 // sets a callback that stores its exit code in *exit_code.
-void register_run(CLI::App& app, int* exit_code);          // cmd_run.cpp
-void register_bench_dem(CLI::App& bench, int* exit_code);  // cmd_bench_dem.cpp
+void register_run(CLI::App& app, int* exit_code);            // cmd_run.cpp
+void register_bench_dem(CLI::App& bench, int* exit_code);    // cmd_bench_dem.cpp
 void register_bench_fluid(CLI::App& bench, int* exit_code);  // cmd_fluid.cpp
-void register_specimen(CLI::App& app, int* exit_code);     // cmd_specimen.cpp
+void register_specimen(CLI::App& app, int* exit_code);       // cmd_specimen.cpp
 
 // Runs a fluid-only scenario ([simulation] kind = "seepage", e.g. S1); called
 // by `dfmdem run`. Returns an exit code.                        // cmd_fluid.cpp

@@ -1,13 +1,15 @@
 // dfmdem command-line front end: parses arguments and hands over to the library.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "dfmdem/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace dfmdem::cli;
-  CLI::App app{"dfmdem: coupled DEM + Dynamic Fluid Mesh simulator of suffusion (internal erosion)"};
+  CLI::App app{
+      "dfmdem: coupled DEM + Dynamic Fluid Mesh simulator of suffusion (internal erosion)"};
   app.set_version_flag("--version", std::string("dfmdem ") + dfmdem::kVersion);
   app.require_subcommand(0, 1);
   int exit_code = kExitOk;

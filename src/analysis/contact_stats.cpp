@@ -14,7 +14,8 @@ double fabric_anisotropy(const std::array<double, 9>& F) {
   return std::sqrt(1.5 * s);
 }
 
-ContactStats contact_stats(const std::vector<ContactSample>& contacts, const std::vector<Kind>& kinds) {
+ContactStats contact_stats(const std::vector<ContactSample>& contacts,
+                           const std::vector<Kind>& kinds) {
   ContactStats st;
   double sum_fn = 0;
   for (const auto& c : contacts) {

@@ -7,9 +7,10 @@
 namespace dfmdem {
 
 std::vector<LayerShare> fines_by_layer(const std::vector<Vec3>& x, const std::vector<double>& mass,
-                                       const std::vector<Kind>& kind, double z_lo, double z_hi, int layers,
-                                       bool top_down) {
-  if (layers < 1 || !(z_hi > z_lo)) throw std::invalid_argument("fines_by_layer: need layers >= 1 and z_hi > z_lo");
+                                       const std::vector<Kind>& kind, double z_lo, double z_hi,
+                                       int layers, bool top_down) {
+  if (layers < 1 || !(z_hi > z_lo))
+    throw std::invalid_argument("fines_by_layer: need layers >= 1 and z_hi > z_lo");
   std::vector<LayerShare> out(layers);
   const double h = (z_hi - z_lo) / layers;
   for (int k = 0; k < layers; ++k) {
@@ -26,7 +27,8 @@ std::vector<LayerShare> fines_by_layer(const std::vector<Vec3>& x, const std::ve
     total += mass[i];
   }
   for (auto& l : out) l.share = total > 0 ? l.fines_mass / total : 0.0;
-  std::sort(out.begin(), out.end(), [](const LayerShare& a, const LayerShare& b) { return a.layer < b.layer; });
+  std::sort(out.begin(), out.end(),
+            [](const LayerShare& a, const LayerShare& b) { return a.layer < b.layer; });
   return out;
 }
 

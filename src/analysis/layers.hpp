@@ -8,15 +8,15 @@
 namespace dfmdem {
 
 struct LayerShare {
-  int layer = 0;          // 1-based, as numbered
+  int layer = 0;                // 1-based, as numbered
   double z_min = 0, z_max = 0;  // [m]
-  double fines_mass = 0;  // [kg]
-  double share = 0;       // of all fines mass in the layers [-]
+  double fines_mass = 0;        // [kg]
+  double share = 0;             // of all fines mass in the layers [-]
 };
 
 // Fines with centres outside [z_lo, z_hi] are not counted.
 std::vector<LayerShare> fines_by_layer(const std::vector<Vec3>& x, const std::vector<double>& mass,
-                                       const std::vector<Kind>& kind, double z_lo, double z_hi, int layers,
-                                       bool top_down);
+                                       const std::vector<Kind>& kind, double z_lo, double z_hi,
+                                       int layers, bool top_down);
 
 }  // namespace dfmdem

@@ -1,9 +1,9 @@
 #include "coupling/dem_run.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdlib>
 #include <filesystem>
-
-#include <fmt/format.h>
 
 #include "analysis/layers.hpp"
 #include "coupling/monitors.hpp"
@@ -25,11 +25,29 @@ namespace dfmdem {
 
 namespace {
 
-const std::vector<std::string> kColumns = {
-    "time_s", "step", "kinetic_energy_J", "contacts", "wall_contacts", "contacts_strong", "strong_cc", "strong_cf",
-    "strong_ff", "weak_cc", "weak_cf", "weak_ff", "fines_in_strong_share", "coordination", "anisotropy",
-    "strain_energy_n_J", "strain_energy_t_J", "unbalanced_force_ratio", "height_m", "mean_z_m",
-    "base_force_N", "list_builds", "wall_s"};
+const std::vector<std::string> kColumns = {"time_s",
+                                           "step",
+                                           "kinetic_energy_J",
+                                           "contacts",
+                                           "wall_contacts",
+                                           "contacts_strong",
+                                           "strong_cc",
+                                           "strong_cf",
+                                           "strong_ff",
+                                           "weak_cc",
+                                           "weak_cf",
+                                           "weak_ff",
+                                           "fines_in_strong_share",
+                                           "coordination",
+                                           "anisotropy",
+                                           "strain_energy_n_J",
+                                           "strain_energy_t_J",
+                                           "unbalanced_force_ratio",
+                                           "height_m",
+                                           "mean_z_m",
+                                           "base_force_N",
+                                           "list_builds",
+                                           "wall_s"};
 
 double top_of(const ParticleStore& p) {
   double h = 0;
@@ -52,7 +70,8 @@ bool make_plots(const std::string& plot_script, const std::string& run_dir) {
   return true;
 }
 
-RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, const std::string& plot_script) {
+RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir,
+                            const std::string& plot_script) {
   // --- read everything first: bad input fails before any output is written
   Section root = reader.root();
   const SimulationSpec sim = read_simulation(root.sub("simulation"));
@@ -62,7 +81,8 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, 
   DemSettings dem = read_dem_settings(root.sub("dem"), sim.threads);
   const RunSpec run = read_run(root.sub("run"));
   root.finish();
-  if (cloud.empty()) throw ScenarioError(reader.file() + ": a \"dem\" run needs at least one [[cloud]] class");
+  if (cloud.empty())
+    throw ScenarioError(reader.file() + ": a \"dem\" run needs at least one [[cloud]] class");
 
   // --- materials: one engine material per cloud class (modulus mode resolves
   // the springs at the class's mean diameter), plus the walls'.
@@ -71,17 +91,20 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, 
   double d_max = 0;
   for (const auto& c : cloud) {
     e.materials.push_back(mats[c.material].resolve(0.5 * (c.d_min + c.d_max)));
-    classes.push_back({c.count, c.d_min, c.d_max, c.kind, static_cast<std::uint16_t>(e.materials.size() - 1)});
+    classes.push_back(
+        {c.count, c.d_min, c.d_max, c.kind, static_cast<std::uint16_t>(e.materials.size() - 1)});
     d_max = std::max(d_max, c.d_max);
   }
-  const std::uint16_t wall_spec = box.wall_material.empty()
-                                      ? 0
-                                      : material_index(mats, box.wall_material, reader.file() + ": key 'container.wall_material'");
+  const std::uint16_t wall_spec =
+      box.wall_material.empty() ? 0
+                                : material_index(mats, box.wall_material,
+                                                 reader.file() + ": key 'container.wall_material'");
   e.materials.push_back(mats[wall_spec].resolve(d_max));
   const auto wall_mat = static_cast<std::uint16_t>(e.materials.size() - 1);
 
   const auto spheres = place_random(box, classes, sim.seed);
-  for (const auto& s : spheres) e.particles.add(s.x, s.r, e.materials[s.material].density, s.material, s.kind);
+  for (const auto& s : spheres)
+    e.particles.add(s.x, s.r, e.materials[s.material].density, s.material, s.kind);
   e.walls = box.walls(wall_mat);
   dem.model_volume = box.volume();
   e.settings = dem;
@@ -92,11 +115,13 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, 
   make_directories(out_dir + "/vtk");
   make_directories(out_dir + "/plots");
   CsvWriter ts(out_dir + "/timeseries.csv", kColumns);
-  CsvWriter layers(out_dir + "/layers.csv", {"time_s", "layer", "z_min_m", "z_max_m", "fines_mass_kg", "fines_share"});
+  CsvWriter layers(out_dir + "/layers.csv",
+                   {"time_s", "layer", "z_min_m", "z_max_m", "fines_mass_kg", "fines_share"});
   PvdSeries pvd(out_dir + "/vtk/particles.pvd"), pvd_walls(out_dir + "/vtk/walls.pvd");
   int snapshot = 0;
   auto write_snapshot = [&] {
-    const std::string f = fmt::format("particles_{:05d}.vtu", snapshot), w = fmt::format("walls_{:05d}.vtu", snapshot);
+    const std::string f = fmt::format("particles_{:05d}.vtu", snapshot),
+                      w = fmt::format("walls_{:05d}.vtu", snapshot);
     write_particles_vtu(out_dir + "/vtk/" + f, e.particles);
     write_walls_vtu(out_dir + "/vtk/" + w, e.walls, box.lo(), box.hi());
     pvd.add(e.time(), f);
@@ -111,27 +136,49 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, 
     const Wall* base = nullptr;
     for (const auto& w : e.walls)
       if (w.name == "zmin") base = &w;
-    ts.row({e.time(), static_cast<double>(e.steps()), e.kinetic_energy(), static_cast<double>(st.contacts),
-            static_cast<double>(st.wall_contacts), static_cast<double>(st.strong), static_cast<double>(st.strong_cc),
-            static_cast<double>(st.strong_cf), static_cast<double>(st.strong_ff), static_cast<double>(st.weak_cc),
-            static_cast<double>(st.weak_cf), static_cast<double>(st.weak_ff), st.fines_in_strong_share,
-            st.coordination, st.anisotropy, st.strain_energy_n, st.strain_energy_t, e.unbalanced_force_ratio(),
-            top_of(e.particles), mean_z, base ? -base->force.z : 0.0, static_cast<double>(e.list_builds()),
+    ts.row({e.time(),
+            static_cast<double>(e.steps()),
+            e.kinetic_energy(),
+            static_cast<double>(st.contacts),
+            static_cast<double>(st.wall_contacts),
+            static_cast<double>(st.strong),
+            static_cast<double>(st.strong_cc),
+            static_cast<double>(st.strong_cf),
+            static_cast<double>(st.strong_ff),
+            static_cast<double>(st.weak_cc),
+            static_cast<double>(st.weak_cf),
+            static_cast<double>(st.weak_ff),
+            st.fines_in_strong_share,
+            st.coordination,
+            st.anisotropy,
+            st.strain_energy_n,
+            st.strain_energy_t,
+            e.unbalanced_force_ratio(),
+            top_of(e.particles),
+            mean_z,
+            base ? -base->force.z : 0.0,
+            static_cast<double>(e.list_builds()),
             progress.elapsed()});
-    for (const auto& l : fines_by_layer(e.particles.x, e.particles.m, e.particles.kind, box.lo().z, box.hi().z,
-                                        run.layers, true))
+    for (const auto& l : fines_by_layer(e.particles.x, e.particles.m, e.particles.kind, box.lo().z,
+                                        box.hi().z, run.layers, true))
       layers.row({e.time(), static_cast<double>(l.layer), l.z_min, l.z_max, l.fines_mass, l.share});
     return st;
   };
 
-  fmt::print("{}: {} particles ({} coarse, {} fine), dt = {:.3g} s (limit {:.3g} s, {}), {} threads -> {}\n",
-             sim.name, e.particles.size(), spheres.size() - std::count_if(spheres.begin(), spheres.end(), [](const auto& s) { return s.kind == Kind::Fine; }),
-             std::count_if(spheres.begin(), spheres.end(), [](const auto& s) { return s.kind == Kind::Fine; }),
-             e.settings.dt, e.time_step_limit().dt_crit, e.time_step_limit().pair, dem.threads, out_dir);
+  fmt::print(
+      "{}: {} particles ({} coarse, {} fine), dt = {:.3g} s (limit {:.3g} s, {}), {} threads -> "
+      "{}\n",
+      sim.name, e.particles.size(),
+      spheres.size() - std::count_if(spheres.begin(), spheres.end(),
+                                     [](const auto& s) { return s.kind == Kind::Fine; }),
+      std::count_if(spheres.begin(), spheres.end(),
+                    [](const auto& s) { return s.kind == Kind::Fine; }),
+      e.settings.dt, e.time_step_limit().dt_crit, e.time_step_limit().pair, dem.threads, out_dir);
   const double dt = e.settings.dt;
   const auto steps_total = static_cast<std::uint64_t>(std::llround(run.duration / dt));
   const auto every_monitor = std::max<std::uint64_t>(1, std::llround(run.monitor_interval / dt));
-  const auto every_vtk = run.vtk_interval > 0 ? std::max<std::uint64_t>(1, std::llround(run.vtk_interval / dt)) : 0;
+  const auto every_vtk =
+      run.vtk_interval > 0 ? std::max<std::uint64_t>(1, std::llround(run.vtk_interval / dt)) : 0;
   e.step();  // forces of the initial state, so the first row has contacts
   monitor();
   write_snapshot();
@@ -158,8 +205,10 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, 
   double solid = 0;
   for (double r : e.particles.r) solid += 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
   const double h = top_of(e.particles);
-  const double settled_volume = box.shape == ContainerSpec::Shape::Box ? box.size.x * box.size.y * h
-                                                                       : 3.14159265358979323846 * 0.25 * box.diameter * box.diameter * h;
+  const double settled_volume =
+      box.shape == ContainerSpec::Shape::Box
+          ? box.size.x * box.size.y * h
+          : 3.14159265358979323846 * 0.25 * box.diameter * box.diameter * h;
   Summary s;
   s.set("dfmdem_version", kVersion);
   s.set("kind", "dem");
@@ -183,7 +232,8 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, 
   s.set("list_builds", static_cast<double>(e.list_builds()));
   s.write(out_dir + "/summary.json");
   if (run.plots) make_plots(plot_script, out_dir);
-  fmt::print("{}: done, {} steps in {:.1f} s; results in {}\n", sim.name, e.steps(), out.wall_time, out_dir);
+  fmt::print("{}: done, {} steps in {:.1f} s; results in {}\n", sim.name, e.steps(), out.wall_time,
+             out_dir);
   return out;
 }
 

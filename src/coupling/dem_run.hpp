@@ -16,7 +16,8 @@ struct RunOutcome {
 // Reads every section of the scenario (unknown keys are errors), runs it and
 // writes its outputs into out_dir. Throws ScenarioError / std::invalid_argument
 // on bad input (before anything is written), std::runtime_error otherwise.
-RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, const std::string& plot_script);
+RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir,
+                            const std::string& plot_script);
 
 // Runs `python3 plot_script run_dir`; returns false (after a warning) when it fails.
 bool make_plots(const std::string& plot_script, const std::string& run_dir);

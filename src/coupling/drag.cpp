@@ -6,8 +6,10 @@
 
 namespace dfmdem {
 
-DragResult drag_force(DragModel model, const FluidProperties& f, double d, double phi, const Vec3& w) {
-  if (!(d > 0) || !(phi > 0 && phi <= 1)) throw std::invalid_argument("drag_force: need d > 0 and 0 < phi <= 1");
+DragResult drag_force(DragModel model, const FluidProperties& f, double d, double phi,
+                      const Vec3& w) {
+  if (!(d > 0) || !(phi > 0 && phi <= 1))
+    throw std::invalid_argument("drag_force: need d > 0 and 0 < phi <= 1");
   const double speed = norm(w);
   // Re = k |w|: Di Felice counts the porosity in the Reynolds number, the thesis does not.
   const double phi_re = model == DragModel::DiFelice ? phi : 1.0;

@@ -16,8 +16,8 @@ struct FluidProperties {
 };
 
 struct DragResult {
-  Vec3 force;        // on the particle [N]
-  double reynolds;   // particle Reynolds number as the model defines it [-]
+  Vec3 force;       // on the particle [N]
+  double reynolds;  // particle Reynolds number as the model defines it [-]
 };
 
 // Drag on a sphere of diameter d [m] in a cell of porosity phi (0 < phi <= 1)
@@ -25,9 +25,12 @@ struct DragResult {
 // evaluated as (0.63 sqrt|w| + 4.8 sqrt(mu / (rho_f d phi)))^2, so Re -> 0 is
 // exact (the Stokes-like limit F = 9.05 mu d phi^(1-chi) w for Di Felice) and
 // nothing divides by zero.
-DragResult drag_force(DragModel model, const FluidProperties& f, double d, double phi, const Vec3& w);
+DragResult drag_force(DragModel model, const FluidProperties& f, double d, double phi,
+                      const Vec3& w);
 
 // Buoyancy -rho_f V g [N] of a volume V [m^3] under gravity g [m/s^2].
-inline Vec3 buoyancy(double rho_f, double volume, const Vec3& g) { return (-rho_f * volume) * g; }
+inline Vec3 buoyancy(double rho_f, double volume, const Vec3& g) {
+  return (-rho_f * volume) * g;
+}
 
 }  // namespace dfmdem

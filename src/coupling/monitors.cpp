@@ -1,9 +1,9 @@
 #include "coupling/monitors.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
-
-#include <fmt/format.h>
 
 namespace dfmdem {
 
@@ -27,7 +27,9 @@ std::vector<ContactSample> collect_contacts(const DemEngine& e) {
   return out;
 }
 
-ContactStats engine_contact_stats(const DemEngine& e) { return contact_stats(collect_contacts(e), e.particles.kind); }
+ContactStats engine_contact_stats(const DemEngine& e) {
+  return contact_stats(collect_contacts(e), e.particles.kind);
+}
 
 static double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -36,7 +38,9 @@ static double now_s() {
 Progress::Progress(std::string label, double total_time, double every_s)
     : label_(std::move(label)), total_(total_time), every_(every_s), start_(now_s()) {}
 
-double Progress::elapsed() const { return now_s() - start_; }
+double Progress::elapsed() const {
+  return now_s() - start_;
+}
 
 void Progress::update(double t, std::uint64_t steps, const std::string& extra, bool force) {
   const double now = now_s();
@@ -50,8 +54,8 @@ void Progress::update(double t, std::uint64_t steps, const std::string& extra, b
   const double rate = el > 0 ? (steps - steps0_) / el : 0.0;
   const double frac = total_ > 0 ? t / total_ : 1.0;
   const double eta = frac > 0 ? el * (1 - frac) / frac : 0.0;
-  fmt::print(stderr, "{}: t = {:.4g} s / {:.4g} s ({:.1f} %), {:.3g} steps/s, ETA {:.0f} s{}{}\n", label_, t, total_,
-             100 * frac, rate, eta, extra.empty() ? "" : ", ", extra);
+  fmt::print(stderr, "{}: t = {:.4g} s / {:.4g} s ({:.1f} %), {:.3g} steps/s, ETA {:.0f} s{}{}\n",
+             label_, t, total_, 100 * frac, rate, eta, extra.empty() ? "" : ", ", extra);
   std::fflush(stderr);
 }
 

@@ -16,7 +16,8 @@ ContactStats engine_contact_stats(const DemEngine& e);
 class Progress {
  public:
   Progress(std::string label, double total_time, double every_s = 2.0);
-  void update(double sim_time, std::uint64_t steps, const std::string& extra = "", bool force = false);
+  void update(double sim_time, std::uint64_t steps, const std::string& extra = "",
+              bool force = false);
   double elapsed() const;
 
  private:

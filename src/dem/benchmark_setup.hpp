@@ -11,7 +11,7 @@ namespace dfmdem {
 struct ProtocolOptions {
   std::optional<Vec3> box;  // box size from the origin [m]; empty: the packing's bounding box
   int threads = 1;
-  double skin = 6.5e-5;     // Verlet distance [m]
+  double skin = 6.5e-5;  // Verlet distance [m]
   int sort_every = 8;
 };
 

@@ -48,8 +48,10 @@ inline bool linear_contact(const ContactParams& p, const Vec3& n, double delta, 
       const double fn_dot = dot(ft, n);
       const double e = fn_dot * fn_dot / f2;
       const Vec3 proj = ft - fn_dot * n;
-      if (e < 1e-6) ft = proj * (1.0 + e * (0.5 + 0.375 * e));
-      else ft = e < 1.0 ? proj * (1.0 / std::sqrt(1.0 - e)) : Vec3{};
+      if (e < 1e-6)
+        ft = proj * (1.0 + e * (0.5 + 0.375 * e));
+      else
+        ft = e < 1.0 ? proj * (1.0 / std::sqrt(1.0 - e)) : Vec3{};
     }
   } else {
     ft = Vec3{};

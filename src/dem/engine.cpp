@@ -1,15 +1,16 @@
 // DemEngine set-up (contact table, damping, time step) and the time loop.
+#include "dem/engine.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <stdexcept>
 
-#include <fmt/format.h>
-#include <omp.h>
-
 #include "dem/contact_law.hpp"
-#include "dem/engine.hpp"
 
 namespace dfmdem {
 
@@ -19,14 +20,16 @@ void DemEngine::prepare() {
   if (materials.empty()) throw std::invalid_argument("DemEngine: no materials defined");
   for (std::size_t i = 0; i < particles.size(); ++i)
     if (particles.mat[i] >= materials.size())
-      throw std::invalid_argument(fmt::format("particle {} uses material {}, but only {} are defined",
-                                              particles.id[i], particles.mat[i], materials.size()));
+      throw std::invalid_argument(
+          fmt::format("particle {} uses material {}, but only {} are defined", particles.id[i],
+                      particles.mat[i], materials.size()));
   for (const auto& w : walls)
     if (w.material >= materials.size())
       throw std::invalid_argument(fmt::format("wall '{}' uses material {}, but only {} are defined",
                                               w.name, w.material, materials.size()));
   if (settings.threads < 1) throw std::invalid_argument("threads must be >= 1");
-  if (!(settings.skin >= 0)) throw std::invalid_argument("neighbour skin must be >= 0 m (0: automatic)");
+  if (!(settings.skin >= 0))
+    throw std::invalid_argument("neighbour skin must be >= 0 m (0: automatic)");
   if (settings.skin == 0 && particles.size() > 0)  // automatic: 20 % of the smallest radius
     settings.skin = 0.2 * *std::min_element(particles.r.begin(), particles.r.end());
   table_ = ContactTable(materials);
@@ -46,7 +49,8 @@ void DemEngine::prepare() {
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const double k = materials[particles.mat[i]].kn;
     const double d = 2 * particles.r[i];
-    particles.eta[i] = settings.damping_fraction * (d / cbrtV) * std::sqrt(8.0 * particles.m[i] * k);
+    particles.eta[i] =
+        settings.damping_fraction * (d / cbrtV) * std::sqrt(8.0 * particles.m[i] * k);
   }
   prepared_ = true;
   needs_rebuild_ = true;
@@ -57,7 +61,8 @@ TimeStepLimit DemEngine::time_step_limit() const {
   // Lightest particle of each (material, kind) class.
   std::map<std::pair<int, int>, double> lightest;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    const auto key = std::make_pair<int, int>(particles.mat[i], static_cast<int>(particles.kind[i]));
+    const auto key =
+        std::make_pair<int, int>(particles.mat[i], static_cast<int>(particles.kind[i]));
     auto [it, fresh] = lightest.try_emplace(key, particles.m[i]);
     if (!fresh) it->second = std::min(it->second, particles.m[i]);
   }
@@ -72,7 +77,8 @@ TimeStepLimit DemEngine::time_step_limit() const {
   TimeStepLimit best{std::numeric_limits<double>::infinity(), "none"};
   for (auto a = lightest.begin(); a != lightest.end(); ++a) {
     for (auto b = a; b != lightest.end(); ++b) {
-      const double dt = limit(std::min(a->second, b->second), table_(a->first.first, b->first.first));
+      const double dt =
+          limit(std::min(a->second, b->second), table_(a->first.first, b->first.first));
       if (dt < best.dt_crit) best = {dt, name(a->first) + " - " + name(b->first)};
     }
     for (const auto& w : walls) {
@@ -90,20 +96,20 @@ void DemEngine::refresh_time_step() {
       throw std::invalid_argument("dt = auto needs at least one particle with a stiffness > 0");
     settings.dt = 0.1 * lim.dt_crit;
   } else if (settings.dt > lim.dt_crit) {
-    throw std::invalid_argument(fmt::format(
-        "time step dt = {:.4g} s exceeds the stability limit {:.4g} s of the pair {} "
-        "(2 sqrt(m_light / k_n)); use dt <= {:.4g} s or dt = auto",
-        settings.dt, lim.dt_crit, lim.pair, lim.dt_crit));
+    throw std::invalid_argument(
+        fmt::format("time step dt = {:.4g} s exceeds the stability limit {:.4g} s of the pair {} "
+                    "(2 sqrt(m_light / k_n)); use dt <= {:.4g} s or dt = auto",
+                    settings.dt, lim.dt_crit, lim.pair, lim.dt_crit));
   }
 }
-
 
 // ---------------------------------------------------------------- stepping
 
 void DemEngine::step() {
   if (!prepared_) prepare();
   // Particles or walls added or removed without invalidate_neighbors(): the lists are stale.
-  if (particles.size() != build_ids_.size() || walls.size() != walls_build_.size()) needs_rebuild_ = true;
+  if (particles.size() != build_ids_.size() || walls.size() != walls_build_.size())
+    needs_rebuild_ = true;
   if (needs_rebuild_) rebuild();
   forces_and_motion();
   for (auto& w : walls) advance_wall(w, settings.dt);
@@ -113,7 +119,8 @@ void DemEngine::step() {
   // half of it, or a particle and a wall together moving all of it.
   const double half = 0.5 * settings.skin;
   double wall_move = 0;
-  for (std::size_t k = 0; k < walls.size(); ++k) wall_move = std::max(wall_move, wall_shift(walls[k], walls_build_[k]));
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    wall_move = std::max(wall_move, wall_shift(walls[k], walls_build_[k]));
   if (max_disp_ > half || max_disp_ + wall_move > settings.skin) needs_rebuild_ = true;
 }
 

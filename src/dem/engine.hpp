@@ -44,12 +44,12 @@ struct TimeStepLimit {
 // One touching contact, as seen by analysis code (forces as stored after the
 // last step; geometry at the current positions).
 struct ContactView {
-  std::uint32_t i;   // particle index
-  std::int64_t j;    // partner particle index, or -1 - wall index for a wall
-  Vec3 n;            // unit normal from i towards the partner
-  double delta;      // overlap [m]
-  double fn;         // normal force magnitude, compression positive [N]
-  Vec3 ft;           // tangential force on the partner [N]
+  std::uint32_t i;  // particle index
+  std::int64_t j;   // partner particle index, or -1 - wall index for a wall
+  Vec3 n;           // unit normal from i towards the partner
+  double delta;     // overlap [m]
+  double fn;        // normal force magnitude, compression positive [N]
+  Vec3 ft;          // tangential force on the partner [N]
   const ContactParams* params;
 };
 

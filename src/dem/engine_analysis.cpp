@@ -1,11 +1,11 @@
 // DemEngine read-only analysis of the contact state.
+#include <fmt/format.h>
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <omp.h>
 
 #include "dem/contact_law.hpp"
 #include "dem/engine.hpp"
@@ -38,11 +38,13 @@ void DemEngine::for_each_contact(const std::function<void(const ContactView&)>& 
 }
 
 std::size_t DemEngine::pair_contacts() const {
-  return static_cast<std::size_t>(std::count_if(state_.begin(), state_.end(), [](std::uint8_t s) { return s & kTouching; }));
+  return static_cast<std::size_t>(
+      std::count_if(state_.begin(), state_.end(), [](std::uint8_t s) { return s & kTouching; }));
 }
 
 std::size_t DemEngine::wall_contacts() const {
-  return static_cast<std::size_t>(std::count_if(wstate_.begin(), wstate_.end(), [](std::uint8_t s) { return s & kTouching; }));
+  return static_cast<std::size_t>(
+      std::count_if(wstate_.begin(), wstate_.end(), [](std::uint8_t s) { return s & kTouching; }));
 }
 
 double DemEngine::kinetic_energy() const {

@@ -1,12 +1,12 @@
 // DemEngine hot loops: pair and wall contact forces, leapfrog integration,
 // the threaded step (owner computes, deferred boundary forces).
+#include <fmt/format.h>
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <omp.h>
 
 #include "dem/contact_law.hpp"
 #include "dem/engine.hpp"
@@ -68,7 +68,8 @@ void DemEngine::pair_kernel(std::size_t lo, std::size_t hi, std::vector<Deferred
   }
 }
 
-void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force, std::size_t* wall_count) {
+void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force,
+                            std::size_t* wall_count) {
   const double dt = settings.dt;
   Vec3* F = particles.f.data();
   Vec3* Tq = particles.t.data();
@@ -154,8 +155,10 @@ double integrate_range(ParticleStore& P, std::size_t lo, std::size_t hi, double 
     const double b = dt * inv_I[i] * k2;
     w[i] = {k1 * w[i].x + b * Tq[i].x, k1 * w[i].y + b * Tq[i].y, k1 * w[i].z + b * Tq[i].z};
     const double v2 = vx * vx + vy * vy + vz * vz;
-    if (i & 1) vmax2a = std::max(vmax2a, v2);
-    else vmax2b = std::max(vmax2b, v2);
+    if (i & 1)
+      vmax2a = std::max(vmax2a, v2);
+    else
+      vmax2b = std::max(vmax2b, v2);
   }
   const double vmax2 = std::max(vmax2a, vmax2b);
   return vmax2;
@@ -166,8 +169,9 @@ double integrate_range(ParticleStore& P, std::size_t lo, std::size_t hi, double 
 using IntegrateFn = double (*)(ParticleStore&, std::size_t, std::size_t, double, const Vec3&);
 
 static IntegrateFn integrator(bool damp, bool ext) {
-  static constexpr IntegrateFn kTable[4] = {integrate_range<false, false>, integrate_range<false, true>,
-                                            integrate_range<true, false>, integrate_range<true, true>};
+  static constexpr IntegrateFn kTable[4] = {
+      integrate_range<false, false>, integrate_range<false, true>, integrate_range<true, false>,
+      integrate_range<true, true>};
   return kTable[(damp ? 2 : 0) + (ext ? 1 : 0)];
 }
 
@@ -177,7 +181,8 @@ void DemEngine::forces_and_motion() {
   const double dt = settings.dt;
   const Vec3 g = settings.gravity;
   const bool dashpot = table_.any_dashpot();
-  const IntegrateFn move = integrator(settings.damping_fraction > 0, particles.external_forces_active);
+  const IntegrateFn move =
+      integrator(settings.damping_fraction > 0, particles.external_forces_active);
   double vmax2 = 0;
   if (T == 1) {
     std::fill(particles.f.begin(), particles.f.end(), Vec3{});
@@ -185,8 +190,10 @@ void DemEngine::forces_and_motion() {
     std::fill(wall_force_buf_[0].begin(), wall_force_buf_[0].end(), Vec3{});
     std::fill(wall_count_buf_[0].begin(), wall_count_buf_[0].end(), 0);
     wall_kernel(0, wl_i_.size(), wall_force_buf_[0].data(), wall_count_buf_[0].data());
-    if (dashpot) pair_kernel<true, false>(0, n, nullptr);
-    else pair_kernel<false, false>(0, n, nullptr);
+    if (dashpot)
+      pair_kernel<true, false>(0, n, nullptr);
+    else
+      pair_kernel<false, false>(0, n, nullptr);
     vmax2 = move(particles, 0, n, dt, g);
   } else {
     // Thread t owns particles [row_lo_[t], row_lo_[t+1]): it zeroes them,
@@ -204,9 +211,12 @@ void DemEngine::forces_and_motion() {
       std::fill(wall_force_buf_[t].begin(), wall_force_buf_[t].end(), Vec3{});
       std::fill(wall_count_buf_[t].begin(), wall_count_buf_[t].end(), 0);
       deferred_[t].clear();
-      wall_kernel(wall_lo_[t], wall_lo_[t + 1], wall_force_buf_[t].data(), wall_count_buf_[t].data());
-      if (dashpot) pair_kernel<true, true>(lo, hi, &deferred_[t]);
-      else pair_kernel<false, true>(lo, hi, &deferred_[t]);
+      wall_kernel(wall_lo_[t], wall_lo_[t + 1], wall_force_buf_[t].data(),
+                  wall_count_buf_[t].data());
+      if (dashpot)
+        pair_kernel<true, true>(lo, hi, &deferred_[t]);
+      else
+        pair_kernel<false, true>(lo, hi, &deferred_[t]);
 #pragma omp barrier
       for (int s = 0; s < T; ++s)
         for (const DeferredForce& d : deferred_[s])

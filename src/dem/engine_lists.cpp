@@ -1,12 +1,12 @@
 // DemEngine neighbour lists: rebuild with history carried over by stable ids,
 // spatial re-sort, per-thread partitions.
+#include <fmt/format.h>
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <omp.h>
 
 #include "dem/contact_law.hpp"
 #include "dem/engine.hpp"
@@ -151,7 +151,8 @@ void DemEngine::partition_rows() {
   wall_lo_.assign(T + 1, wl_i_.size());
   for (int t = 0; t < T; ++t)
     wall_lo_[t] = static_cast<std::size_t>(
-        std::lower_bound(wl_i_.begin(), wl_i_.end(), static_cast<std::uint32_t>(row_lo_[t])) - wl_i_.begin());
+        std::lower_bound(wl_i_.begin(), wl_i_.end(), static_cast<std::uint32_t>(row_lo_[t])) -
+        wl_i_.begin());
   deferred_.resize(T);
   wall_force_buf_.assign(T, std::vector<Vec3>(walls.size()));
   wall_count_buf_.assign(T, std::vector<std::size_t>(walls.size()));

@@ -1,20 +1,22 @@
 #include "dem/material.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include <fmt/format.h>
-
 namespace dfmdem {
 
 Stiffness stiffness_from_modulus(double E, double nu, double d) {
-  if (!(E > 0.0)) throw std::invalid_argument(fmt::format("Young's modulus E = {} Pa: must be > 0", E));
+  if (!(E > 0.0))
+    throw std::invalid_argument(fmt::format("Young's modulus E = {} Pa: must be > 0", E));
   if (!(nu >= 0.0 && nu < 0.2))
-    throw std::invalid_argument(fmt::format(
-        "Poisson's ratio nu = {}: stiffness from modulus (Liu, Pollard & Shi 2013) needs 0 <= nu < 0.2",
-        nu));
+    throw std::invalid_argument(
+        fmt::format("Poisson's ratio nu = {}: stiffness from modulus (Liu, Pollard & Shi 2013) "
+                    "needs 0 <= nu < 0.2",
+                    nu));
   if (!(d > 0.0)) throw std::invalid_argument("particle diameter must be > 0");
   const double s2 = std::numbers::sqrt2;
   return {s2 * E * d / (4.0 * (1.0 - 2.0 * nu)),
@@ -22,13 +24,16 @@ Stiffness stiffness_from_modulus(double E, double nu, double d) {
 }
 
 double dashpot_ratio(double e) {
-  if (!(e > 0.0 && e <= 1.0)) throw std::invalid_argument(fmt::format("restitution e = {}: must be in (0, 1]", e));
+  if (!(e > 0.0 && e <= 1.0))
+    throw std::invalid_argument(fmt::format("restitution e = {}: must be in (0, 1]", e));
   if (e == 1.0) return 0.0;
   const double l = std::log(e);
   return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
 }
 
-static double series(double a, double b) { return (a > 0 && b > 0) ? a * b / (a + b) : 0.0; }
+static double series(double a, double b) {
+  return (a > 0 && b > 0) ? a * b / (a + b) : 0.0;
+}
 
 ContactTable::ContactTable(const std::vector<Material>& mats) : n_(mats.size()), p_(n_ * n_) {
   for (std::size_t a = 0; a < n_; ++a)
@@ -54,7 +59,8 @@ bool ContactTable::any_dashpot() const {
   return std::any_of(p_.begin(), p_.end(), [](const ContactParams& c) { return c.zeta > 0; });
 }
 bool ContactTable::any_cohesion() const {
-  return std::any_of(p_.begin(), p_.end(), [](const ContactParams& c) { return c.fs0 > 0 || c.xb > 0; });
+  return std::any_of(p_.begin(), p_.end(),
+                     [](const ContactParams& c) { return c.fs0 > 0 || c.xb > 0; });
 }
 double ContactTable::max_bond_range() const {
   double m = 0;

@@ -9,13 +9,13 @@ namespace dfmdem {
 
 struct Material {
   std::string name = "default";
-  double density = 2650.0;   // rho_s [kg/m^3]
-  double kn = 1e6;           // normal stiffness of one particle [N/m]
-  double kt = 5e5;           // tangential stiffness of one particle [N/m]
-  double friction = 0.5;     // Coulomb coefficient mu [-]
-  double cohesion_fs0 = 0.0;  // bond shear strength F_s0 [N] (0: cohesionless)
+  double density = 2650.0;     // rho_s [kg/m^3]
+  double kn = 1e6;             // normal stiffness of one particle [N/m]
+  double kt = 5e5;             // tangential stiffness of one particle [N/m]
+  double friction = 0.5;       // Coulomb coefficient mu [-]
+  double cohesion_fs0 = 0.0;   // bond shear strength F_s0 [N] (0: cohesionless)
   double bond_break_xb = 0.0;  // bond tensile break distance X_b [m] (0: no tension)
-  double restitution = 1.0;   // restitution coefficient e of the normal dashpot [-] (1: none)
+  double restitution = 1.0;    // restitution coefficient e of the normal dashpot [-] (1: none)
 };
 
 // Stiffness from Young's modulus and Poisson's ratio for a particle of

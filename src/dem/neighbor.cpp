@@ -1,10 +1,10 @@
 #include "dem/neighbor.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <omp.h>
 
 namespace dfmdem {
 
@@ -73,8 +73,8 @@ struct Grid {
 
 }  // namespace
 
-void build_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, double extra, int threads,
-                 PairList& out) {
+void build_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, double extra,
+                 int threads, PairList& out) {
   const std::size_t n = x.size();
   out.start.assign(n + 1, 0);
   out.j.clear();
@@ -188,7 +188,8 @@ std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& x, double cell
     std::uint64_t c[3];
     for (int k = 0; k < 3; ++k)
       c[k] = static_cast<std::uint64_t>(std::clamp((x[i][k] - b.lo[k]) * inv, 0.0, 2097151.0));
-    key[i] = {spread3(c[0]) | spread3(c[1]) << 1 | spread3(c[2]) << 2, static_cast<std::uint32_t>(i)};
+    key[i] = {spread3(c[0]) | spread3(c[1]) << 1 | spread3(c[2]) << 2,
+              static_cast<std::uint32_t>(i)};
   }
   std::sort(key.begin(), key.end());  // ties keep index order: the pair compares indices
   std::vector<std::uint32_t> order(x.size());

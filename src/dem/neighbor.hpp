@@ -25,8 +25,8 @@ struct PairList {
 
 // All pairs with |x_i - x_j| < r_i + r_j + extra [m], using `threads` OpenMP
 // threads. The result does not depend on the thread count.
-void build_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, double extra, int threads,
-                 PairList& out);
+void build_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, double extra,
+                 int threads, PairList& out);
 
 // O(n^2) reference of build_pairs (tests only).
 void build_pairs_brute(const std::vector<Vec3>& x, const std::vector<double>& r, double extra,

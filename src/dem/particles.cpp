@@ -8,14 +8,19 @@ namespace dfmdem {
 
 const char* kind_name(Kind k) {
   switch (k) {
-    case Kind::Coarse: return "coarse";
-    case Kind::Fine: return "fine";
-    case Kind::Boundary: return "boundary";
+    case Kind::Coarse:
+      return "coarse";
+    case Kind::Fine:
+      return "fine";
+    case Kind::Boundary:
+      return "boundary";
   }
   return "?";
 }
 
-static double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+static double sphere_volume(double r) {
+  return 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
 
 std::size_t ParticleStore::add(const Vec3& pos, double radius, double density,
                                std::uint16_t material, Kind k) {
@@ -42,7 +47,9 @@ std::size_t ParticleStore::add(const Vec3& pos, double radius, double density,
   return i;
 }
 
-double ParticleStore::density(std::size_t i) const { return m[i] / sphere_volume(r[i]); }
+double ParticleStore::density(std::size_t i) const {
+  return m[i] / sphere_volume(r[i]);
+}
 
 void ParticleStore::set_radius(std::size_t i, double radius) {
   if (!(radius > 0.0)) throw std::invalid_argument("particle radius must be > 0");
@@ -73,10 +80,21 @@ void ParticleStore::remove(std::size_t i) {
   const std::size_t last = size() - 1;
   slot_of_id_[id[i]] = -1;
   if (i != last) slot_of_id_[id[last]] = static_cast<std::int64_t>(i);
-  swap_pop(x, i); swap_pop(v, i); swap_pop(w, i); swap_pop(f, i); swap_pop(t, i);
-  swap_pop(f_ext, i); swap_pop(r, i); swap_pop(m, i); swap_pop(inv_m, i);
-  swap_pop(inv_I, i); swap_pop(eta, i); swap_pop(mat, i); swap_pop(kind, i);
-  swap_pop(flags, i); swap_pop(id, i);
+  swap_pop(x, i);
+  swap_pop(v, i);
+  swap_pop(w, i);
+  swap_pop(f, i);
+  swap_pop(t, i);
+  swap_pop(f_ext, i);
+  swap_pop(r, i);
+  swap_pop(m, i);
+  swap_pop(inv_m, i);
+  swap_pop(inv_I, i);
+  swap_pop(eta, i);
+  swap_pop(mat, i);
+  swap_pop(kind, i);
+  swap_pop(flags, i);
+  swap_pop(id, i);
   ++permutations_;
 }
 
@@ -89,10 +107,20 @@ static void apply_order(std::vector<T>& a, const std::vector<std::uint32_t>& ord
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   if (order.size() != size()) throw std::invalid_argument("ParticleStore::permute: bad order size");
-  apply_order(x, order); apply_order(v, order); apply_order(w, order); apply_order(f, order);
-  apply_order(t, order); apply_order(f_ext, order); apply_order(r, order); apply_order(m, order);
-  apply_order(inv_m, order); apply_order(inv_I, order); apply_order(eta, order);
-  apply_order(mat, order); apply_order(kind, order); apply_order(flags, order);
+  apply_order(x, order);
+  apply_order(v, order);
+  apply_order(w, order);
+  apply_order(f, order);
+  apply_order(t, order);
+  apply_order(f_ext, order);
+  apply_order(r, order);
+  apply_order(m, order);
+  apply_order(inv_m, order);
+  apply_order(inv_I, order);
+  apply_order(eta, order);
+  apply_order(mat, order);
+  apply_order(kind, order);
+  apply_order(flags, order);
   apply_order(id, order);
   for (std::size_t k = 0; k < size(); ++k) slot_of_id_[id[k]] = static_cast<std::int64_t>(k);
   ++permutations_;

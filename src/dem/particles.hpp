@@ -18,26 +18,26 @@ const char* kind_name(Kind k);
 
 // Per-particle flags (bit set).
 enum ParticleFlag : std::uint8_t {
-  kFixed = 1,      // translation frozen (velocity kept at its value, usually 0)
-  kNoRotate = 2,   // rotation frozen
+  kFixed = 1,     // translation frozen (velocity kept at its value, usually 0)
+  kNoRotate = 2,  // rotation frozen
 };
 
 struct ParticleStore {
-  std::vector<Vec3> x;       // centre position [m]
-  std::vector<Vec3> v;       // velocity [m/s]
-  std::vector<Vec3> w;       // angular velocity [rad/s]
-  std::vector<Vec3> f;       // contact + wall force of the last step [N]
-  std::vector<Vec3> t;       // contact + wall torque of the last step [N m]
-  std::vector<Vec3> f_ext;   // persistent external force, e.g. fluid drag [N]
-  std::vector<double> r;     // radius [m]
-  std::vector<double> m;     // mass [kg]
-  std::vector<double> inv_m;  // 1/m [1/kg], 0 for fixed particles
-  std::vector<double> inv_I;  // 1/(2/5 m r^2) [1/(kg m^2)], 0 when rotation is frozen
-  std::vector<double> eta;    // global viscous damping coefficient [kg/s]
+  std::vector<Vec3> x;             // centre position [m]
+  std::vector<Vec3> v;             // velocity [m/s]
+  std::vector<Vec3> w;             // angular velocity [rad/s]
+  std::vector<Vec3> f;             // contact + wall force of the last step [N]
+  std::vector<Vec3> t;             // contact + wall torque of the last step [N m]
+  std::vector<Vec3> f_ext;         // persistent external force, e.g. fluid drag [N]
+  std::vector<double> r;           // radius [m]
+  std::vector<double> m;           // mass [kg]
+  std::vector<double> inv_m;       // 1/m [1/kg], 0 for fixed particles
+  std::vector<double> inv_I;       // 1/(2/5 m r^2) [1/(kg m^2)], 0 when rotation is frozen
+  std::vector<double> eta;         // global viscous damping coefficient [kg/s]
   std::vector<std::uint16_t> mat;  // material index
   std::vector<Kind> kind;
   std::vector<std::uint8_t> flags;
-  std::vector<std::int64_t> id;    // stable id
+  std::vector<std::int64_t> id;  // stable id
   // f_ext is read by the integrator only while this is true (whoever fills
   // f_ext sets it); keeps the array out of the hot loop of pure DEM runs.
   bool external_forces_active = false;
@@ -58,7 +58,8 @@ struct ParticleStore {
 
   // Index of a live id, or -1 if it was removed or never existed.
   std::int64_t index_of(std::int64_t pid) const {
-    return (pid >= 0 && pid < static_cast<std::int64_t>(slot_of_id_.size())) ? slot_of_id_[pid] : -1;
+    return (pid >= 0 && pid < static_cast<std::int64_t>(slot_of_id_.size())) ? slot_of_id_[pid]
+                                                                             : -1;
   }
   std::int64_t next_id() const { return static_cast<std::int64_t>(slot_of_id_.size()); }
   std::uint64_t permutation_count() const { return permutations_; }

@@ -30,8 +30,10 @@ WallPoint closest(const PlateGeom& g, const Vec3& x) {
   if (std::abs(du) < half && std::abs(dv) < half) {
     // Over a hole: the closest solid point lies on the nearest hole edge.
     const double mu = half - std::abs(du), mv = half - std::abs(dv);
-    if (mu <= mv) offset -= std::copysign(mu, du) * g.e1;
-    else offset -= std::copysign(mv, dv) * g.e2;
+    if (mu <= mv)
+      offset -= std::copysign(mu, du) * g.e1;
+    else
+      offset -= std::copysign(mv, dv) * g.e2;
   }
   const double dist = norm(offset);
   if (dist == 0.0) return {0.0, -g.normal, {}};
@@ -82,7 +84,8 @@ static Vec3 unit(const Vec3& a) {
   return a / n;
 }
 
-Wall make_plane(const std::string& name, const Vec3& point, const Vec3& inward_normal, std::uint16_t material) {
+Wall make_plane(const std::string& name, const Vec3& point, const Vec3& inward_normal,
+                std::uint16_t material) {
   Wall w;
   w.name = name;
   w.geom = PlaneGeom{point, unit(inward_normal)};
@@ -91,9 +94,10 @@ Wall make_plane(const std::string& name, const Vec3& point, const Vec3& inward_n
 }
 
 std::vector<Wall> make_box(const Vec3& lo, const Vec3& hi, std::uint16_t material) {
-  return {make_plane("xmin", lo, {1, 0, 0}, material), make_plane("xmax", hi, {-1, 0, 0}, material),
-          make_plane("ymin", lo, {0, 1, 0}, material), make_plane("ymax", hi, {0, -1, 0}, material),
-          make_plane("zmin", lo, {0, 0, 1}, material), make_plane("zmax", hi, {0, 0, -1}, material)};
+  return {
+      make_plane("xmin", lo, {1, 0, 0}, material), make_plane("xmax", hi, {-1, 0, 0}, material),
+      make_plane("ymin", lo, {0, 1, 0}, material), make_plane("ymax", hi, {0, -1, 0}, material),
+      make_plane("zmin", lo, {0, 0, 1}, material), make_plane("zmax", hi, {0, 0, -1}, material)};
 }
 
 Wall make_cylinder(const std::string& name, const Vec3& axis_point, const Vec3& axis, double radius,
@@ -106,8 +110,8 @@ Wall make_cylinder(const std::string& name, const Vec3& axis_point, const Vec3& 
   return w;
 }
 
-Wall make_plate_z(const std::string& name, double z, double x0, double y0, double hole, double pitch,
-                  std::uint16_t material) {
+Wall make_plate_z(const std::string& name, double z, double x0, double y0, double hole,
+                  double pitch, std::uint16_t material) {
   if (!(hole > 0 && pitch > hole))
     throw std::invalid_argument("perforated plate: need 0 < hole < pitch");
   Wall w;

@@ -19,8 +19,8 @@ struct PlaneGeom {
 
 // Inner surface of an infinite circular cylinder: particles live inside.
 struct CylinderGeom {
-  Vec3 axis_point;  // a point on the axis [m]
-  Vec3 axis;        // unit axis direction
+  Vec3 axis_point;    // a point on the axis [m]
+  Vec3 axis;          // unit axis direction
   double radius = 0;  // [m]
 };
 
@@ -28,9 +28,9 @@ struct CylinderGeom {
 // hole centres at point + i pitch e1 + j pitch e2. Spheres touch the solid
 // part only (hole edges included), from either side.
 struct PlateGeom {
-  Vec3 point;    // centre of one hole, on the plate [m]
-  Vec3 normal;   // unit plate normal
-  Vec3 e1, e2;   // unit in-plane axes of the hole lattice
+  Vec3 point;        // centre of one hole, on the plate [m]
+  Vec3 normal;       // unit plate normal
+  Vec3 e1, e2;       // unit in-plane axes of the hole lattice
   double hole = 0;   // hole side a [m]
   double pitch = 0;  // hole centre spacing p [m], > hole
 };
@@ -61,13 +61,14 @@ void advance_wall(Wall& w, double dt);
 double wall_shift(const Wall& now, const Wall& then);
 
 // Convenience constructors.
-Wall make_plane(const std::string& name, const Vec3& point, const Vec3& inward_normal, std::uint16_t material);
+Wall make_plane(const std::string& name, const Vec3& point, const Vec3& inward_normal,
+                std::uint16_t material);
 // Six planes bounding [lo, hi], named xmin, xmax, ymin, ymax, zmin, zmax.
 std::vector<Wall> make_box(const Vec3& lo, const Vec3& hi, std::uint16_t material);
 Wall make_cylinder(const std::string& name, const Vec3& axis_point, const Vec3& axis, double radius,
                    std::uint16_t material);
 // Horizontal plate at height z with a hole centred on (x0, y0).
-Wall make_plate_z(const std::string& name, double z, double x0, double y0, double hole, double pitch,
-                  std::uint16_t material);
+Wall make_plate_z(const std::string& name, double z, double x0, double y0, double hole,
+                  double pitch, std::uint16_t material);
 
 }  // namespace dfmdem

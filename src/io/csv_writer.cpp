@@ -1,9 +1,9 @@
 #include "io/csv_writer.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace dfmdem {
 
@@ -20,7 +20,8 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& co
 
 void CsvWriter::row(const std::vector<double>& values) {
   if (values.size() != n_)
-    throw std::logic_error(fmt::format("{}: row of {} values for {} columns", path_, values.size(), n_));
+    throw std::logic_error(
+        fmt::format("{}: row of {} values for {} columns", path_, values.size(), n_));
   std::string line;
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (k) line += ',';

@@ -1,13 +1,13 @@
 #include "io/packing.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "io/atomic_file.hpp"
 
@@ -17,7 +17,8 @@ static Kind parse_kind(const std::string& s, const std::string& where) {
   if (s == "coarse" || s == "0") return Kind::Coarse;
   if (s == "fine" || s == "1") return Kind::Fine;
   if (s == "boundary" || s == "2") return Kind::Boundary;
-  throw std::runtime_error(fmt::format("{}: kind '{}' is not coarse, fine, boundary (or 0, 1, 2)", where, s));
+  throw std::runtime_error(
+      fmt::format("{}: kind '{}' is not coarse, fine, boundary (or 0, 1, 2)", where, s));
 }
 
 Packing read_packing(const std::string& path, double fine_radius_cut) {
@@ -38,8 +39,9 @@ Packing read_packing(const std::string& path, double fine_radius_cut) {
     if (tok.empty()) continue;
     const std::string where = fmt::format("{}:{}", path, lineno);
     if (tok.size() < 4 || tok.size() > 6)
-      throw std::runtime_error(fmt::format(
-          "{}: expected 'x y z r [kind] [material]' (4 to 6 columns), found {}", where, tok.size()));
+      throw std::runtime_error(
+          fmt::format("{}: expected 'x y z r [kind] [material]' (4 to 6 columns), found {}", where,
+                      tok.size()));
     PackingRecord rec;
     double v[4];
     for (int k = 0; k < 4; ++k) {
@@ -50,7 +52,8 @@ Packing read_packing(const std::string& path, double fine_radius_cut) {
         used = 0;
       }
       if (used != tok[k].size() || !std::isfinite(v[k]))
-        throw std::runtime_error(fmt::format("{}: column {} ('{}') is not a finite number", where, k + 1, tok[k]));
+        throw std::runtime_error(
+            fmt::format("{}: column {} ('{}') is not a finite number", where, k + 1, tok[k]));
     }
     rec.x = {v[0], v[1], v[2]};
     rec.r = v[3];
@@ -64,7 +67,8 @@ Packing read_packing(const std::string& path, double fine_radius_cut) {
       char* end = nullptr;
       const long m = std::strtol(tok[5].c_str(), &end, 10);
       if (*end != '\0' || m < 0 || m > 65535)
-        throw std::runtime_error(fmt::format("{}: material '{}' must be an integer in [0, 65535]", where, tok[5]));
+        throw std::runtime_error(
+            fmt::format("{}: material '{}' must be an integer in [0, 65535]", where, tok[5]));
       rec.material = static_cast<std::uint16_t>(m);
     }
     for (int k = 0; k < 3; ++k) {
@@ -73,7 +77,8 @@ Packing read_packing(const std::string& path, double fine_radius_cut) {
     }
     p.spheres.push_back(rec);
   }
-  if (p.spheres.empty()) throw std::runtime_error(fmt::format("packing file {} holds no spheres", path));
+  if (p.spheres.empty())
+    throw std::runtime_error(fmt::format("packing file {} holds no spheres", path));
   if (fine_radius_cut > 0)
     for (auto& s : p.spheres)
       if (!s.has_kind) s.kind = s.r <= fine_radius_cut ? Kind::Fine : Kind::Coarse;

@@ -12,10 +12,10 @@
 namespace dfmdem {
 
 struct PackingRecord {
-  Vec3 x;                  // centre [m]
-  double r = 0;            // radius [m]
+  Vec3 x;        // centre [m]
+  double r = 0;  // radius [m]
   Kind kind = Kind::Coarse;
-  bool has_kind = false;   // false: the file gave no kind column
+  bool has_kind = false;  // false: the file gave no kind column
   std::uint16_t material = 0;
 };
 

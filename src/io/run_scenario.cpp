@@ -7,9 +7,12 @@ namespace dfmdem {
 RunSpec read_run(Section s) {
   RunSpec r;
   r.duration = s.number("duration", r.duration, "s", 0, 1e6, "simulated time");
-  r.monitor_interval = s.number("monitor_interval", r.duration / 100, "s", 0, 1e6, "time between time-series rows");
-  r.vtk_interval = s.number("vtk_interval", r.duration / 10, "s", 0, 1e6, "time between ParaView snapshots (0: first and last only)");
-  r.layers = static_cast<int>(s.integer("layers", r.layers, 1, 1000, "number of horizontal layers for the fines shares"));
+  r.monitor_interval =
+      s.number("monitor_interval", r.duration / 100, "s", 0, 1e6, "time between time-series rows");
+  r.vtk_interval = s.number("vtk_interval", r.duration / 10, "s", 0, 1e6,
+                            "time between ParaView snapshots (0: first and last only)");
+  r.layers = static_cast<int>(
+      s.integer("layers", r.layers, 1, 1000, "number of horizontal layers for the fines shares"));
   r.plots = s.boolean("plots", r.plots, "write PNG plots at the end");
   s.finish();
   return r;
@@ -17,13 +20,16 @@ RunSpec read_run(Section s) {
 
 std::vector<CloudClass> read_cloud(Section root, const std::vector<MaterialSpec>& mats) {
   std::vector<CloudClass> out;
-  for (Section s : root.subs("cloud", "loose random spheres a DEM run starts from, one [[cloud]] per class")) {
+  for (Section s :
+       root.subs("cloud", "loose random spheres a DEM run starts from, one [[cloud]] per class")) {
     CloudClass c;
     c.count = static_cast<std::size_t>(s.integer("count", 0, 1, 100000000, "number of spheres"));
     c.d_min = s.number_required("d_min", "m", 1e-9, 10, "smallest diameter");
-    c.d_max = s.number_required("d_max", "m", 1e-9, 10, "largest diameter (uniform in [d_min, d_max])");
+    c.d_max =
+        s.number_required("d_max", "m", 1e-9, 10, "largest diameter (uniform in [d_min, d_max])");
     if (c.d_max < c.d_min)
-      throw ScenarioError(fmt::format("{}: d_max = {} m is below d_min = {} m", s.where("d_max"), c.d_max, c.d_min));
+      throw ScenarioError(fmt::format("{}: d_max = {} m is below d_min = {} m", s.where("d_max"),
+                                      c.d_max, c.d_min));
     const std::string kind = s.choice("kind", "coarse", {"coarse", "fine"}, "particle kind");
     c.kind = kind == "fine" ? Kind::Fine : Kind::Coarse;
     const std::string mat = s.text("material", mats.front().base.name, "material name");

@@ -29,7 +29,7 @@ SimulationSpec read_simulation(Section s);
 struct ContainerSpec {
   enum class Shape { Box, Cylinder };
   Shape shape = Shape::Box;
-  Vec3 size{0.01, 0.01, 0.02};  // box [m]
+  Vec3 size{0.01, 0.01, 0.02};      // box [m]
   double diameter = 0, height = 0;  // cylinder [m]
   std::string wall_material;        // material name of the walls ("": the first material)
   double volume() const;
@@ -44,8 +44,8 @@ ContainerSpec read_container(Section s);
 // constants follow per particle size from stiffness_from_modulus (SPEC §3.4);
 // resolve() makes the DEM material for a representative diameter.
 struct MaterialSpec {
-  Material base;                 // kn, kt as given (N/m) when no modulus
-  std::optional<double> young;   // E [Pa]
+  Material base;                  // kn, kt as given (N/m) when no modulus
+  std::optional<double> young;    // E [Pa]
   std::optional<double> poisson;  // nu [-]
   Material resolve(double diameter) const;
 };

@@ -1,12 +1,12 @@
 #include "io/scenario_reader.hpp"
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <toml++/toml.h>
 
 namespace dfmdem {
 
@@ -25,23 +25,47 @@ struct UnitDef {
 
 const std::map<std::string, UnitDef>& unit_table() {
   static const std::map<std::string, UnitDef> t = {
-      {"m", {"m", 1}}, {"mm", {"m", 1e-3}}, {"cm", {"m", 1e-2}}, {"um", {"m", 1e-6}},
-      {"µm", {"m", 1e-6}}, {"km", {"m", 1e3}},
-      {"Pa", {"Pa", 1}}, {"kPa", {"Pa", 1e3}}, {"MPa", {"Pa", 1e6}}, {"GPa", {"Pa", 1e9}},
-      {"s", {"s", 1}}, {"ms", {"s", 1e-3}}, {"us", {"s", 1e-6}}, {"µs", {"s", 1e-6}},
-      {"min", {"s", 60}}, {"h", {"s", 3600}},
-      {"kg", {"kg", 1}}, {"g", {"kg", 1e-3}},
-      {"N", {"N", 1}}, {"kN", {"N", 1e3}},
-      {"N/m", {"N/m", 1}}, {"kN/m", {"N/m", 1e3}}, {"MN/m", {"N/m", 1e6}},
-      {"kg/m^3", {"kg/m^3", 1}}, {"kg/m3", {"kg/m^3", 1}}, {"g/cm^3", {"kg/m^3", 1e3}},
+      {"m", {"m", 1}},
+      {"mm", {"m", 1e-3}},
+      {"cm", {"m", 1e-2}},
+      {"um", {"m", 1e-6}},
+      {"µm", {"m", 1e-6}},
+      {"km", {"m", 1e3}},
+      {"Pa", {"Pa", 1}},
+      {"kPa", {"Pa", 1e3}},
+      {"MPa", {"Pa", 1e6}},
+      {"GPa", {"Pa", 1e9}},
+      {"s", {"s", 1}},
+      {"ms", {"s", 1e-3}},
+      {"us", {"s", 1e-6}},
+      {"µs", {"s", 1e-6}},
+      {"min", {"s", 60}},
+      {"h", {"s", 3600}},
+      {"kg", {"kg", 1}},
+      {"g", {"kg", 1e-3}},
+      {"N", {"N", 1}},
+      {"kN", {"N", 1e3}},
+      {"N/m", {"N/m", 1}},
+      {"kN/m", {"N/m", 1e3}},
+      {"MN/m", {"N/m", 1e6}},
+      {"kg/m^3", {"kg/m^3", 1}},
+      {"kg/m3", {"kg/m^3", 1}},
+      {"g/cm^3", {"kg/m^3", 1e3}},
       {"g/cm3", {"kg/m^3", 1e3}},
-      {"Pa s", {"Pa s", 1}}, {"Pa.s", {"Pa s", 1}}, {"mPa s", {"Pa s", 1e-3}}, {"mPa.s", {"Pa s", 1e-3}},
-      {"m/s", {"m/s", 1}}, {"mm/s", {"m/s", 1e-3}},
-      {"m^2", {"m^2", 1}}, {"m2", {"m^2", 1}},
+      {"Pa s", {"Pa s", 1}},
+      {"Pa.s", {"Pa s", 1}},
+      {"mPa s", {"Pa s", 1e-3}},
+      {"mPa.s", {"Pa s", 1e-3}},
+      {"m/s", {"m/s", 1}},
+      {"mm/s", {"m/s", 1e-3}},
+      {"m^2", {"m^2", 1}},
+      {"m2", {"m^2", 1}},
       {"m/s^2", {"m/s^2", 1}},
       {"1/Pa", {"1/Pa", 1}},
-      {"%", {"-", 1e-2}}, {"-", {"-", 1}},
-      {"rad", {"rad", 1}}, {"deg", {"rad", 3.14159265358979323846 / 180.0}},
+      {"%", {"-", 1e-2}},
+      {"-", {"-", 1}},
+      {"rad", {"rad", 1}},
+      {"deg", {"rad", 3.14159265358979323846 / 180.0}},
   };
   return t;
 }
@@ -71,25 +95,31 @@ double parse_quantity(const std::string& text, const std::string& si_unit) {
   if (unit.empty()) return v;
   const auto& t = unit_table();
   auto it = t.find(unit);
-  if (it == t.end()) throw std::invalid_argument(fmt::format("unknown unit '{}' in '{}'", unit, text));
+  if (it == t.end())
+    throw std::invalid_argument(fmt::format("unknown unit '{}' in '{}'", unit, text));
   if (si_unit != it->second.si)
-    throw std::invalid_argument(
-        fmt::format("unit '{}' in '{}' is not a unit of {}", unit, text, si_unit.empty() ? "-" : si_unit));
+    throw std::invalid_argument(fmt::format("unit '{}' in '{}' is not a unit of {}", unit, text,
+                                            si_unit.empty() ? "-" : si_unit));
   return v * it->second.factor;
 }
 
 Section::Section(std::shared_ptr<Shared> sh, const toml::table* t, std::string path)
-    : sh_(std::move(sh)), t_(t), path_(std::move(path)),
+    : sh_(std::move(sh)),
+      t_(t),
+      path_(std::move(path)),
       used_(std::make_shared<std::vector<std::string>>()) {}
 
-const std::string& Section::file() const { return sh_->file; }
+const std::string& Section::file() const {
+  return sh_->file;
+}
 
 std::string Section::where(const std::string& key) const {
   return fmt::format("{}: key '{}'", sh_->file, path_.empty() ? key : path_ + "." + key);
 }
 
 void Section::note(const std::string& key, const std::string& type, const std::string& unit,
-                   const std::string& def, const std::string& range, const std::string& help) const {
+                   const std::string& def, const std::string& range,
+                   const std::string& help) const {
   used_->push_back(key);
   for (const auto& d : sh_->docs)
     if (d.section == path_ && d.key == key) return;
@@ -100,7 +130,9 @@ const void* Section::node(const std::string& key) const {
   return t_ ? t_->get(key) : nullptr;
 }
 
-bool Section::has(const std::string& key) const { return node(key) != nullptr; }
+bool Section::has(const std::string& key) const {
+  return node(key) != nullptr;
+}
 bool Section::is_text(const std::string& key) const {
   auto* n = static_cast<const toml::node*>(node(key));
   return n && n->is_string();
@@ -116,11 +148,14 @@ static double node_number(const toml::node* n, const std::string& unit, const st
       throw ScenarioError(fmt::format("{}: {}", where, e.what()));
     }
   }
-  throw ScenarioError(fmt::format("{}: expected a number{}", where,
-                                  unit.empty() || unit == "-" ? "" : " (SI " + unit + ") or a string like \"1.5 " + unit + "\""));
+  throw ScenarioError(fmt::format(
+      "{}: expected a number{}", where,
+      unit.empty() || unit == "-" ? ""
+                                  : " (SI " + unit + ") or a string like \"1.5 " + unit + "\""));
 }
 
-static void check_range(double v, double lo, double hi, const std::string& unit, const std::string& where) {
+static void check_range(double v, double lo, double hi, const std::string& unit,
+                        const std::string& where) {
   if (!std::isfinite(v) || v < lo || v > hi)
     throw ScenarioError(fmt::format("{}: value {} is outside the allowed range {}", where, v,
                                     range_text(lo, hi, unit)));
@@ -140,7 +175,9 @@ double Section::number_required(const std::string& key, const std::string& unit,
                                 double max, const std::string& help) {
   note(key, "number", unit, "(required)", range_text(min, max, unit), help);
   auto* n = static_cast<const toml::node*>(node(key));
-  if (!n) throw ScenarioError(fmt::format("{}: missing (required, {})", where(key), range_text(min, max, unit)));
+  if (!n)
+    throw ScenarioError(
+        fmt::format("{}: missing (required, {})", where(key), range_text(min, max, unit)));
   const double v = node_number(n, unit, where(key));
   check_range(v, min, max, unit, where(key));
   return v;
@@ -152,10 +189,12 @@ std::int64_t Section::integer(const std::string& key, std::int64_t def, std::int
   auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return def;
   auto i = n->as_integer();
-  if (!i) throw ScenarioError(fmt::format("{}: expected an integer in [{}, {}]", where(key), min, max));
+  if (!i)
+    throw ScenarioError(fmt::format("{}: expected an integer in [{}, {}]", where(key), min, max));
   const std::int64_t v = i->get();
   if (v < min || v > max)
-    throw ScenarioError(fmt::format("{}: value {} is outside the allowed range [{}, {}]", where(key), v, min, max));
+    throw ScenarioError(
+        fmt::format("{}: value {} is outside the allowed range [{}, {}]", where(key), v, min, max));
   return v;
 }
 
@@ -227,11 +266,13 @@ std::vector<Section> Section::subs(const std::string& key, const std::string& he
   auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return out;
   auto a = n->as_array();
-  if (!a) throw ScenarioError(fmt::format("{}: expected an array of tables [[{}]]", where(key), key));
+  if (!a)
+    throw ScenarioError(fmt::format("{}: expected an array of tables [[{}]]", where(key), key));
   for (std::size_t k = 0; k < a->size(); ++k) {
     auto t = a->get(k)->as_table();
     if (!t) throw ScenarioError(fmt::format("{}[{}]: expected a table", where(key), k));
-    out.push_back(Section(sh_, t, fmt::format("{}{}[{}]", path_.empty() ? "" : path_ + ".", key, k)));
+    out.push_back(
+        Section(sh_, t, fmt::format("{}{}[{}]", path_.empty() ? "" : path_ + ".", key, k)));
   }
   return out;
 }
@@ -241,8 +282,8 @@ void Section::finish() const {
   for (auto&& [k, v] : *t_) {
     const std::string key(k.str());
     if (std::find(used_->begin(), used_->end(), key) == used_->end())
-      throw ScenarioError(fmt::format("{}: unknown key (check the spelling; `dfmdem describe` lists the keys)",
-                                      where(key)));
+      throw ScenarioError(fmt::format(
+          "{}: unknown key (check the spelling; `dfmdem describe` lists the keys)", where(key)));
   }
 }
 
@@ -254,7 +295,8 @@ ScenarioReader ScenarioReader::from_file(const std::string& path) {
     r.sh_->doc = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
-    os << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    os << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+       << e.description();
     throw ScenarioError(os.str());
   }
   return r;
@@ -268,14 +310,21 @@ ScenarioReader ScenarioReader::from_string(const std::string& text, const std::s
     r.sh_->doc = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
-    os << name << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    os << name << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+       << e.description();
     throw ScenarioError(os.str());
   }
   return r;
 }
 
-Section ScenarioReader::root() { return Section(sh_, &sh_->doc, ""); }
-std::vector<KeyDoc> ScenarioReader::documented_keys() const { return sh_->docs; }
-const std::string& ScenarioReader::file() const { return sh_->file; }
+Section ScenarioReader::root() {
+  return Section(sh_, &sh_->doc, "");
+}
+std::vector<KeyDoc> ScenarioReader::documented_keys() const {
+  return sh_->docs;
+}
+const std::string& ScenarioReader::file() const {
+  return sh_->file;
+}
 
 }  // namespace dfmdem

@@ -15,7 +15,11 @@
 #include <string>
 #include <vector>
 
-namespace toml { inline namespace v3 { class table; } }
+namespace toml {
+inline namespace v3 {
+class table;
+}
+}  // namespace toml
 
 namespace dfmdem {
 
@@ -27,8 +31,8 @@ struct ScenarioError : std::runtime_error {
 struct KeyDoc {
   std::string section;  // dotted section path, "" for the root
   std::string key;
-  std::string type;     // number, integer, string, boolean, array
-  std::string unit;     // SI unit, "-" for dimensionless
+  std::string type;  // number, integer, string, boolean, array
+  std::string unit;  // SI unit, "-" for dimensionless
   std::string default_text;
   std::string range;
   std::string help;
@@ -58,7 +62,8 @@ class Section {
   bool boolean(const std::string& key, bool def, const std::string& help = "");
   // Array of numbers (each may carry a unit); empty when absent and not required.
   std::vector<double> numbers(const std::string& key, const std::string& unit, double min = -kInf,
-                              double max = kInf, const std::string& help = "", bool required = false);
+                              double max = kInf, const std::string& help = "",
+                              bool required = false);
   // Nested table (an absent one reads as empty, so defaults apply).
   Section sub(const std::string& key);
   // Array of tables, e.g. [[grading.class]].

@@ -1,9 +1,9 @@
 #include "io/summary.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <ostream>
-
-#include <fmt/format.h>
 
 #include "io/atomic_file.hpp"
 
@@ -13,13 +13,23 @@ std::string json_quote(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      case '\t':
+        o += "\\t";
+        break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) o += fmt::format("\\u{:04x}", static_cast<int>(c));
-        else o += c;
+        if (static_cast<unsigned char>(c) < 0x20)
+          o += fmt::format("\\u{:04x}", static_cast<int>(c));
+        else
+          o += c;
     }
   }
   return o + "\"";
@@ -44,9 +54,12 @@ std::string Summary::to_json() const {
   for (std::size_t k = 0; k < entries_.size(); ++k) {
     const auto& [key, v] = entries_[k];
     o += "  " + json_quote(key) + ": ";
-    if (auto d = std::get_if<double>(&v)) o += number(*d);
-    else if (auto s = std::get_if<std::string>(&v)) o += json_quote(*s);
-    else if (auto b = std::get_if<bool>(&v)) o += *b ? "true" : "false";
+    if (auto d = std::get_if<double>(&v))
+      o += number(*d);
+    else if (auto s = std::get_if<std::string>(&v))
+      o += json_quote(*s);
+    else if (auto b = std::get_if<bool>(&v))
+      o += *b ? "true" : "false";
     else {
       const auto& a = std::get<std::vector<double>>(v);
       o += "[";

@@ -1,12 +1,12 @@
 #include "io/vtk_writer.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
 #include <cmath>
 #include <numbers>
 #include <ostream>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <fmt/ostream.h>
 
 #include "io/atomic_file.hpp"
 
@@ -15,10 +15,12 @@ namespace dfmdem {
 namespace {
 
 void write_array(std::ostream& out, const VtkArray& a) {
-  fmt::print(out, "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n", a.name,
-             a.components);
+  fmt::print(
+      out, "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n",
+      a.name, a.components);
   for (std::size_t k = 0; k < a.values.size(); ++k)
-    fmt::print(out, "{:.9g}{}", a.values[k], (k + 1) % (3 * static_cast<std::size_t>(a.components)) == 0 ? "\n" : " ");
+    fmt::print(out, "{:.9g}{}", a.values[k],
+               (k + 1) % (3 * static_cast<std::size_t>(a.components)) == 0 ? "\n" : " ");
   out << "\n</DataArray>\n";
 }
 
@@ -33,7 +35,8 @@ VtkArray vec_array(const std::string& name, const std::vector<Vec3>& v) {
 
 void write_unstructured_vtu(const std::string& path, const std::vector<Vec3>& points,
                             const std::vector<std::vector<std::uint32_t>>& cells, int vtk_cell_type,
-                            const std::vector<VtkArray>& point_data, const std::vector<VtkArray>& cell_data) {
+                            const std::vector<VtkArray>& point_data,
+                            const std::vector<VtkArray>& cell_data) {
   for (const auto& a : point_data)
     if (a.values.size() != a.components * points.size())
       throw std::invalid_argument("VTK point array '" + a.name + "' has the wrong size");
@@ -41,12 +44,15 @@ void write_unstructured_vtu(const std::string& path, const std::vector<Vec3>& po
     if (a.values.size() != a.components * cells.size())
       throw std::invalid_argument("VTK cell array '" + a.name + "' has the wrong size");
   write_atomically(path, [&](std::ostream& out) {
-    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+           "byte_order=\"LittleEndian\">\n"
            "<UnstructuredGrid>\n";
-    fmt::print(out, "<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", points.size(), cells.size());
+    fmt::print(out, "<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", points.size(),
+               cells.size());
     out << "<Points>\n";
     write_array(out, vec_array("Points", points));
-    out << "</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    out << "</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
+           "format=\"ascii\">\n";
     for (const auto& c : cells) {
       for (auto q : c) fmt::print(out, "{} ", q);
       out << "\n";
@@ -64,7 +70,8 @@ void write_unstructured_vtu(const std::string& path, const std::vector<Vec3>& po
   });
 }
 
-void write_particles_vtu(const std::string& path, const ParticleStore& p, const std::vector<VtkArray>& extra) {
+void write_particles_vtu(const std::string& path, const ParticleStore& p,
+                         const std::vector<VtkArray>& extra) {
   const std::size_t n = p.size();
   std::vector<std::vector<std::uint32_t>> cells(n);
   for (std::size_t i = 0; i < n; ++i) cells[i] = {static_cast<std::uint32_t>(i)};
@@ -86,7 +93,8 @@ void write_particles_vtu(const std::string& path, const ParticleStore& p, const 
   write_unstructured_vtu(path, p.x, cells, 1, data, {});
 }
 
-void write_walls_vtu(const std::string& path, const std::vector<Wall>& walls, const Vec3& lo, const Vec3& hi) {
+void write_walls_vtu(const std::string& path, const std::vector<Wall>& walls, const Vec3& lo,
+                     const Vec3& hi) {
   std::vector<Vec3> pts;
   std::vector<std::vector<std::uint32_t>> quads;
   VtkArray wall_id{"wall", 1, {}}, force{"force", 3, {}};
@@ -109,7 +117,9 @@ void write_walls_vtu(const std::string& path, const std::vector<Wall>& walls, co
         Vec3 x;
         x[u] = su;
         x[v] = sv;
-        x[ax] = pl->point[ax] - ((x[u] - pl->point[u]) * pl->normal[u] + (x[v] - pl->point[v]) * pl->normal[v]) / pl->normal[ax];
+        x[ax] = pl->point[ax] -
+                ((x[u] - pl->point[u]) * pl->normal[u] + (x[v] - pl->point[v]) * pl->normal[v]) /
+                    pl->normal[ax];
         return x;
       };
       quad(at(lo[u], lo[v]), at(hi[u], lo[v]), at(hi[u], hi[v]), at(lo[u], hi[v]), w);
@@ -120,7 +130,8 @@ void write_walls_vtu(const std::string& path, const std::vector<Wall>& walls, co
       const Vec3 b = cross(cy->axis, a);
       const double z0 = dot(lo - cy->axis_point, cy->axis), z1 = dot(hi - cy->axis_point, cy->axis);
       for (int s = 0; s < segments; ++s) {
-        const double t0 = 2 * std::numbers::pi * s / segments, t1 = 2 * std::numbers::pi * (s + 1) / segments;
+        const double t0 = 2 * std::numbers::pi * s / segments,
+                     t1 = 2 * std::numbers::pi * (s + 1) / segments;
         const Vec3 r0 = cy->radius * (std::cos(t0) * a + std::sin(t0) * b);
         const Vec3 r1 = cy->radius * (std::cos(t1) * a + std::sin(t1) * b);
         const Vec3 c0 = cy->axis_point + z0 * cy->axis, c1 = cy->axis_point + z1 * cy->axis;

@@ -28,11 +28,13 @@ void write_particles_vtu(const std::string& path, const ParticleStore& p,
 // VTK cell type (1 vertex, 3 line, 5 triangle, 9 quad, 10 tetra), arrays.
 void write_unstructured_vtu(const std::string& path, const std::vector<Vec3>& points,
                             const std::vector<std::vector<std::uint32_t>>& cells, int vtk_cell_type,
-                            const std::vector<VtkArray>& point_data, const std::vector<VtkArray>& cell_data);
+                            const std::vector<VtkArray>& point_data,
+                            const std::vector<VtkArray>& cell_data);
 
 // Walls as surfaces clipped to the box [lo, hi]: planes as quads, cylinders as
 // a ring of quads, plates as a quad (holes are not drawn).
-void write_walls_vtu(const std::string& path, const std::vector<Wall>& walls, const Vec3& lo, const Vec3& hi);
+void write_walls_vtu(const std::string& path, const std::vector<Wall>& walls, const Vec3& lo,
+                     const Vec3& hi);
 
 // A .pvd time series: add() records a snapshot file (relative to the .pvd)
 // and rewrites the collection, so it is valid after every snapshot.

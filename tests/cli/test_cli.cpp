@@ -47,44 +47,55 @@ TEST(Cli, VersionAndHelp) {
   EXPECT_NE(v.output.find("dfmdem 0."), std::string::npos) << v.output;
   const Result h = run(std::string(DFMDEM_CLI) + " --help");
   EXPECT_EQ(h.code, 0);
-  for (const char* sub : {"run", "specimen", "bench", "plot"}) EXPECT_NE(h.output.find(sub), std::string::npos) << sub;
+  for (const char* sub : {"run", "specimen", "bench", "plot"})
+    EXPECT_NE(h.output.find(sub), std::string::npos) << sub;
 }
 
 TEST(Cli, DemRunWritesTheRunDirectory) {
   const fs::path out = fresh_dir("dem");
-  const Result r = run(std::string(DFMDEM_CLI) + " run " DFMDEM_SOURCE_DIR "/tests/data/dem-tiny.toml --out " + out.string());
+  const Result r = run(std::string(DFMDEM_CLI) +
+                       " run " DFMDEM_SOURCE_DIR "/tests/data/dem-tiny.toml --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"summary.json", "timeseries.csv", "layers.csv", "vtk/particles.pvd", "vtk/walls.pvd",
-                        "vtk/particles_00000.vtu"})
+  for (const char* f : {"summary.json", "timeseries.csv", "layers.csv", "vtk/particles.pvd",
+                        "vtk/walls.pvd", "vtk/particles_00000.vtu"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const std::string summary = slurp(out / "summary.json");
-  for (const char* key : {"\"porosity\"", "\"fines_content\"", "\"count_coarse\": 20", "\"count_fine\": 200",
-                          "\"steps\"", "\"sim_time\"", "\"wall_time\"", "\"threads\"", "\"seed\": 3",
-                          "\"dfmdem_version\""})
+  for (const char* key : {"\"porosity\"", "\"fines_content\"", "\"count_coarse\": 20",
+                          "\"count_fine\": 200", "\"steps\"", "\"sim_time\"", "\"wall_time\"",
+                          "\"threads\"", "\"seed\": 3", "\"dfmdem_version\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key << " missing in\n" << summary;
   const std::string ts = slurp(out / "timeseries.csv");
   EXPECT_EQ(ts.rfind("time_s,step,", 0), 0u);
-  EXPECT_GE(std::count(ts.begin(), ts.end(), '\n'), 11);  // header + 5 ms / 0.5 ms rows (+ first and last)
+  EXPECT_GE(std::count(ts.begin(), ts.end(), '\n'),
+            11);  // header + 5 ms / 0.5 ms rows (+ first and last)
   // No temporary files are left behind (atomic writes).
-  for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
 }
 
 TEST(Cli, VtkFilesReadBackWithVtk) {
   const fs::path out = fresh_dir("vtk");
-  ASSERT_EQ(run(std::string(DFMDEM_CLI) + " run " DFMDEM_SOURCE_DIR "/tests/data/dem-tiny.toml --out " + out.string()).code, 0);
-  const std::string script = "import vtk, sys\n"
-                             "r = vtk.vtkXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.Update()\n"
-                             "g = r.GetOutput(); pd = g.GetPointData()\n"
-                             "names = sorted(pd.GetArrayName(k) for k in range(pd.GetNumberOfArrays()))\n"
-                             "print(g.GetNumberOfPoints(), ' '.join(names))\n"
-                             "w = vtk.vtkXMLUnstructuredGridReader(); w.SetFileName(sys.argv[2]); w.Update()\n"
-                             "print('walls', w.GetOutput().GetNumberOfCells())\n";
+  ASSERT_EQ(run(std::string(DFMDEM_CLI) +
+                " run " DFMDEM_SOURCE_DIR "/tests/data/dem-tiny.toml --out " + out.string())
+                .code,
+            0);
+  const std::string script =
+      "import vtk, sys\n"
+      "r = vtk.vtkXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.Update()\n"
+      "g = r.GetOutput(); pd = g.GetPointData()\n"
+      "names = sorted(pd.GetArrayName(k) for k in range(pd.GetNumberOfArrays()))\n"
+      "print(g.GetNumberOfPoints(), ' '.join(names))\n"
+      "w = vtk.vtkXMLUnstructuredGridReader(); w.SetFileName(sys.argv[2]); w.Update()\n"
+      "print('walls', w.GetOutput().GetNumberOfCells())\n";
   const fs::path py = out / "read_vtk.py";
   std::ofstream(py) << script;
-  const Result r = run(std::string(DFMDEM_PYTHON) + " " + py.string() + " " + (out / "vtk/particles_00001.vtu").string() +
-                       " " + (out / "vtk/walls_00001.vtu").string());
+  const Result r = run(std::string(DFMDEM_PYTHON) + " " + py.string() + " " +
+                       (out / "vtk/particles_00001.vtu").string() + " " +
+                       (out / "vtk/walls_00001.vtu").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("220 angular_velocity force id kind material radius velocity"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("220 angular_velocity force id kind material radius velocity"),
+            std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("walls 6"), std::string::npos) << r.output;
 }
 
@@ -94,23 +105,29 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheKey) {
   std::string text = slurp(DFMDEM_SOURCE_DIR "/tests/data/dem-tiny.toml");
   text.replace(text.find("friction = 0.5"), 14, "friction = -1");
   std::ofstream(dir / "bad.toml") << text;
-  Result r = run(std::string(DFMDEM_CLI) + " run " + (dir / "bad.toml").string() + " --out " + (dir / "out").string());
+  Result r = run(std::string(DFMDEM_CLI) + " run " + (dir / "bad.toml").string() + " --out " +
+                 (dir / "out").string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("bad.toml: key 'materials[0].friction': value -1 is outside the allowed range [0, 10]"),
-            std::string::npos) << r.output;
+  EXPECT_NE(
+      r.output.find(
+          "bad.toml: key 'materials[0].friction': value -1 is outside the allowed range [0, 10]"),
+      std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));  // nothing written on bad input
 
   text = slurp(DFMDEM_SOURCE_DIR "/tests/data/dem-tiny.toml");
   text.replace(text.find("[dem]"), 5, "[dem]\ntimestep = 1");
   std::ofstream(dir / "typo.toml") << text;
-  r = run(std::string(DFMDEM_CLI) + " run " + (dir / "typo.toml").string() + " --out " + (dir / "out").string());
+  r = run(std::string(DFMDEM_CLI) + " run " + (dir / "typo.toml").string() + " --out " +
+          (dir / "out").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("key 'dem.timestep': unknown key"), std::string::npos) << r.output;
 
   text = slurp(DFMDEM_SOURCE_DIR "/tests/data/dem-tiny.toml");
   text.replace(text.find("dt = \"auto\""), 11, "dt = \"1e-5 s\"");
   std::ofstream(dir / "dt.toml") << text;
-  r = run(std::string(DFMDEM_CLI) + " run " + (dir / "dt.toml").string() + " --out " + (dir / "out").string());
+  r = run(std::string(DFMDEM_CLI) + " run " + (dir / "dt.toml").string() + " --out " +
+          (dir / "out").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("exceeds the stability limit"), std::string::npos) << r.output;
 
@@ -120,10 +137,13 @@ TEST(Cli, BadInputExitsWithTwoAndNamesTheKey) {
 }
 
 TEST(Cli, BenchDemPrintsTheProtocolResultLine) {
-  const Result r = run(std::string(DFMDEM_CLI) + " bench dem --packing " DFMDEM_SHARED_DIR
+  const Result r = run(std::string(DFMDEM_CLI) +
+                       " bench dem --packing " DFMDEM_SHARED_DIR
                        "/bench/packing-ch3.txt --steps 200 --threads 1 --box 0.01 0.01 0.02");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("RESULT tool=dfmdem threads=1 N=4735 steps=200 loop_s="), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("RESULT tool=dfmdem threads=1 N=4735 steps=200 loop_s="),
+            std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find(" pstep_per_s="), std::string::npos);
   EXPECT_NE(r.output.find(" contacts="), std::string::npos);
 }

@@ -22,8 +22,8 @@ double terminal_speed(double d, double rho_s, double phi, bool thesis) {
     const double re = kWater.density * d * (thesis ? 1.0 : phi) * w / kWater.viscosity;
     const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
     const double chi = 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
-    return 0.5 * cd * kWater.density * std::numbers::pi * d * d / 4 * (thesis ? 1.0 : phi * phi) * w * w *
-           std::pow(phi, -chi);
+    return 0.5 * cd * kWater.density * std::numbers::pi * d * d / 4 * (thesis ? 1.0 : phi * phi) *
+           w * w * std::pow(phi, -chi);
   };
   double lo = 1e-12, hi = 100;
   for (int k = 0; k < 200; ++k) {
@@ -50,7 +50,8 @@ double simulate_settling(double d, double rho_s, double phi, DragModel model, do
   e.prepare();
   while (e.time() < t_end) {
     const Vec3 w = -e.particles.v[0];
-    e.particles.f_ext[0] = drag_force(model, kWater, d, phi, w).force + buoyancy(kWater.density, V, e.settings.gravity);
+    e.particles.f_ext[0] = drag_force(model, kWater, d, phi, w).force +
+                           buoyancy(kWater.density, V, e.settings.gravity);
     e.step();
   }
   return -e.particles.v[0].z;
@@ -61,9 +62,10 @@ TEST(V5Settling, ReachesTheTerminalVelocityOfTheDragBalance) {
     double d, phi;
     DragModel model;
   };
-  for (const Case c : {Case{0.3e-3, 0.4, DragModel::DiFelice}, Case{0.3e-3, 1.0, DragModel::DiFelice},
-                       Case{2.5e-3, 0.35, DragModel::DiFelice}, Case{0.3e-3, 0.4, DragModel::Thesis},
-                       Case{50e-6, 0.9, DragModel::DiFelice}}) {
+  for (const Case c :
+       {Case{0.3e-3, 0.4, DragModel::DiFelice}, Case{0.3e-3, 1.0, DragModel::DiFelice},
+        Case{2.5e-3, 0.35, DragModel::DiFelice}, Case{0.3e-3, 0.4, DragModel::Thesis},
+        Case{50e-6, 0.9, DragModel::DiFelice}}) {
     const double expected = terminal_speed(c.d, 2650, c.phi, c.model == DragModel::Thesis);
     const double got = simulate_settling(c.d, 2650, c.phi, c.model, 0.3);
     EXPECT_NEAR(got / expected, 1.0, 0.01) << "d " << c.d << " phi " << c.phi;

@@ -29,7 +29,8 @@ inline void random_spheres(DemEngine& e, std::size_t n, double rmin, double rmax
   while (placed < n) {
     if (++tries > 2000 * n) throw std::runtime_error("random_spheres: box too small");
     const double r = rmin + (rmax - rmin) * U(rng);
-    const Vec3 x{lo.x + r + (hi.x - lo.x - 2 * r) * U(rng), lo.y + r + (hi.y - lo.y - 2 * r) * U(rng),
+    const Vec3 x{lo.x + r + (hi.x - lo.x - 2 * r) * U(rng),
+                 lo.y + r + (hi.y - lo.y - 2 * r) * U(rng),
                  lo.z + r + (hi.z - lo.z - 2 * r) * U(rng)};
     bool ok = true;
     for (std::size_t k = 0; k < e.particles.size() && ok; ++k)

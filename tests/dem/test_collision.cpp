@@ -11,7 +11,7 @@ namespace dfmdem {
 namespace {
 
 struct Collision {
-  double duration = 0;        // [s]
+  double duration = 0;  // [s]
   double ke_before = 0, ke_after = 0;
   double v_rel_before = 0, v_rel_after = 0;
   double m_eff = 0, k = 0;

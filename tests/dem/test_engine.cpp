@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <map>
-#include <set>
 #include <numbers>
+#include <set>
 
 #include "helpers.hpp"
 
@@ -65,7 +65,7 @@ TEST(Engine, TangentialHistorySurvivesRebuildsAndResorting) {
     e.particles.add({1.999e-3, 0, 0}, 1e-3, 2650, 0);
     e.particles.add({5e-3, 5e-3, 0}, 0.5e-3, 2650, 0);  // a bystander
     e.particles.set_flags(0, kFixed | kNoRotate);
-    e.particles.v[1] = {0, 1e-3, 0};  // tangential sliding velocity
+    e.particles.v[1] = {0, 1e-3, 0};               // tangential sliding velocity
     e.particles.set_flags(1, kFixed | kNoRotate);  // prescribed motion
     e.settings.dt = 1e-7;
     e.settings.sort_every = 1;
@@ -155,7 +155,8 @@ TEST(TimeStep, LimitIsPerClassPairAndNamesIt) {
     e.refresh_time_step();
     FAIL() << "dt above the limit accepted";
   } catch (const std::invalid_argument& ex) {
-    EXPECT_NE(std::string(ex.what()).find("coarse coarse - coarse coarse"), std::string::npos) << ex.what();
+    EXPECT_NE(std::string(ex.what()).find("coarse coarse - coarse coarse"), std::string::npos)
+        << ex.what();
   }
   e.settings.dt = 0;
   e.refresh_time_step();

@@ -21,7 +21,7 @@ double slope_acceleration(double theta, double mu, double* drift = nullptr) {
   const std::size_t i = e.particles.add({0, 0, r}, r, 2650, 0);
   e.particles.set_flags(i, kNoRotate);
   const double m = e.particles.m[i];
-  const double kn = 0.5e6;  // series of particle and wall springs
+  const double kn = 0.5e6;                                // series of particle and wall springs
   e.particles.x[i].z = r - m * g * std::cos(theta) / kn;  // start at the static overlap
   e.settings.dt = 1e-7;
   e.prepare();

@@ -45,8 +45,12 @@ void check_third_law(int threads) {
   EXPECT_GT(max_contacts, 2u * 150u);
 }
 
-TEST(V10Newton, ForcesSumToZeroEveryStepOneThread) { check_third_law(1); }
-TEST(V10Newton, ForcesSumToZeroEveryStepTwoThreads) { check_third_law(2); }
+TEST(V10Newton, ForcesSumToZeroEveryStepOneThread) {
+  check_third_law(1);
+}
+TEST(V10Newton, ForcesSumToZeroEveryStepTwoThreads) {
+  check_third_law(2);
+}
 
 }  // namespace
 }  // namespace dfmdem

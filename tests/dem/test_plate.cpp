@@ -22,7 +22,9 @@ double drop(double x, double y, double r) {
   return e.particles.x[0].z;
 }
 
-TEST(Plate, FineOverAHoleFallsThrough) { EXPECT_LT(drop(0.0, 0.0, 0.3e-3), -1e-3); }
+TEST(Plate, FineOverAHoleFallsThrough) {
+  EXPECT_LT(drop(0.0, 0.0, 0.3e-3), -1e-3);
+}
 
 TEST(Plate, FineNearTheHoleEdgeStillPassesIfItFits) {
   // 0.15 mm from the hole centre, 0.3 mm radius: 0.05 mm clearance to the edge.

@@ -32,7 +32,9 @@ TEST(Packing, SharedPackingsLoad) {
 }
 
 TEST(Packing, KindAndMaterialColumns) {
-  const auto f = temp_file("kinds.txt", "# comment\n0 0 0 0.001 coarse 1\n0.01 0 0 0.0002 fine # trailing\n\n0 0.01 0 0.001 2\n");
+  const auto f = temp_file(
+      "kinds.txt",
+      "# comment\n0 0 0 0.001 coarse 1\n0.01 0 0 0.0002 fine # trailing\n\n0 0.01 0 0.001 2\n");
   const Packing p = read_packing(f);
   ASSERT_EQ(p.spheres.size(), 3u);
   EXPECT_EQ(p.spheres[0].kind, Kind::Coarse);

@@ -25,7 +25,8 @@ TEST(ScenarioReader, ReadsTypedValues) {
     threads = 2
     scheme = "implicit"
     sizes = [1, "2 mm"]
-  )", "case.toml");
+  )",
+                                       "case.toml");
   Section root = r.root();
   Section dem = root.sub("dem");
   EXPECT_DOUBLE_EQ(dem.number("dt", 0, "s", 0, 1), 2e-7);
@@ -50,9 +51,13 @@ std::string error_of(const std::string& text, const std::function<void(Section&)
 }
 
 TEST(ScenarioReader, ErrorsNameFileKeyAndRange) {
-  std::string m = error_of("[fluid]\nporosity = 1.5\n", [](Section& s) { s.sub("fluid").number("porosity", 0.3, "-", 0, 1); });
-  EXPECT_NE(m.find("bad.toml: key 'fluid.porosity': value 1.5 is outside the allowed range [0, 1]"), std::string::npos) << m;
-  m = error_of("[fluid]\nviscosity = \"1 kPa\"\n", [](Section& s) { s.sub("fluid").number("viscosity", 1e-3, "Pa s", 0); });
+  std::string m = error_of("[fluid]\nporosity = 1.5\n",
+                           [](Section& s) { s.sub("fluid").number("porosity", 0.3, "-", 0, 1); });
+  EXPECT_NE(m.find("bad.toml: key 'fluid.porosity': value 1.5 is outside the allowed range [0, 1]"),
+            std::string::npos)
+      << m;
+  m = error_of("[fluid]\nviscosity = \"1 kPa\"\n",
+               [](Section& s) { s.sub("fluid").number("viscosity", 1e-3, "Pa s", 0); });
   EXPECT_NE(m.find("key 'fluid.viscosity'"), std::string::npos) << m;
   EXPECT_NE(m.find("not a unit of Pa s"), std::string::npos) << m;
   m = error_of("[fluid]\nviscositty = 1e-3\n", [](Section& s) {
@@ -61,7 +66,9 @@ TEST(ScenarioReader, ErrorsNameFileKeyAndRange) {
     f.finish();
   });
   EXPECT_NE(m.find("key 'fluid.viscositty': unknown key"), std::string::npos) << m;
-  m = error_of("scheme = \"rk4\"\n", [](Section& s) { s.choice("scheme", "implicit", {"implicit", "explicit"}); });
+  m = error_of("scheme = \"rk4\"\n", [](Section& s) {
+    s.choice("scheme", "implicit", {"implicit", "explicit"});
+  });
   EXPECT_NE(m.find("must be one of \"implicit\", \"explicit\""), std::string::npos) << m;
   m = error_of("n = 1.5\n", [](Section& s) { s.integer("n", 1, 1, 10); });
   EXPECT_NE(m.find("expected an integer in [1, 10]"), std::string::npos) << m;
