@@ -13,7 +13,7 @@
 #include "io/csv_writer.hpp"
 #include "io/run_scenario.hpp"
 #include "io/scenario_common.hpp"
-#include "io/summary.hpp"
+#include "io/json_writer.hpp"
 #include "io/vtk_writer.hpp"
 #include "specimen/placement.hpp"
 
@@ -209,28 +209,29 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir,
       box.shape == ContainerSpec::Shape::Box
           ? box.size.x * box.size.y * h
           : 3.14159265358979323846 * 0.25 * box.diameter * box.diameter * h;
-  Summary s;
-  s.set("dfmdem_version", kVersion);
-  s.set("kind", "dem");
-  s.set("name", sim.name);
-  s.set("porosity", 1.0 - solid / settled_volume);
-  s.set("porosity_note", "DEM run: 1 - solid volume / container cross-section x bed height");
-  s.set("fines_content", m_all > 0 ? m_fine / m_all : 0.0);
-  s.set("count_coarse", static_cast<double>(e.particles.size() - n_fine));
-  s.set("count_fine", static_cast<double>(n_fine));
-  s.set("steps", static_cast<double>(e.steps()));
-  s.set("sim_time", e.time());
-  s.set("wall_time", out.wall_time);
-  s.set("threads", static_cast<double>(dem.threads));
-  s.set("seed", static_cast<double>(sim.seed));
-  s.set("dt", dt);
-  s.set("dt_crit", e.time_step_limit().dt_crit);
-  s.set("bed_height_m", h);
-  s.set("coordination", final_stats.coordination);
-  s.set("unbalanced_force_ratio", e.unbalanced_force_ratio());
-  s.set("kinetic_energy_J", e.kinetic_energy());
-  s.set("list_builds", static_cast<double>(e.list_builds()));
-  s.write(out_dir + "/summary.json");
+  using I = std::int64_t;
+  const JsonObject summary = {
+      {"dfmdem_version", std::string(kVersion)},
+      {"kind", std::string("dem")},
+      {"name", sim.name},
+      {"porosity", 1.0 - solid / settled_volume},
+      {"porosity_note", std::string("DEM run: 1 - solid volume / container cross-section x bed height")},
+      {"fines_content", m_all > 0 ? m_fine / m_all : 0.0},
+      {"count_coarse", static_cast<I>(e.particles.size() - n_fine)},
+      {"count_fine", static_cast<I>(n_fine)},
+      {"steps", static_cast<I>(e.steps())},
+      {"sim_time", e.time()},
+      {"wall_time", out.wall_time},
+      {"threads", static_cast<I>(dem.threads)},
+      {"seed", static_cast<I>(sim.seed)},
+      {"dt", dt},
+      {"dt_crit", e.time_step_limit().dt_crit},
+      {"bed_height_m", h},
+      {"coordination", final_stats.coordination},
+      {"unbalanced_force_ratio", e.unbalanced_force_ratio()},
+      {"kinetic_energy_J", e.kinetic_energy()},
+      {"list_builds", static_cast<I>(e.list_builds())}};
+  write_json_atomically(out_dir + "/summary.json", summary);
   if (run.plots) make_plots(plot_script, out_dir);
   fmt::print("{}: done, {} steps in {:.1f} s; results in {}\n", sim.name, e.steps(), out.wall_time,
              out_dir);
