@@ -25,7 +25,7 @@ namespace {
 struct BenchFluidArgs {
   std::string packing;
   std::string vertices = "all";
-  std::string backend = "cholmod";
+  std::string backend = "auto";
   double rcut = 0.0;
   double dp = 1e4;
 };
@@ -56,7 +56,8 @@ int bench_fluid(const BenchFluidArgs& a) {
   setup.container = Container::snapped_box(pk.lo, pk.hi);
   setup.options.scheme = Scheme::Steady;
   setup.options.viscosity = 1e-3;
-  setup.options.backend = a.backend == "ldlt" ? LinearBackend::EigenLDLT
+  setup.options.backend = a.backend == "auto"   ? LinearBackend::Auto
+                          : a.backend == "ldlt" ? LinearBackend::EigenLDLT
                           : a.backend == "cg" ? LinearBackend::ConjugateGradient
                                               : LinearBackend::Cholmod;
   DfmFluid fluid(setup);
@@ -90,10 +91,12 @@ int bench_fluid(const BenchFluidArgs& a) {
   const double move_s = now_s() - t2;
   const auto& b = setup.container;
   const double k = setup.options.viscosity * r1.inflow * b.height() / (b.section_area() * a.dp);
+  const LinearBackend used = fluid.solver().backend();
+  const char* used_name = used == LinearBackend::Cholmod ? "cholmod" : used == LinearBackend::EigenLDLT ? "ldlt" : "cg";
   fmt::print("packing {}: {} spheres, {} vertices ({} + {} virtual), {} fines located, {} cells, {} faces, backend {}\n",
              a.packing, pk.spheres.size(), fluid.mesh().vertex_count(), fluid.mesh().particle_vertices,
              fluid.mesh().vertex_count() - fluid.mesh().particle_vertices, fx.size(), fluid.mesh().cell_count(),
-             fluid.mesh().face_count(), a.backend);
+             fluid.mesh().face_count(), used_name);
   fmt::print("first update {:.4f} s: triangulate {:.4f}, geometry {:.4f}, fines {:.4f}, permeability+network {:.4f}, "
              "pressure {:.4f} (analyze {:.4f}, factorize {:.4f}, solve {:.4f})\n",
              first_s, build.triangulate, build.geometry, build.fines, build.network, solve1, ph.analyze, ph.factorize,
@@ -184,7 +187,8 @@ void register_bench_fluid(CLI::App& bench, int* exit_code) {
   sub->add_option("--vertices", args->vertices, "all: every sphere is a vertex (YADE FlowEngine's work); coarse: coarse only, fines located and booked")
       ->check(CLI::IsMember({"all", "coarse"}));
   sub->add_option("--rcut", args->rcut, "radius cut between fines and coarse [m] (default: the bimodal gap)")->check(CLI::NonNegativeNumber);
-  sub->add_option("--backend", args->backend, "linear solver: cholmod, ldlt or cg")->check(CLI::IsMember({"cholmod", "ldlt", "cg"}));
+  sub->add_option("--backend", args->backend, "linear solver: auto (ldlt below 20,000 cells, cholmod above), cholmod, ldlt or cg")
+      ->check(CLI::IsMember({"auto", "cholmod", "ldlt", "cg"}));
   sub->add_option("--dp", args->dp, "pressure difference top - bottom [Pa]")->check(CLI::PositiveNumber);
   sub->callback([args, exit_code] {
     try {

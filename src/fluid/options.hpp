@@ -12,7 +12,9 @@ enum class ForceModel { Linear, Plain, Gradient };   // coarse pressure force (S
 enum class Scheme { Implicit, Explicit, Steady };    // time scheme (SPEC §5.4)
 enum class TransferRule { Containing, NearestCentroid };  // remesh state transfer (SPEC §5.5)
 enum class FaceDistance { Centroids, Normal };  // L_f: centroid distance, or its projection on the face normal
-enum class LinearBackend { Cholmod, EigenLDLT, ConjugateGradient };
+// Auto: Eigen's SimplicialLDLT (AMD) below 20,000 unknowns, CHOLMOD above
+// (the faster of the two on the shared packings, docs/benchmarks.md).
+enum class LinearBackend { Auto, Cholmod, EigenLDLT, ConjugateGradient };
 
 // Water at 20 C: p = (rho - 999.75) / 4.615e-7 (SPEC §5.4).
 inline constexpr double kWaterDensity0 = 999.75;        // [kg/m^3]
@@ -37,7 +39,7 @@ struct FluidOptions {
   FaceDistance face_distance = FaceDistance::Centroids;
   ForceModel force = ForceModel::Linear;
   Scheme scheme = Scheme::Implicit;
-  LinearBackend backend = LinearBackend::Cholmod;
+  LinearBackend backend = LinearBackend::Auto;
   double explicit_safety = 0.9;              // explicit sub-step = safety x stability limit
   double virtual_radius_factor = 0.0;        // virtual vertex radius / mean coarse radius (0: no solid)
   bool fines_in_storage_change = true;       // fines hopping between cells count in dV_p/dt

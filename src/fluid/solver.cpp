@@ -18,6 +18,8 @@ using Vector = Eigen::VectorXd;
 // Above this many unknowns CHOLMOD's supernodal factorization wins even with
 // the reference BLAS; below, the simplicial one (measured, docs/benchmarks.md).
 constexpr int kSupernodalAbove = 40000;
+// Auto: Eigen's simplicial LDL^T with AMD below, CHOLMOD above.
+constexpr int kCholmodAbove = 20000;
 
 double balance(double in, double out, double storage) {
   const double scale = std::max({std::abs(in), std::abs(out), std::abs(storage), 1e-300});
@@ -26,7 +28,8 @@ double balance(double in, double out, double storage) {
 }  // namespace
 
 struct PressureSolver::Impl {
-  LinearBackend backend;
+  LinearBackend requested = LinearBackend::Auto;
+  LinearBackend backend = LinearBackend::Auto;
   // Topology the pattern was built for.
   std::vector<int> face_a, face_b;
   int cells = -1;
@@ -51,6 +54,10 @@ struct PressureSolver::Impl {
 
   void build_pattern(const FlowNetwork& net) {
     const double t0 = now();
+    backend = requested;
+    if (backend == LinearBackend::Auto) {
+      backend = net.cells > kCholmodAbove ? LinearBackend::Cholmod : LinearBackend::EigenLDLT;
+    }
     cells = net.cells;
     face_a = net.face_a;
     face_b = net.face_b;
@@ -166,7 +173,9 @@ struct PressureSolver::Impl {
   double tolerance = 1e-12;
 };
 
-PressureSolver::PressureSolver(LinearBackend backend) : impl_(std::make_unique<Impl>()) { impl_->backend = backend; }
+PressureSolver::PressureSolver(LinearBackend backend) : impl_(std::make_unique<Impl>()) {
+  impl_->requested = impl_->backend = backend;
+}
 PressureSolver::~PressureSolver() = default;
 PressureSolver::PressureSolver(PressureSolver&&) noexcept = default;
 PressureSolver& PressureSolver::operator=(PressureSolver&&) noexcept = default;

@@ -29,7 +29,7 @@ struct StepResult {
 
 class PressureSolver {
  public:
-  explicit PressureSolver(LinearBackend backend = LinearBackend::Cholmod);
+  explicit PressureSolver(LinearBackend backend = LinearBackend::Auto);
   ~PressureSolver();
   PressureSolver(PressureSolver&&) noexcept;
   PressureSolver& operator=(PressureSolver&&) noexcept;
@@ -41,7 +41,7 @@ class PressureSolver {
   // Incompressible steady state; p is the warm start for CG and the result.
   StepResult steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p);
 
-  LinearBackend backend() const;
+  LinearBackend backend() const;  // the backend in use (Auto resolved at the last pattern build)
   int analyses() const;        // symbolic analyses so far
   int factorizations() const;  // numeric factorizations so far
   double cg_tolerance = 1e-12; // relative residual for the CG backend
