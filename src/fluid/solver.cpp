@@ -101,6 +101,11 @@ struct PressureSolver::Impl {
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_NATURAL;
         c.postorder = 0;
+      } else if (net.cells > kCholmodAbove) {
+        // Large 3D meshes: METIS always beats AMD here (1.16e9 vs 5.4e9
+        // flops on the large packing's coarse mesh), so skip CHOLMOD's AMD trial.
+        c.nmethods = 1;
+        c.method[0].ordering = CHOLMOD_METIS;
       }
       cholmod.analyzePattern(A);
       ++analyses;
