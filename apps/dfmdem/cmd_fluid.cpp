@@ -87,8 +87,10 @@ int bench_fluid(const BenchFluidArgs& a) {
   for (std::size_t i = 0; i < moved.size(); ++i) moved[i].z += 1e-3 * vr[i] * ((i % 7) / 7.0 - 0.5);
   const double t2 = now_s();
   fluid.move(moved, fx, fr);
-  fluid.solve(bc, 0.0);
+  const StepResult r3 = fluid.solve(bc, 0.0);
   const double move_s = now_s() - t2;
+  const UpdateTimings mt = fluid.timings();
+  const auto mph = fluid.solver().last_times();
   const auto& b = setup.container;
   const double k = setup.options.viscosity * r1.inflow * b.height() / (b.section_area() * a.dp);
   const LinearBackend used = fluid.solver().backend();
@@ -101,9 +103,12 @@ int bench_fluid(const BenchFluidArgs& a) {
              "pressure {:.4f} (analyze {:.4f}, factorize {:.4f}, solve {:.4f})\n",
              first_s, build.triangulate, build.geometry, build.fines, build.network, solve1, ph.analyze, ph.factorize,
              ph.solve);
-  fmt::print("re-solve {:.5f} s (iterations {}); moved-mesh update {:.4f} s; balance {:.1e} / {:.1e}; "
-             "permeability {:.3e} m^2; clipped cells {}\n",
-             resolve_s, r2.iterations, move_s, r1.balance_error, r2.balance_error, k, fluid.cells().clipped_count);
+  fmt::print("re-solve {:.5f} s (iterations {}); balance {:.1e} / {:.1e}; permeability {:.3e} m^2; clipped cells {}\n",
+             resolve_s, r2.iterations, r1.balance_error, r2.balance_error, k, fluid.cells().clipped_count);
+  fmt::print("moved-mesh update {:.4f} s: geometry {:.4f}, fines {:.4f}, permeability+network {:.4f}, pressure {:.4f} "
+             "(factorize {:.4f}, solve {:.4f}, {} stale-factor CG iterations{}); balance {:.1e}\n",
+             move_s, mt.geometry, mt.fines, mt.network, mt.solve, mph.factorize, mph.solve, r3.iterations,
+             r3.refactorized ? ", refactorized" : "", r3.balance_error);
   fmt::print("RESULT tool=dfmdem kind=fluid vertices={} cells={} first_s={:.6f} resolve_s={:.6f}\n", a.vertices,
              fluid.mesh().cell_count(), first_s, resolve_s);
   return kExitOk;

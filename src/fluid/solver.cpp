@@ -137,12 +137,62 @@ struct PressureSolver::Impl {
   }
 
   // Solves A x = rhs (x: warm start in, solution out).
+  bool direct() const { return backend == LinearBackend::Cholmod || backend == LinearBackend::EigenLDLT; }
+
+  Vector factor_solve(const Vector& b) {
+    if (backend == LinearBackend::Cholmod) return cholmod.solve(b);
+    if (permuted) return ldlt_nat.solve(b);
+    return ldlt_amd.solve(b);
+  }
+
+  // Conjugate gradients on the current A, preconditioned by the factor of an
+  // earlier matrix of the same pattern (exact when A is unchanged, close while
+  // the mesh only moves). True when converged within max_it iterations.
+  bool stale_factor_pcg(const Vector& b, Vector& x, int max_it, double tol, int& its) {
+    const auto As = A.selfadjointView<Eigen::Lower>();
+    const double bnorm = b.norm();
+    its = 0;
+    if (bnorm == 0) {
+      x.setZero();
+      return true;
+    }
+    Vector res = b - As * x;
+    if (res.norm() <= tol * bnorm) return true;
+    Vector z = factor_solve(res), p = z, ap(b.size());
+    double rz = res.dot(z);
+    for (its = 1; its <= max_it; ++its) {
+      ap.noalias() = As * p;
+      const double alpha = rz / p.dot(ap);
+      x += alpha * p;
+      res -= alpha * ap;
+      if (res.norm() <= tol * bnorm) return true;
+      z = factor_solve(res);
+      const double rz_new = res.dot(z);
+      p = z + (rz_new / rz) * p;
+      rz = rz_new;
+    }
+    return false;
+  }
+
+  // Solves A x = rhs (x: warm start in, solution out).
   void solve(const Vector& rhs, Vector& x, StepResult& r) {
     const double* v = A.valuePtr();
     const bool changed = !have_factor || factored.size() != static_cast<std::size_t>(A.nonZeros()) ||
                          !std::equal(factored.begin(), factored.end(), v);
     const double t0 = now();
+    if (changed && have_factor && direct() && stale_iterations > 0 && !refactor_next) {
+      Vector y = x;
+      int its = 0;
+      if (stale_factor_pcg(rhs, y, stale_iterations, stale_tolerance, its)) {
+        x = y;
+        r.iterations = its;
+        refactor_next = its > stale_iterations / 2;  // drifting: refresh the factor next time
+        times.solve = now() - t0;
+        return;
+      }
+    }
     if (changed) {
+      refactor_next = false;
       factored.assign(v, v + A.nonZeros());
       if (backend == LinearBackend::Cholmod) {
         cholmod.factorize(A);
@@ -163,10 +213,8 @@ struct PressureSolver::Impl {
     }
     const double t1 = now();
     times.factorize = t1 - t0;
-    if (backend == LinearBackend::Cholmod) {
-      x = cholmod.solve(rhs);
-    } else if (backend == LinearBackend::EigenLDLT) {
-      if (permuted) x = ldlt_nat.solve(rhs); else x = ldlt_amd.solve(rhs);
+    if (direct()) {
+      x = factor_solve(rhs);
     } else {
       cg.setTolerance(tolerance);
       x = cg.solveWithGuess(rhs, x);
@@ -175,6 +223,9 @@ struct PressureSolver::Impl {
     }
     times.solve = now() - t1;
   }
+  int stale_iterations = 20;
+  double stale_tolerance = 1e-13;
+  bool refactor_next = false;
   double tolerance = 1e-12;
 };
 
@@ -209,6 +260,7 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
   if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
   Impl& s = *impl_;
   s.tolerance = cg_tolerance;
+  s.stale_iterations = stale_factor_iterations;
   s.times = {};
   if (!s.same_topology(net)) s.build_pattern(net);
   std::vector<double> storage(net.cells);
@@ -243,6 +295,7 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
   if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
   Impl& s = *impl_;
   s.tolerance = cg_tolerance;
+  s.stale_iterations = stale_factor_iterations;
   s.times = {};
   if (!s.same_topology(net)) s.build_pattern(net);
   s.assemble(net, bc, nullptr);

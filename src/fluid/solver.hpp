@@ -4,8 +4,9 @@
 // boundary faces of prescribed surfaces adding g_b (p_i - p_surface).
 // - implicit_step: backward Euler, sparse SPD system, sparse Cholesky
 //   (CHOLMOD or Eigen) with the symbolic analysis kept while the topology is
-//   unchanged and the numeric factor kept while the matrix is unchanged;
-//   or warm-started preconditioned CG.
+//   unchanged and the numeric factor kept while the matrix is unchanged (and
+//   reused as a CG preconditioner while the mesh only moves); or warm-started
+//   incomplete-Cholesky CG.
 // - explicit_step: the thesis' mass form (M per cell, rho = M / V_p, p from
 //   the state equation, M += rho_upwind Q dt), automatic sub-stepping.
 // - steady: incompressible (beta = 0), needs a prescribed surface.
@@ -45,6 +46,12 @@ class PressureSolver {
   int analyses() const;        // symbolic analyses so far
   int factorizations() const;  // numeric factorizations so far
   double cg_tolerance = 1e-12; // relative residual for the CG backend
+  // Direct backends, same pattern, new values (moving mesh): first try CG
+  // preconditioned by the previous factor, warm-started from p, to a relative
+  // residual of 1e-13 in at most this many iterations; refactorize if it
+  // does not converge (or needed more than half of them last time). 0: always
+  // refactorize.
+  int stale_factor_iterations = 20;
   // Wall seconds of the last call's phases (0 when skipped).
   struct PhaseTimes { double analyze = 0, factorize = 0, solve = 0; };
   const PhaseTimes& last_times() const;
