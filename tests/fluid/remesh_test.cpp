@@ -164,3 +164,44 @@ TEST(FluidMesh, CylinderContainerHullIsTheCylinder) {
   EXPECT_NEAR(bottom / exact, 1.0, 0.01);
   EXPECT_NEAR(vol / (exact * 0.1), 1.0, 0.01);
 }
+
+TEST(FluidSolver, StaleFactorCgMatchesFreshFactorizationOnMovedMesh) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmSetup setup;
+  setup.container = pk.box;
+  setup.options.scheme = Scheme::Steady;
+  DfmFluid fluid(setup);
+  fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  const BoundaryPressure bc = BoundaryPressure::top_bottom(1e4, 0.0);
+  fluid.solve(bc, 0.0);
+  // A small move (1e-4 r): CG on the stale factor; a large one (1e-2 r, some
+  // conductances change by orders of magnitude): it falls back to refactorizing.
+  for (double amplitude : {1e-4, 1e-2}) {
+    const std::vector<double> p0 = fluid.pressure();
+    std::vector<Vec3> x = pk.coarse_x;
+    for (std::size_t i = 0; i < x.size(); ++i) x[i].x += amplitude * pk.coarse_r[i] * std::sin(3.0 * i);
+    fluid.move(x, pk.fine_x, pk.fine_r);
+    const StepResult r = fluid.solve(bc, 0.0);
+    EXPECT_LT(r.balance_error, 1e-10);
+    PressureSolver fresh(LinearBackend::Cholmod);
+    fresh.stale_factor_iterations = 0;
+    std::vector<double> p;
+    fresh.steady(fluid.network(), bc, p);
+    double worst = 0, moved = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      worst = std::max(worst, std::abs(p[i] - fluid.pressure()[i]));
+      moved = std::max(moved, std::abs(p0[i] - fluid.pressure()[i]));
+    }
+    std::printf("move %.0e r: %d stale-factor CG iterations%s; pressure changed by up to %.2e Pa; "
+                "max |p - p_fresh| %.2e Pa\n",
+                amplitude, r.iterations, r.refactorized ? " then refactorized" : "", moved, worst);
+    EXPECT_GT(moved, 1e-3);
+    EXPECT_LT(worst, 1e-8 * 1e4);
+    if (amplitude < 1e-3) {
+      EXPECT_FALSE(r.refactorized);
+      EXPECT_GT(r.iterations, 0);
+    } else {
+      EXPECT_TRUE(r.refactorized);
+    }
+  }
+}
