@@ -1,5 +1,6 @@
 #include "fluid/dfm.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "fluid/forces.hpp"
@@ -49,6 +50,16 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     transfer_ = {};
   }
   vp_previous_ = medium_.pore_volume;
+  vc_previous_ = coarse_pore_volume();
+}
+
+std::vector<double> DfmFluid::coarse_pore_volume() const {
+  std::vector<double> v(cells_.volume.size());
+  for (std::size_t c = 0; c < v.size(); ++c) {
+    const double vt = std::max(cells_.volume[c], 0.0);
+    v[c] = std::max(vt - cells_.solid_volume[c], setup_.options.porosity_min * vt);
+  }
+  return v;
 }
 
 void DfmFluid::move(const std::vector<Vec3>& vx, const std::vector<Vec3>& fx, const std::vector<double>& fr) {
@@ -85,17 +96,31 @@ StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
   StepResult r;
   if (o.scheme == Scheme::Steady) {
     r = solver_.steady(net_, bc, p_);
-  } else if (o.scheme == Scheme::Implicit) {
-    std::vector<double> dvp(net_.cells, 0.0);
-    if (vp_previous_.size() == dvp.size()) {
-      for (int i = 0; i < net_.cells; ++i) dvp[i] = (net_.pore_volume[i] - vp_previous_[i]) / dt;
-    }
-    r = solver_.implicit_step(net_, bc, o.compressibility, dt, p_, &dvp);
   } else {
-    const bool have = vp_previous_.size() == static_cast<std::size_t>(net_.cells);
-    r = explicit_step(net_, bc, o.compressibility, dt, p_, have ? &vp_previous_ : nullptr, o.explicit_safety);
+    // Pore volumes at the start of the step: the last solve's, or, when the
+    // fines are left out of dV_p/dt, shifted so that only the coarse part of
+    // the change remains.
+    std::vector<double> vp_begin = net_.pore_volume;
+    const bool have = vp_previous_.size() == vp_begin.size();
+    std::vector<double> vc_now;
+    if (have && o.fines_in_storage_change) {
+      vp_begin = vp_previous_;
+    } else if (have) {
+      vc_now = coarse_pore_volume();
+      for (std::size_t i = 0; i < vp_begin.size(); ++i) {
+        vp_begin[i] = std::max(vp_begin[i] - (vc_now[i] - vc_previous_[i]), 1e-3 * vp_begin[i]);
+      }
+    }
+    if (o.scheme == Scheme::Implicit) {
+      std::vector<double> dvp(net_.cells);
+      for (int i = 0; i < net_.cells; ++i) dvp[i] = (net_.pore_volume[i] - vp_begin[i]) / dt;
+      r = solver_.implicit_step(net_, bc, o.compressibility, dt, p_, &dvp);
+    } else {
+      r = explicit_step(net_, bc, o.compressibility, dt, p_, &vp_begin, o.explicit_safety);
+    }
   }
   vp_previous_ = net_.pore_volume;
+  vc_previous_ = coarse_pore_volume();
   timings_.solve = seconds_since(t0);
   return r;
 }

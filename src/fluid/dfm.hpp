@@ -70,6 +70,8 @@ class DfmFluid {
   FlowNetwork net_;
   std::vector<double> p_;
   std::vector<double> vp_previous_;  // pore volumes at the last solve (dV_p/dt)
+  std::vector<double> vc_previous_;  // the same without the fines (fines_in_storage_change = false)
+  std::vector<double> coarse_pore_volume() const;  // max(V_tet - V_coarse, porosity_min V_tet)
   std::vector<int> fine_hint_;
   PressureSolver solver_;
   TransferReport transfer_;

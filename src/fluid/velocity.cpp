@@ -7,16 +7,20 @@ namespace dfmdem::fluid {
 CellVelocities cell_velocities(const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg,
                                const std::vector<double>& porosity, const FlowNetwork& net,
                                const BoundaryPressure& bc, const std::vector<double>& p) {
+  return velocities_from_fluxes(m, cg, fg, porosity, face_fluxes(net, p), boundary_fluxes(net, bc, p));
+}
+
+CellVelocities velocities_from_fluxes(const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg,
+                                      const std::vector<double>& porosity, const std::vector<double>& q,
+                                      const std::vector<double>& qb) {
   const int nc = m.cell_count();
   std::vector<Vec3> sum(nc);
-  const auto q = face_fluxes(net, p);
   for (int f = 0; f < m.interior_faces; ++f) {
     const int a = m.faces[f].cell[0], b = m.faces[f].cell[1];
     sum[a] += (fg.centroid[f] - cg.centroid[a]) * q[f];
     sum[b] -= (fg.centroid[f] - cg.centroid[b]) * q[f];
   }
-  const auto qb = boundary_fluxes(net, bc, p);
-  for (int b = 0; b < net.boundary_faces(); ++b) {
+  for (int b = 0; b < static_cast<int>(qb.size()); ++b) {
     const int f = m.interior_faces + b, c = m.faces[f].cell[0];
     sum[c] += (fg.centroid[f] - cg.centroid[c]) * qb[b];
   }

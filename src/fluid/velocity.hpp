@@ -18,4 +18,10 @@ CellVelocities cell_velocities(const TetMesh& m, const CellGeometry& cg, const F
                                const std::vector<double>& porosity, const FlowNetwork& net,
                                const BoundaryPressure& bc, const std::vector<double>& p);
 
+// The same from given fluxes: q_interior[f] from faces[f].cell[0] to cell[1],
+// q_boundary[b] out of the domain through hull face interior_faces + b [m^3/s].
+CellVelocities velocities_from_fluxes(const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg,
+                                      const std::vector<double>& porosity, const std::vector<double>& q_interior,
+                                      const std::vector<double>& q_boundary);
+
 }  // namespace dfmdem::fluid

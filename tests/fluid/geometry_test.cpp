@@ -9,6 +9,7 @@
 #include "fluid/geometry.hpp"
 #include "fluid/locate.hpp"
 #include "fluid/medium.hpp"
+#include "fluid/velocity.hpp"
 
 using namespace dfmdem;
 using namespace dfmdem::fluid;
@@ -191,4 +192,26 @@ TEST(FluidLocate, FinesBookedByCentre) {
     const auto l = barycentric(m, hint[i], pk.fine_x[i]);
     EXPECT_GE(*std::min_element(l.begin(), l.end()), -1e-12);
   }
+}
+
+TEST(FluidVelocity, UniformFluxGivesExactCellVelocity) {
+  // Face fluxes of a uniform Darcy flux q: Q_f = q . n_f A_f; then every cell's
+  // Darcy velocity is q and the interstitial one q / phi (divergence theorem).
+  const TetMesh m = random_mesh(200, 9);
+  const CellGeometry cg = cell_geometry(m, 0.0);
+  const FaceGeometry fg = face_geometry(m, 0.0);
+  const Vec3 q{1e-3, -2e-3, 5e-3};
+  std::vector<double> qi(m.interior_faces), qb(m.face_count() - m.interior_faces);
+  for (int f = 0; f < m.face_count(); ++f) {
+    const double flux = dot(q, fg.normal[f]) * fg.area[f];  // out of cell[0]
+    if (f < m.interior_faces) qi[f] = flux; else qb[f - m.interior_faces] = flux;
+  }
+  const std::vector<double> phi(m.cell_count(), 0.25);
+  const CellVelocities v = velocities_from_fluxes(m, cg, fg, phi, qi, qb);
+  double worst = 0;
+  for (int c = 0; c < m.cell_count(); ++c) {
+    worst = std::max(worst, norm(v.darcy[c] - q) / norm(q));
+    worst = std::max(worst, norm(v.interstitial[c] - q / 0.25) / norm(q / 0.25));
+  }
+  EXPECT_LT(worst, 1e-10);
 }

@@ -8,6 +8,7 @@
 
 #include "fixtures.hpp"
 #include "fluid/dfm.hpp"
+#include "fluid/locate.hpp"
 
 using namespace dfmdem;
 using namespace dfmdem::fluid;
@@ -98,4 +99,46 @@ TEST(FluidPermeabilityUnit, V2ImplicitStepOnPackingBalances) {
   EXPECT_LT(r.balance_error, 1e-10);
   EXPECT_NE(r.storage_rate, 0.0);
   EXPECT_EQ(fluid.solver().analyses(), 1);
+}
+
+TEST(FluidPermeabilityUnit, FineHopPressureKickAndTheOptionThatLeavesFinesOut) {
+  // A fine hopping from one cell to the next changes both pore volumes at
+  // once: with the fines in dV_p/dt the implicit step turns it into a flux
+  // V_fine / dt and a pressure kick; with the option off there is none.
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  double kick[2] = {0, 0};
+  for (int with_fines = 0; with_fines < 2; ++with_fines) {
+    DfmSetup setup;
+    setup.container = pk.box;
+    setup.options.fines_in_storage_change = with_fines == 1;
+    DfmFluid fluid(setup);
+    fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+    const BoundaryPressure bc = BoundaryPressure::top_bottom(1e4, 0.0);
+    for (int k = 0; k < 20; ++k) fluid.solve(bc, 1e-5);  // settle to the steady state
+    // Move fine 0 into a neighbouring cell (through the centroid of the neighbour).
+    std::vector<Vec3> fx = pk.fine_x;
+    const int c0 = fluid.fines().volume.empty() ? 0 : [&] {
+      std::vector<int> hint;
+      return locate_walk(fluid.mesh(), fx[0], 0).cell;
+    }();
+    int nb = -1;
+    for (int i = 0; i < 4 && nb < 0; ++i) nb = fluid.mesh().neighbour[c0][i];
+    ASSERT_GE(nb, 0);
+    fx[0] = fluid.cells().centroid[nb];
+    fluid.move(pk.coarse_x, fx, pk.fine_r);
+    const StepResult r = fluid.solve(bc, 1e-5);
+    EXPECT_LT(r.balance_error, 1e-10);
+    // The relaxation time L^2 / D is ~3e-8 s << dt_f: without a kick the
+    // step lands on the steady state of the new conductances.
+    PressureSolver steady;
+    std::vector<double> ps;
+    steady.steady(fluid.network(), bc, ps);
+    double d = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) d = std::max(d, std::abs(fluid.pressure()[i] - ps[i]));
+    kick[with_fines] = d;
+  }
+  std::printf("fine hop, dt_f = 1e-5 s: max deviation from the new steady state %.3e Pa with fines in dV_p/dt, "
+              "%.3e Pa without\n", kick[1], kick[0]);
+  EXPECT_GT(kick[1], 1.0);             // a kick of order V_fine / (dt g): measurable
+  EXPECT_LT(kick[0], 1e-4 * kick[1]);  // none without the fines (only the tiny storage term)
 }
