@@ -43,6 +43,17 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     timings_.geometry = seconds_since(t0);
     refresh_medium(fx, fr, true);
     transfer_ = transfer_report(vp_old, p_old, medium_.pore_volume, p_, setup_.options.compressibility);
+  } else if (mesh_.cell_count() > 0 && !p_.empty()) {
+    // Vertex set changed (particles removed or added): transfer from the old
+    // mesh as it was last moved.
+    t0 = std::chrono::steady_clock::now();
+    const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
+    const CellGeometry new_cells = cell_geometry(fresh, setup_.options.porosity_min);
+    p_ = transfer_pressure(mesh_, cells_, p_old, new_cells.centroid, setup_.options.transfer);
+    mesh_ = std::move(fresh);
+    timings_.geometry = seconds_since(t0);
+    refresh_medium(fx, fr, true);
+    transfer_ = transfer_report(vp_old, p_old, medium_.pore_volume, p_, setup_.options.compressibility);
   } else {
     mesh_ = std::move(fresh);
     refresh_medium(fx, fr, true);

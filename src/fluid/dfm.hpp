@@ -32,8 +32,10 @@ class DfmFluid {
   explicit DfmFluid(DfmSetup setup);
 
   // Triangulates the vertex spheres (x [m], r [m]) plus the virtual boundary
-  // vertices and books the fines; when a mesh existed, its pressure is
-  // transferred to the new cells (last_transfer() reports the mass change).
+  // vertices and books the fines (x [m], r [m]); when a mesh existed, its
+  // pressure is transferred to the new cells (last_transfer() reports the
+  // mass change). Mesh vertex i < mesh().particle_vertices is vx[i]; fine
+  // hints are reset (pass the fines in the same order in later move calls).
   void rebuild(const std::vector<Vec3>& vx, const std::vector<double>& vr, const std::vector<Vec3>& fx,
                const std::vector<double>& fr);
   // Moves the particle vertices (same topology) and re-books the fines.
@@ -51,6 +53,8 @@ class DfmFluid {
   const Medium& medium() const { return medium_; }
   const FlowNetwork& network() const { return net_; }
   const FinesBooking& fines() const { return fines_; }
+  // Cell of each fine (index as passed to rebuild/move), for drag lookups.
+  const std::vector<int>& fine_cells() const { return fine_hint_; }
   const std::vector<double>& pressure() const { return p_; }
   std::vector<double>& pressure() { return p_; }
   const TransferReport& last_transfer() const { return transfer_; }
