@@ -1,0 +1,500 @@
+#include "specimen/generate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "io/packing.hpp"
+#include "specimen/grading.hpp"
+#include "specimen/placement.hpp"
+#include "specimen/report.hpp"
+
+namespace dfmdem {
+
+SpecimenMaterials specimen_materials(const SpecimenScenario& sc) {
+  SpecimenMaterials out;
+  double d_wall = 0;
+  for (std::size_t c = 0; c < sc.grading.classes.size(); ++c) {
+    const GradingClass& k = sc.grading.classes[c];
+    const double d = class_mean_diameter(k);
+    d_wall = std::max(d_wall, d);
+    Material m = sc.materials.at(k.material).resolve(d);
+    m.name = fmt::format("{} (class {}, {})", m.name, c + 1, kind_name(k.kind));
+    out.materials.push_back(m);
+  }
+  Material w = sc.materials.at(sc.specimen.wall_material).resolve(d_wall);
+  w.name = fmt::format("{} (walls)", w.name);
+  out.wall = static_cast<std::uint16_t>(out.materials.size());
+  out.materials.push_back(w);
+  return out;
+}
+
+namespace {
+
+constexpr double kVolumeFactor = 4.0 / 3.0 * std::numbers::pi;
+constexpr double kDtFactor = 0.25;  // generation step: this share of the stability limit
+
+class Generator {
+ public:
+  Generator(const SpecimenScenario& sc, const ProgressFn& progress)
+      : sc_(sc), sp_(sc.specimen), progress_(progress), mats_(specimen_materials(sc)),
+        t0_(std::chrono::steady_clock::now()) {}
+
+  Specimen run();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  void say(const std::string& line) {
+    if (progress_) progress_(line);
+  }
+  void maybe_progress(const std::string& phase, const std::string& detail) {
+    if (sp_.progress_s <= 0 || elapsed() - last_progress_ < sp_.progress_s) return;
+    last_progress_ = elapsed();
+    say(fmt::format("specimen: {} step {} ({:.0f} s): {}", phase, steps_, elapsed(), detail));
+  }
+  void step(std::uint64_t n) {
+    e_.run(n);
+    steps_ += n;
+    if (steps_ > sp_.max_steps)
+      throw std::runtime_error(fmt::format(
+          "specimen generation used its step budget ([specimen] max_steps = {}) without finishing; "
+          "raise max_steps or grow_rate", sp_.max_steps));
+  }
+
+  std::vector<PackingRecord> sample_records(double porosity);
+  void build_engine(const std::vector<PackingRecord>& recs, double scale, bool scaled_masses);
+  void set_materials(double friction_override, bool generation_dashpot);
+  void prepare_generation(double zeta);
+  void set_damping(double zeta);
+  double grow(int kind);              // returns the radius scale reached (1: done)
+  double porosity_now(int kind) const;
+  void grow_attempt(double n0);
+  void relax(const std::string& phase, std::uint64_t min_steps);
+  void to_true_masses();
+  void finish_engine();
+  Specimen grow_method();
+  Specimen deposit_method();
+  Specimen file_method();
+  Specimen result();
+
+  const SpecimenScenario& sc_;
+  const SpecimenSpec& sp_;
+  const ProgressFn& progress_;
+  SpecimenMaterials mats_;
+  Clock::time_point t0_;
+  double last_progress_ = 0;
+  DemEngine e_;
+  GenerationStats st_;
+  std::uint64_t steps_ = 0;
+  std::vector<double> r_true_;      // true radius by particle id [m]
+  std::vector<double> rho_true_;    // true density by material [kg/m^3]
+  std::vector<double> rho_factor_;  // inertial density factor by material [-]
+};
+
+std::vector<PackingRecord> Generator::sample_records(double porosity) {
+  const double vs = (1.0 - porosity) * sc_.container.volume();
+  const auto parts = sample_particles(sc_.grading, vs, sc_.simulation.seed);
+  std::vector<PackingRecord> recs;
+  recs.reserve(parts.size());
+  for (const auto& p : parts) {
+    PackingRecord r;
+    r.r = 0.5 * p.d;
+    r.kind = sc_.grading.classes[p.cls].kind;
+    r.has_kind = true;
+    r.material = p.cls;
+    recs.push_back(r);
+  }
+  if (recs.empty()) throw std::runtime_error("the grading and porosity give no particles");
+  return recs;
+}
+
+// Density factors: each class's m/k (smallest particle) raised to the largest one.
+void Generator::build_engine(const std::vector<PackingRecord>& recs, double scale, bool scaled_masses) {
+  const std::size_t nm = mats_.materials.size();
+  rho_true_.assign(nm, 0);
+  rho_factor_.assign(nm, 1.0);
+  std::vector<double> rmin(nm, 1e300);
+  for (const auto& r : recs) rmin[r.material] = std::min(rmin[r.material], r.r);
+  double q_ref = 0;
+  for (std::size_t m = 0; m < nm; ++m) {
+    rho_true_[m] = mats_.materials[m].density;
+    if (rmin[m] < 1e300) q_ref = std::max(q_ref, rho_true_[m] * kVolumeFactor * std::pow(rmin[m], 3) / mats_.materials[m].kn);
+  }
+  if (scaled_masses)
+    for (std::size_t m = 0; m + 1 < nm; ++m)
+      if (rmin[m] < 1e300)
+        rho_factor_[m] = std::max(1.0, q_ref / (rho_true_[m] * kVolumeFactor * std::pow(rmin[m], 3) / mats_.materials[m].kn));
+  e_ = DemEngine{};
+  e_.materials = mats_.materials;
+  e_.walls = sc_.container.walls(mats_.wall);
+  r_true_.clear();
+  double rmin_all = 1e300;
+  for (const auto& r : recs) {
+    e_.particles.add(r.x, r.r * scale, rho_true_[r.material] * rho_factor_[r.material], r.material, r.kind);
+    r_true_.push_back(r.r);
+    rmin_all = std::min(rmin_all, r.r);
+  }
+  e_.settings = sc_.dem;
+  e_.settings.threads = sc_.simulation.threads;
+  e_.settings.gravity = {0, 0, 0};
+  if (e_.settings.skin <= 0) e_.settings.skin = 0.2 * rmin_all;
+}
+
+void Generator::set_materials(double friction_override, bool generation_dashpot) {
+  for (std::size_t m = 0; m < e_.materials.size(); ++m) {
+    e_.materials[m] = mats_.materials[m];
+    if (friction_override >= 0) e_.materials[m].friction = friction_override;
+    if (generation_dashpot) e_.materials[m].restitution = std::min(e_.materials[m].restitution, sp_.restitution);
+  }
+}
+
+void Generator::set_damping(double zeta) {
+  auto& P = e_.particles;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.eta[i] = 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn);
+}
+
+void Generator::prepare_generation(double zeta) {
+  e_.settings.dt = 0;
+  // Damping on (the engine skips the damping terms at 0); the per-particle
+  // coefficients are then replaced by the generation's (set_damping).
+  e_.settings.damping_fraction = 1.0;
+  e_.prepare();
+  e_.settings.dt = kDtFactor * e_.time_step_limit().dt_crit;
+  e_.refresh_time_step();
+  set_damping(zeta);
+}
+
+
+// Porosity with the growing spheres at their current radii and the others at full size.
+double Generator::porosity_now(int kind) const {
+  const auto& P = e_.particles;
+  double v = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const bool growing = kind < 0 || static_cast<int>(P.kind[i]) == kind;
+    v += kVolumeFactor * std::pow(growing ? P.r[i] : r_true_[P.id[i]], 3);
+  }
+  return 1.0 - v / sc_.container.volume();
+}
+
+// Radius growth of the spheres of `kind` (-1: all): grow while every overlap
+// is below grow_overlap; stop at the true radii or when the packing jams (the
+// porosity falls by less than 5e-4 over 20,000 steps). Returns the scale reached.
+double Generator::grow(int kind) {
+  auto& P = e_.particles;
+  std::size_t first = 0;
+  while (first < P.size() && kind >= 0 && static_cast<int>(P.kind[first]) != kind) ++first;
+  if (first == P.size()) return 1.0;
+  double s = P.r[first] / r_true_[P.id[first]];
+  const int kCheck = 10;
+  const std::uint64_t window = 20000;
+  std::uint64_t mark_step = steps_;
+  double mark_n = porosity_now(kind);
+  std::uint64_t since_dt = 0;
+  while (s < 1.0) {
+    step(kCheck);
+    st_.steps_grow += kCheck;
+    const OverlapStats ov = overlap_stats(e_);
+    if (ov.max_rel < sp_.grow_overlap) {
+      const double s_new = std::min(1.0, s * (1.0 + sp_.grow_rate * kCheck));
+      e_.scale_radii(s_new / s, kind);
+      s = s_new;
+    }
+    if (++since_dt >= 200) {  // masses grow with the radii: larger stable step
+      since_dt = 0;
+      e_.settings.dt = kDtFactor * e_.time_step_limit().dt_crit;
+      set_damping(sp_.grow_damping);
+    }
+    if (steps_ - mark_step >= window) {
+      const double n = porosity_now(kind);
+      if (mark_n - n < 5e-4) return s;  // jammed
+      mark_step = steps_;
+      mark_n = n;
+    }
+    maybe_progress(kind < 0 ? "growth" : fmt::format("growth ({})", kind_name(static_cast<Kind>(kind))),
+                   fmt::format("radius scale {:.4f}, max overlap {:.2e} r, porosity {:.4f}", s, ov.max_rel, porosity_now(-1)));
+  }
+  // Exact true radii (the products of growth factors drift by round-off).
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (kind < 0 || static_cast<int>(P.kind[i]) == kind) P.set_radius(i, r_true_[P.id[i]]);
+  e_.invalidate_neighbors();
+  return 1.0;
+}
+
+// Relaxation to equilibrium: checks the unbalanced force ratio every 200 steps
+// and stops after three checks in a row below the limit.
+void Generator::relax(const std::string& phase, std::uint64_t min_steps) {
+  const std::uint64_t kCheck = 200;
+  const std::uint64_t start = steps_;
+  int quiet = 0;
+  while (quiet < 3 || steps_ - start < min_steps) {
+    step(kCheck);
+    st_.steps_relax += kCheck;
+    const double ufr = e_.unbalanced_force_ratio();
+    quiet = ufr < sp_.ufr_limit ? quiet + 1 : 0;
+    maybe_progress(phase, fmt::format("unbalanced force ratio {:.3e}, kinetic energy {:.3e} J", ufr, e_.kinetic_energy()));
+  }
+}
+
+void Generator::to_true_masses() {
+  auto& P = e_.particles;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    P.m[i] = rho_true_[P.mat[i]] * kVolumeFactor * std::pow(P.r[i], 3);
+    P.set_radius(i, P.r[i]);  // refreshes 1/m and 1/I from the new mass
+    P.v[i] = Vec3{};
+    P.w[i] = Vec3{};
+  }
+  std::fill(rho_factor_.begin(), rho_factor_.end(), 1.0);
+}
+
+// The engine a run starts from: scenario materials and [dem] settings.
+void Generator::finish_engine() {
+  e_.materials = mats_.materials;
+  const double skin = e_.settings.skin;
+  e_.settings = sc_.dem;
+  e_.settings.threads = sc_.simulation.threads;
+  if (e_.settings.skin <= 0) e_.settings.skin = skin;
+  if (!sp_.gravity) e_.settings.gravity = {0, 0, 0};
+  e_.prepare();
+  st_.equilibrium = e_.unbalanced_force_ratio() < sp_.ufr_limit;
+}
+
+Specimen Generator::result() {
+  st_.wall_time = elapsed();
+  Specimen s;
+  s.engine = std::move(e_);
+  s.stats = st_;
+  return s;
+}
+
+// One growth attempt at porosity n0: sampling, placement, growth to full size
+// and a settling of the overlaps without gravity. Throws UnreachablePorosity
+// when the packing jams first.
+void Generator::grow_attempt(double n0) {
+  const double V = sc_.container.volume();
+  auto recs = sample_records(n0);
+  double vs = 0;
+  for (const auto& r : recs) vs += kVolumeFactor * r.r * r.r * r.r;
+  const double phi = vs / V;
+  double s0 = std::min(1.0, std::cbrt(sp_.place_solid_fraction / phi));
+  PlacementOptions po;
+  po.max_tries_per_sphere = 5000;
+  for (;;) {  // small containers (strong wall exclusion) may need a smaller start
+    po.radius_scale = s0;
+    try {
+      recs = place_spheres(sc_.container, recs, sc_.simulation.seed + 1, po);
+      break;
+    } catch (const std::runtime_error& ex) {
+      if (s0 < 0.3) throw;
+      say(fmt::format("specimen: {}; retrying at radius scale {:.3f}", ex.what(), 0.9 * s0));
+      s0 *= 0.9;
+    }
+  }
+  st_.radius_scale_start = s0;
+  st_.porosity_placed = 1.0 - phi * s0 * s0 * s0;
+  st_.porosity_target = 1.0 - phi;
+  (void)phi;
+  say(fmt::format("specimen: {} spheres sampled for porosity {:.4f}, placed at radius scale {:.3f}", recs.size(),
+                  1.0 - phi, s0));
+  build_engine(recs, s0, true);
+  set_materials(sp_.grow_friction, true);
+  prepare_generation(sp_.grow_damping);
+  st_.dt_generation = e_.settings.dt;
+  double s = 1.0;
+  int jam_kind = -1;
+  if (sp_.coarse_first) {
+    e_.scale_radii(0.5, static_cast<int>(Kind::Fine));  // fines at half their placed size while the skeleton forms
+    s = grow(static_cast<int>(Kind::Coarse));
+    if (s >= 1.0) s = grow(static_cast<int>(Kind::Fine));
+    else jam_kind = static_cast<int>(Kind::Coarse);
+    if (s < 1.0 && jam_kind < 0) jam_kind = static_cast<int>(Kind::Fine);
+  } else {
+    s = grow(-1);
+  }
+  double densest = porosity_now(jam_kind);
+  if (s >= 1.0) {
+    // At full size: let the growth overlaps settle (still no gravity, low friction).
+    const std::uint64_t start = steps_;
+    double ov = overlap_stats(e_).max_rel;
+    while (ov > sp_.grow_overlap && steps_ - start < 20000) {
+      step(100);
+      st_.steps_grow += 100;
+      ov = overlap_stats(e_).max_rel;
+    }
+    if (ov <= sp_.overlap_limit) return;
+    s = 1.0 / (1.0 + 0.5 * ov);  // jammed at full size: credit the overlap as missing room
+    densest = 1.0 - (1.0 - n0) * s * s * s;
+  }
+  throw UnreachablePorosity(
+      fmt::format("{}: [specimen] porosity = {:.4f} is not reachable: the radius growth jammed at radius scale {:.4f} "
+                  "({}), i.e. at porosity {:.4f}, the densest this generator reached for this grading and container. "
+                  "Hint: set porosity >= {:.3f}, or porosity = \"densest\"; a lower grow_friction (now {}) or "
+                  "grow_rate (now {:.2g}) packs slightly denser.",
+                  sc_.file, n0, s, jam_kind < 0 ? "all spheres" : kind_name(static_cast<Kind>(jam_kind)), densest,
+                  densest + 0.005, sp_.grow_friction, sp_.grow_rate),
+      densest);
+}
+
+Specimen Generator::grow_method() {
+  st_.method = "grow";
+  if (!sp_.densest) {
+    grow_attempt(sp_.porosity);
+  } else {
+    // Densest: start dense; after each jam retry just above the porosity it jammed at.
+    double n0 = 0.30;
+    for (int attempt = 1;; ++attempt) {
+      try {
+        grow_attempt(n0);
+        break;
+      } catch (const UnreachablePorosity& u) {
+        if (attempt >= 6) throw;
+        n0 = std::max(u.densest, n0) + 0.005;
+        ++st_.attempts;
+        say(fmt::format("specimen: jammed at porosity {:.4f}; densest mode retries at {:.4f}", u.densest, n0));
+      }
+    }
+  }
+  say(fmt::format("specimen: radii at full size after {} steps ({:.0f} s); relaxing with friction", st_.steps_grow, elapsed()));
+
+  // True masses, real friction and gravity, to equilibrium.
+  to_true_masses();
+  set_materials(-1, true);
+  e_.settings.gravity = sp_.gravity ? sc_.dem.gravity : Vec3{0, 0, 0};
+  prepare_generation(sp_.damping);
+  st_.dt_relax = e_.settings.dt;
+  relax("relaxation", 2000);
+  finish_engine();
+  return result();
+}
+
+Specimen Generator::deposit_method() {
+  st_.method = "deposit";
+  if (sp_.densest) throw std::runtime_error("porosity = \"densest\" needs method = \"grow\"");
+  const double V = sc_.container.volume();
+  auto recs = sample_records(sp_.porosity);
+  double vs = 0;
+  for (const auto& r : recs) vs += kVolumeFactor * r.r * r.r * r.r;
+  const double H = sc_.container.hi().z;
+  ContainerSpec cloud = sc_.container;
+  const double Hc = std::max(H, H * (vs / V) / sp_.cloud_solid_fraction);
+  if (cloud.shape == ContainerSpec::Shape::Box) cloud.size.z = Hc;
+  else cloud.height = Hc;
+  recs = place_spheres(cloud, recs, sc_.simulation.seed + 1, PlacementOptions{});
+  st_.porosity_placed = 1.0 - vs / V;
+  build_engine(recs, 1.0, false);
+  e_.walls = cloud.walls(mats_.wall);
+  set_materials(-1, true);
+  e_.settings.gravity = sc_.dem.gravity;
+  prepare_generation(0.0);  // free fall: only the contact dashpot dissipates
+  st_.dt_generation = st_.dt_relax = e_.settings.dt;
+  say(fmt::format("specimen: {} spheres falling from a cloud {:.4g} m high", recs.size(), Hc));
+  // Free fall of the cloud (1.5 x the fall time from its top), then damped relaxation.
+  const double t_fall = 1.5 * std::sqrt(2.0 * Hc / std::max(norm(sc_.dem.gravity), 1e-9));
+  while (e_.time() < t_fall) {
+    step(200);
+    st_.steps_relax += 200;
+    maybe_progress("deposition", fmt::format("t = {:.4g} of {:.4g} s", e_.time(), t_fall));
+  }
+  set_damping(std::max(sp_.damping, 0.05));
+  relax("deposition", 2000);
+  set_damping(sp_.damping);
+  double top = 0;
+  for (std::size_t i = 0; i < e_.particles.size(); ++i) top = std::max(top, e_.particles.x[i].z + e_.particles.r[i]);
+  Wall& lid = e_.walls[cloud.shape == ContainerSpec::Shape::Box ? 5 : 1];
+  std::get<PlaneGeom>(lid.geom).point.z = std::max(top, H);
+  e_.invalidate_neighbors();
+  if (top > H) {
+    if (!sp_.compact)
+      throw UnreachablePorosity(fmt::format("{}: the deposit stands {:.4g} m high, above the container ({:.4g} m): porosity {:.4f} "
+                                            "is not reached without compaction (densest by deposition: {:.4f}). Hint: set compact = true",
+                                            sc_.file, top, H, sp_.porosity, 1.0 - vs / (V * top / H)), 1.0 - vs / (V * top / H));
+    double dmin = 1e300;
+    for (double r : r_true_) dmin = std::min(dmin, 2 * r);
+    const double speed = 0.02 * dmin / (100 * e_.settings.dt);
+    lid.velocity = {0, 0, -speed};
+    while (std::get<PlaneGeom>(lid.geom).point.z > H) {
+      const double left = std::get<PlaneGeom>(lid.geom).point.z - H;
+      step(std::max<std::uint64_t>(1, std::min<std::uint64_t>(100, static_cast<std::uint64_t>(left / (speed * e_.settings.dt)))));
+      st_.steps_relax += 100;
+      const OverlapStats ov = overlap_stats(e_);
+      if (ov.max_rel > 2 * sp_.overlap_limit) {
+        const double z = std::get<PlaneGeom>(lid.geom).point.z;
+        throw UnreachablePorosity(fmt::format("{}: compaction jammed with the lid at {:.4g} m (container {:.4g} m): porosity {:.4f} "
+                                              "is not reachable this way; densest reached {:.4f}. Hint: method = \"grow\"",
+                                              sc_.file, z, H, sp_.porosity, 1.0 - vs / (V * z / H)), 1.0 - vs / (V * z / H));
+      }
+      maybe_progress("compaction", fmt::format("lid at {:.5g} m, max overlap {:.2e} r", std::get<PlaneGeom>(lid.geom).point.z, ov.max_rel));
+    }
+    lid.velocity = {};
+    std::get<PlaneGeom>(lid.geom).point.z = H;
+    e_.invalidate_neighbors();
+    relax("relaxation", 2000);
+  }
+  st_.porosity_target = sp_.porosity;
+  e_.walls = sc_.container.walls(mats_.wall);
+  e_.invalidate_neighbors();
+  finish_engine();
+  return result();
+}
+
+Specimen Generator::file_method() {
+  st_.method = "file";
+  const Packing pk = read_packing(sp_.packing, 0.0);
+  const double cut = bimodal_radius_cut(pk.spheres);
+  std::vector<PackingRecord> recs = pk.spheres;
+  for (auto& r : recs) {
+    if (!r.has_kind) r.kind = (cut > 0 && r.r <= cut) ? Kind::Fine : Kind::Coarse;
+    if (r.material >= mats_.wall) {
+      // Not one of this scenario's classes: the first class of the same kind.
+      std::uint16_t m = 0;
+      for (std::size_t c = 0; c < sc_.grading.classes.size(); ++c)
+        if (sc_.grading.classes[c].kind == r.kind) { m = static_cast<std::uint16_t>(c); break; }
+      r.material = m;
+    }
+  }
+  build_engine(recs, 1.0, false);
+  st_.porosity_target = sp_.porosity;
+  e_.settings.gravity = sp_.gravity ? sc_.dem.gravity : Vec3{0, 0, 0};
+  if (sp_.relax_loaded) {  // the file holds no tangential springs: relax to equilibrium
+    set_materials(-1, true);
+    prepare_generation(sp_.damping);
+    st_.dt_relax = e_.settings.dt;
+    relax("relaxation", 2000);
+    finish_engine();
+    return result();
+  }
+  // One force evaluation at the loaded positions (for the balance report), positions restored.
+  set_materials(-1, false);
+  prepare_generation(0);
+  std::vector<Vec3> x_by_id(e_.particles.next_id());
+  for (std::size_t i = 0; i < e_.particles.size(); ++i) x_by_id[e_.particles.id[i]] = e_.particles.x[i];
+  step(1);  // (may re-sort the particles: restore by id)
+  for (std::size_t i = 0; i < e_.particles.size(); ++i) e_.particles.x[i] = x_by_id[e_.particles.id[i]];
+  for (auto& v : e_.particles.v) v = Vec3{};
+  for (auto& w : e_.particles.w) w = Vec3{};
+  finish_engine();
+  return result();
+}
+
+Specimen Generator::run() {
+  switch (sp_.method) {
+    case SpecimenSpec::Method::Grow: return grow_method();
+    case SpecimenSpec::Method::Deposit: return deposit_method();
+    case SpecimenSpec::Method::File: return file_method();
+  }
+  return grow_method();
+}
+
+}  // namespace
+
+Specimen generate_specimen(const SpecimenScenario& sc, const ProgressFn& progress) {
+  Generator g(sc, progress);
+  return g.run();
+}
+
+}  // namespace dfmdem
