@@ -18,6 +18,8 @@ using Vector = Eigen::VectorXd;
 // Above this many unknowns CHOLMOD's supernodal factorization wins even with
 // the reference BLAS; below, the simplicial one (measured, docs/benchmarks.md).
 constexpr int kSupernodalAbove = 40000;
+// Explicit scheme: refuse steps that need more sub-steps than this.
+constexpr double kMaxExplicitSubsteps = 1e7;
 // Auto: Eigen's simplicial LDL^T with AMD below, CHOLMOD above.
 constexpr int kCholmodAbove = 20000;
 
@@ -338,7 +340,13 @@ StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, dou
   // the pressure-borne mass and not to the whole water mass.
   const double rho0 = kWaterDensity0, c = beta * rho0;
   const double h_max = safety * explicit_stable_step(net, bc, beta);
-  const int n = std::max(1, static_cast<int>(std::ceil(dt / h_max - 1e-12)));
+  const double n_real = std::ceil(dt / h_max - 1e-12);
+  if (!(n_real <= kMaxExplicitSubsteps)) {
+    throw std::runtime_error("explicit fluid step: dt = " + std::to_string(dt) + " s needs " + std::to_string(n_real) +
+                             " sub-steps of the stability limit " + std::to_string(h_max) + " s (more than " +
+                             std::to_string(kMaxExplicitSubsteps) + "); use the implicit scheme");
+  }
+  const int n = std::max(1, static_cast<int>(n_real));
   const double h = dt / n;
   const int nc = net.cells;
   const std::vector<double>& vp0 = vp_begin ? *vp_begin : net.pore_volume;

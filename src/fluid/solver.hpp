@@ -63,7 +63,9 @@ class PressureSolver {
 
 // Explicit step of length dt [s]: vp_begin are the pore volumes at the start
 // of the step (null: net.pore_volume throughout), linearly interpolated to
-// net.pore_volume over the sub-steps. rho = rho0 (1 + beta p).
+// net.pore_volume over the sub-steps. rho = rho0 (1 + beta p). Throws
+// std::runtime_error when dt needs more than 1e7 sub-steps (with water's
+// stiffness a pore-scale mesh allows ~1e-11 s: use the implicit scheme).
 StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
                          std::vector<double>& p, const std::vector<double>* vp_begin = nullptr,
                          double safety = 0.9);

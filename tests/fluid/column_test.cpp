@@ -162,3 +162,12 @@ TEST(FluidColumn, V2ImplicitBalanceWithPoreVolumeChange) {
     EXPECT_LT(r.balance_error, 1e-10);
   }
 }
+
+TEST(FluidColumn, ExplicitRefusesAbsurdSubStepCounts) {
+  const ColumnSpec s;
+  const FlowNetwork net = column_1d(s);
+  const BoundaryPressure bc = BoundaryPressure::top_bottom(kP1, 0.0);
+  std::vector<double> p(net.cells, 0.0);
+  // Limit ~2e-8 s: 1 s would need ~5e7 sub-steps.
+  EXPECT_THROW(explicit_step(net, bc, kBeta, 1.0, p), std::runtime_error);
+}
