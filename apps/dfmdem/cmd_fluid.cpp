@@ -26,6 +26,7 @@ struct BenchFluidArgs {
   std::string packing;
   std::string vertices = "all";
   std::string backend = "auto";
+  std::string container = "box";
   double rcut = 0.0;
   double dp = 1e4;
 };
@@ -54,6 +55,11 @@ int bench_fluid(const BenchFluidArgs& a) {
   }
   DfmSetup setup;
   setup.container = Container::snapped_box(pk.lo, pk.hi);
+  if (a.container == "cylinder") {  // vertical axis through the box centre, radius half its x side
+    const Container b = setup.container;
+    setup.container = Container::cylinder(0.5 * (b.lo.x + b.hi.x), 0.5 * (b.lo.y + b.hi.y), 0.5 * (b.hi.x - b.lo.x),
+                                          b.lo.z, b.hi.z);
+  }
   setup.options.scheme = Scheme::Steady;
   setup.options.viscosity = 1e-3;
   setup.options.backend = a.backend == "auto"   ? LinearBackend::Auto
@@ -194,6 +200,8 @@ void register_bench_fluid(CLI::App& bench, int* exit_code) {
   sub->add_option("--rcut", args->rcut, "radius cut between fines and coarse [m] (default: the bimodal gap)")->check(CLI::NonNegativeNumber);
   sub->add_option("--backend", args->backend, "linear solver: auto (ldlt below 20,000 cells, cholmod above), cholmod, ldlt or cg")
       ->check(CLI::IsMember({"auto", "cholmod", "ldlt", "cg"}));
+  sub->add_option("--container", args->container, "box (default) or cylinder (vertical, inscribed in the box)")
+      ->check(CLI::IsMember({"box", "cylinder"}));
   sub->add_option("--dp", args->dp, "pressure difference top - bottom [Pa]")->check(CLI::PositiveNumber);
   sub->callback([args, exit_code] {
     try {

@@ -92,7 +92,10 @@ void fill_conductances(FlowNetwork& net, const TetMesh& m, const CellGeometry& c
   }
   for (int f = m.interior_faces; f < m.face_count(); ++f) {
     const int b = f - m.interior_faces, c = m.faces[f].cell[0];
-    const double len = distance_to_face(m, f, cg.centroid[c]);
+    // Floor: flat wall cells put their centroid almost on the face, and an
+    // unbounded K A / (mu L) makes the inlet flux a difference of nearly
+    // equal pressures times a huge conductance (round-off in the balance).
+    const double len = std::max(distance_to_face(m, f, cg.centroid[c]), 0.05 * std::cbrt(std::abs(cg.volume[c])));
     const double area = open ? fg.open_area[f] : fg.area[f];
     net.bg[b] = len > 0 ? md.permeability[c] * area / (o.viscosity * len) : 0.0;
   }

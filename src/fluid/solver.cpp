@@ -18,6 +18,8 @@ using Vector = Eigen::VectorXd;
 // Above this many unknowns CHOLMOD's supernodal factorization wins even with
 // the reference BLAS; below, the simplicial one (measured, docs/benchmarks.md).
 constexpr int kSupernodalAbove = 40000;
+// Largest mass-balance error accepted from the stale-factor CG.
+constexpr double kStaleBalance = 1e-11;
 // Explicit scheme: refuse steps that need more sub-steps than this.
 constexpr double kMaxExplicitSubsteps = 1e7;
 // Auto: Eigen's simplicial LDL^T with AMD below, CHOLMOD above.
@@ -177,18 +179,23 @@ struct PressureSolver::Impl {
   }
 
   // Solves A x = rhs (x: warm start in, solution out).
-  void solve(const Vector& rhs, Vector& x, StepResult& r) {
+  // allow_stale: the stale-factor CG may be tried (the caller re-solves with
+  // false when its mass balance is not at round-off: the residual norm is
+  // relative to |rhs|, which huge wall-cell conductances can dominate).
+  void solve(const Vector& rhs, Vector& x, StepResult& r, bool allow_stale = true) {
     const double* v = A.valuePtr();
     const bool changed = !have_factor || factored.size() != static_cast<std::size_t>(A.nonZeros()) ||
                          !std::equal(factored.begin(), factored.end(), v);
     const double t0 = now();
-    if (changed && have_factor && direct() && stale_iterations > 0 && !refactor_next) {
+    used_stale = false;
+    if (allow_stale && changed && have_factor && direct() && stale_iterations > 0 && !refactor_next) {
       Vector y = x;
       int its = 0;
       if (stale_factor_pcg(rhs, y, stale_iterations, stale_tolerance, its)) {
         x = y;
         r.iterations = its;
         refactor_next = its > stale_iterations / 2;  // drifting: refresh the factor next time
+        used_stale = true;
         times.solve = now() - t0;
         return;
       }
@@ -228,6 +235,7 @@ struct PressureSolver::Impl {
   int stale_iterations = 20;
   double stale_tolerance = 1e-13;
   bool refactor_next = false;
+  bool used_stale = false;
   double tolerance = 1e-12;
 };
 
@@ -277,16 +285,27 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
   for (int b = 0; b < net.boundary_faces(); ++b) {
     if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
   }
+  const Vector x0 = x;
+  const std::vector<double> p_old = p;
   StepResult r;
-  s.solve(rhs, x, r);
-  double st = 0;
-  for (int i = 0; i < net.cells; ++i) {
-    st += storage[i] * (x[q[i]] - p[i]) + (dvp_dt ? (*dvp_dt)[i] : 0.0);
-    p[i] = x[q[i]];
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (attempt == 1) {  // the stale-factor CG missed round-off balance: factorize
+      x = x0;
+      r = {};
+      s.solve(rhs, x, r, false);
+    } else {
+      s.solve(rhs, x, r);
+    }
+    double st = 0;
+    for (int i = 0; i < net.cells; ++i) {
+      st += storage[i] * (x[q[i]] - p_old[i]) + (dvp_dt ? (*dvp_dt)[i] : 0.0);
+      p[i] = x[q[i]];
+    }
+    boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
+    r.storage_rate = st;
+    r.balance_error = balance(r.inflow, r.outflow, st);
+    if (!s.used_stale || r.balance_error <= kStaleBalance) break;
   }
-  boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
-  r.storage_rate = st;
-  r.balance_error = balance(r.inflow, r.outflow, st);
   return r;
 }
 
@@ -307,11 +326,21 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
   for (int b = 0; b < net.boundary_faces(); ++b) {
     if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
   }
+  const Vector x0 = x;
   StepResult r;
-  s.solve(rhs, x, r);
-  for (int i = 0; i < net.cells; ++i) p[i] = x[q[i]];
-  boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
-  r.balance_error = balance(r.inflow, r.outflow, 0.0);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (attempt == 1) {  // the stale-factor CG missed round-off balance: factorize
+      x = x0;
+      r = {};
+      s.solve(rhs, x, r, false);
+    } else {
+      s.solve(rhs, x, r);
+    }
+    for (int i = 0; i < net.cells; ++i) p[i] = x[q[i]];
+    boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
+    r.balance_error = balance(r.inflow, r.outflow, 0.0);
+    if (!s.used_stale || r.balance_error <= kStaleBalance) break;
+  }
   return r;
 }
 
