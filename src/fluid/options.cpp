@@ -11,7 +11,10 @@ FluidOptions fluid_preset(std::string_view model) {
     o.grain_diameter = GrainDiameter::FinesMean;
     o.face_area = FaceArea::Open;
     o.force = ForceModel::Plain;
-    o.scheme = Scheme::Explicit;
+    // The thesis stepped explicitly; SPEC §5.3 only "allows" it: at the
+    // thesis' dt_f (1e-5 s) an explicit step of a pore-scale mesh needs ~1e6
+    // sub-steps, so the preset keeps the implicit scheme (set
+    // scheme = Explicit to reproduce the thesis' stepping, e.g. in S1).
     o.virtual_radius_factor = 1.1;  // "slightly larger than a particle's"
     o.transfer = TransferRule::NearestCentroid;
     return o;
