@@ -25,7 +25,8 @@ namespace {
 struct BenchFluidArgs {
   std::string packing;
   std::string vertices = "all";
-  std::string backend = "cholmod";
+  std::string backend = "auto";
+  std::string container = "box";
   double rcut = 0.0;
   double dp = 1e4;
 };
@@ -54,9 +55,15 @@ int bench_fluid(const BenchFluidArgs& a) {
   }
   DfmSetup setup;
   setup.container = Container::snapped_box(pk.lo, pk.hi);
+  if (a.container == "cylinder") {  // vertical axis through the box centre, radius half its x side
+    const Container b = setup.container;
+    setup.container = Container::cylinder(0.5 * (b.lo.x + b.hi.x), 0.5 * (b.lo.y + b.hi.y), 0.5 * (b.hi.x - b.lo.x),
+                                          b.lo.z, b.hi.z);
+  }
   setup.options.scheme = Scheme::Steady;
   setup.options.viscosity = 1e-3;
-  setup.options.backend = a.backend == "ldlt" ? LinearBackend::EigenLDLT
+  setup.options.backend = a.backend == "auto"   ? LinearBackend::Auto
+                          : a.backend == "ldlt" ? LinearBackend::EigenLDLT
                           : a.backend == "cg" ? LinearBackend::ConjugateGradient
                                               : LinearBackend::Cholmod;
   DfmFluid fluid(setup);
@@ -86,21 +93,28 @@ int bench_fluid(const BenchFluidArgs& a) {
   for (std::size_t i = 0; i < moved.size(); ++i) moved[i].z += 1e-3 * vr[i] * ((i % 7) / 7.0 - 0.5);
   const double t2 = now_s();
   fluid.move(moved, fx, fr);
-  fluid.solve(bc, 0.0);
+  const StepResult r3 = fluid.solve(bc, 0.0);
   const double move_s = now_s() - t2;
+  const UpdateTimings mt = fluid.timings();
+  const auto mph = fluid.solver().last_times();
   const auto& b = setup.container;
   const double k = setup.options.viscosity * r1.inflow * b.height() / (b.section_area() * a.dp);
+  const LinearBackend used = fluid.solver().backend();
+  const char* used_name = used == LinearBackend::Cholmod ? "cholmod" : used == LinearBackend::EigenLDLT ? "ldlt" : "cg";
   fmt::print("packing {}: {} spheres, {} vertices ({} + {} virtual), {} fines located, {} cells, {} faces, backend {}\n",
              a.packing, pk.spheres.size(), fluid.mesh().vertex_count(), fluid.mesh().particle_vertices,
              fluid.mesh().vertex_count() - fluid.mesh().particle_vertices, fx.size(), fluid.mesh().cell_count(),
-             fluid.mesh().face_count(), a.backend);
+             fluid.mesh().face_count(), used_name);
   fmt::print("first update {:.4f} s: triangulate {:.4f}, geometry {:.4f}, fines {:.4f}, permeability+network {:.4f}, "
              "pressure {:.4f} (analyze {:.4f}, factorize {:.4f}, solve {:.4f})\n",
              first_s, build.triangulate, build.geometry, build.fines, build.network, solve1, ph.analyze, ph.factorize,
              ph.solve);
-  fmt::print("re-solve {:.5f} s (iterations {}); moved-mesh update {:.4f} s; balance {:.1e} / {:.1e}; "
-             "permeability {:.3e} m^2; clipped cells {}\n",
-             resolve_s, r2.iterations, move_s, r1.balance_error, r2.balance_error, k, fluid.cells().clipped_count);
+  fmt::print("re-solve {:.5f} s (iterations {}); balance {:.1e} / {:.1e}; permeability {:.3e} m^2; clipped cells {}\n",
+             resolve_s, r2.iterations, r1.balance_error, r2.balance_error, k, fluid.cells().clipped_count);
+  fmt::print("moved-mesh update {:.4f} s: geometry {:.4f}, fines {:.4f}, permeability+network {:.4f}, pressure {:.4f} "
+             "(factorize {:.4f}, solve {:.4f}, {} stale-factor CG iterations{}); balance {:.1e}\n",
+             move_s, mt.geometry, mt.fines, mt.network, mt.solve, mph.factorize, mph.solve, r3.iterations,
+             r3.refactorized ? ", refactorized" : "", r3.balance_error);
   fmt::print("RESULT tool=dfmdem kind=fluid vertices={} cells={} first_s={:.6f} resolve_s={:.6f}\n", a.vertices,
              fluid.mesh().cell_count(), first_s, resolve_s);
   return kExitOk;
@@ -184,7 +198,10 @@ void register_bench_fluid(CLI::App& bench, int* exit_code) {
   sub->add_option("--vertices", args->vertices, "all: every sphere is a vertex (YADE FlowEngine's work); coarse: coarse only, fines located and booked")
       ->check(CLI::IsMember({"all", "coarse"}));
   sub->add_option("--rcut", args->rcut, "radius cut between fines and coarse [m] (default: the bimodal gap)")->check(CLI::NonNegativeNumber);
-  sub->add_option("--backend", args->backend, "linear solver: cholmod, ldlt or cg")->check(CLI::IsMember({"cholmod", "ldlt", "cg"}));
+  sub->add_option("--backend", args->backend, "linear solver: auto (ldlt below 20,000 cells, cholmod above), cholmod, ldlt or cg")
+      ->check(CLI::IsMember({"auto", "cholmod", "ldlt", "cg"}));
+  sub->add_option("--container", args->container, "box (default) or cylinder (vertical, inscribed in the box)")
+      ->check(CLI::IsMember({"box", "cylinder"}));
   sub->add_option("--dp", args->dp, "pressure difference top - bottom [Pa]")->check(CLI::PositiveNumber);
   sub->callback([args, exit_code] {
     try {

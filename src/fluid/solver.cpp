@@ -18,6 +18,12 @@ using Vector = Eigen::VectorXd;
 // Above this many unknowns CHOLMOD's supernodal factorization wins even with
 // the reference BLAS; below, the simplicial one (measured, docs/benchmarks.md).
 constexpr int kSupernodalAbove = 40000;
+// Largest mass-balance error accepted from the stale-factor CG.
+constexpr double kStaleBalance = 1e-11;
+// Explicit scheme: refuse steps that need more sub-steps than this.
+constexpr double kMaxExplicitSubsteps = 1e7;
+// Auto: Eigen's simplicial LDL^T with AMD below, CHOLMOD above.
+constexpr int kCholmodAbove = 20000;
 
 double balance(double in, double out, double storage) {
   const double scale = std::max({std::abs(in), std::abs(out), std::abs(storage), 1e-300});
@@ -26,7 +32,8 @@ double balance(double in, double out, double storage) {
 }  // namespace
 
 struct PressureSolver::Impl {
-  LinearBackend backend;
+  LinearBackend requested = LinearBackend::Auto;
+  LinearBackend backend = LinearBackend::Auto;
   // Topology the pattern was built for.
   std::vector<int> face_a, face_b;
   int cells = -1;
@@ -51,6 +58,10 @@ struct PressureSolver::Impl {
 
   void build_pattern(const FlowNetwork& net) {
     const double t0 = now();
+    backend = requested;
+    if (backend == LinearBackend::Auto) {
+      backend = net.cells > kCholmodAbove ? LinearBackend::Cholmod : LinearBackend::EigenLDLT;
+    }
     cells = net.cells;
     face_a = net.face_a;
     face_b = net.face_b;
@@ -94,6 +105,11 @@ struct PressureSolver::Impl {
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_NATURAL;
         c.postorder = 0;
+      } else if (net.cells > kCholmodAbove) {
+        // Large 3D meshes: METIS always beats AMD here (1.16e9 vs 5.4e9
+        // flops on the large packing's coarse mesh), so skip CHOLMOD's AMD trial.
+        c.nmethods = 1;
+        c.method[0].ordering = CHOLMOD_METIS;
       }
       cholmod.analyzePattern(A);
       ++analyses;
@@ -125,12 +141,67 @@ struct PressureSolver::Impl {
   }
 
   // Solves A x = rhs (x: warm start in, solution out).
-  void solve(const Vector& rhs, Vector& x, StepResult& r) {
+  bool direct() const { return backend == LinearBackend::Cholmod || backend == LinearBackend::EigenLDLT; }
+
+  Vector factor_solve(const Vector& b) {
+    if (backend == LinearBackend::Cholmod) return cholmod.solve(b);
+    if (permuted) return ldlt_nat.solve(b);
+    return ldlt_amd.solve(b);
+  }
+
+  // Conjugate gradients on the current A, preconditioned by the factor of an
+  // earlier matrix of the same pattern (exact when A is unchanged, close while
+  // the mesh only moves). True when converged within max_it iterations.
+  bool stale_factor_pcg(const Vector& b, Vector& x, int max_it, double tol, int& its) {
+    const auto As = A.selfadjointView<Eigen::Lower>();
+    const double bnorm = b.norm();
+    its = 0;
+    if (bnorm == 0) {
+      x.setZero();
+      return true;
+    }
+    Vector res = b - As * x;
+    if (res.norm() <= tol * bnorm) return true;
+    Vector z = factor_solve(res), p = z, ap(b.size());
+    double rz = res.dot(z);
+    for (its = 1; its <= max_it; ++its) {
+      ap.noalias() = As * p;
+      const double alpha = rz / p.dot(ap);
+      x += alpha * p;
+      res -= alpha * ap;
+      if (res.norm() <= tol * bnorm) return true;
+      z = factor_solve(res);
+      const double rz_new = res.dot(z);
+      p = z + (rz_new / rz) * p;
+      rz = rz_new;
+    }
+    return false;
+  }
+
+  // Solves A x = rhs (x: warm start in, solution out).
+  // allow_stale: the stale-factor CG may be tried (the caller re-solves with
+  // false when its mass balance is not at round-off: the residual norm is
+  // relative to |rhs|, which huge wall-cell conductances can dominate).
+  void solve(const Vector& rhs, Vector& x, StepResult& r, bool allow_stale = true) {
     const double* v = A.valuePtr();
     const bool changed = !have_factor || factored.size() != static_cast<std::size_t>(A.nonZeros()) ||
                          !std::equal(factored.begin(), factored.end(), v);
     const double t0 = now();
+    used_stale = false;
+    if (allow_stale && changed && have_factor && direct() && stale_iterations > 0 && !refactor_next) {
+      Vector y = x;
+      int its = 0;
+      if (stale_factor_pcg(rhs, y, stale_iterations, stale_tolerance, its)) {
+        x = y;
+        r.iterations = its;
+        refactor_next = its > stale_iterations / 2;  // drifting: refresh the factor next time
+        used_stale = true;
+        times.solve = now() - t0;
+        return;
+      }
+    }
     if (changed) {
+      refactor_next = false;
       factored.assign(v, v + A.nonZeros());
       if (backend == LinearBackend::Cholmod) {
         cholmod.factorize(A);
@@ -151,10 +222,8 @@ struct PressureSolver::Impl {
     }
     const double t1 = now();
     times.factorize = t1 - t0;
-    if (backend == LinearBackend::Cholmod) {
-      x = cholmod.solve(rhs);
-    } else if (backend == LinearBackend::EigenLDLT) {
-      if (permuted) x = ldlt_nat.solve(rhs); else x = ldlt_amd.solve(rhs);
+    if (direct()) {
+      x = factor_solve(rhs);
     } else {
       cg.setTolerance(tolerance);
       x = cg.solveWithGuess(rhs, x);
@@ -163,10 +232,16 @@ struct PressureSolver::Impl {
     }
     times.solve = now() - t1;
   }
+  int stale_iterations = 20;
+  double stale_tolerance = 1e-13;
+  bool refactor_next = false;
+  bool used_stale = false;
   double tolerance = 1e-12;
 };
 
-PressureSolver::PressureSolver(LinearBackend backend) : impl_(std::make_unique<Impl>()) { impl_->backend = backend; }
+PressureSolver::PressureSolver(LinearBackend backend) : impl_(std::make_unique<Impl>()) {
+  impl_->requested = impl_->backend = backend;
+}
 PressureSolver::~PressureSolver() = default;
 PressureSolver::PressureSolver(PressureSolver&&) noexcept = default;
 PressureSolver& PressureSolver::operator=(PressureSolver&&) noexcept = default;
@@ -195,6 +270,7 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
   if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
   Impl& s = *impl_;
   s.tolerance = cg_tolerance;
+  s.stale_iterations = stale_factor_iterations;
   s.times = {};
   if (!s.same_topology(net)) s.build_pattern(net);
   std::vector<double> storage(net.cells);
@@ -209,16 +285,27 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
   for (int b = 0; b < net.boundary_faces(); ++b) {
     if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
   }
+  const Vector x0 = x;
+  const std::vector<double> p_old = p;
   StepResult r;
-  s.solve(rhs, x, r);
-  double st = 0;
-  for (int i = 0; i < net.cells; ++i) {
-    st += storage[i] * (x[q[i]] - p[i]) + (dvp_dt ? (*dvp_dt)[i] : 0.0);
-    p[i] = x[q[i]];
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (attempt == 1) {  // the stale-factor CG missed round-off balance: factorize
+      x = x0;
+      r = {};
+      s.solve(rhs, x, r, false);
+    } else {
+      s.solve(rhs, x, r);
+    }
+    double st = 0;
+    for (int i = 0; i < net.cells; ++i) {
+      st += storage[i] * (x[q[i]] - p_old[i]) + (dvp_dt ? (*dvp_dt)[i] : 0.0);
+      p[i] = x[q[i]];
+    }
+    boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
+    r.storage_rate = st;
+    r.balance_error = balance(r.inflow, r.outflow, st);
+    if (!s.used_stale || r.balance_error <= kStaleBalance) break;
   }
-  boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
-  r.storage_rate = st;
-  r.balance_error = balance(r.inflow, r.outflow, st);
   return r;
 }
 
@@ -229,6 +316,7 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
   if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
   Impl& s = *impl_;
   s.tolerance = cg_tolerance;
+  s.stale_iterations = stale_factor_iterations;
   s.times = {};
   if (!s.same_topology(net)) s.build_pattern(net);
   s.assemble(net, bc, nullptr);
@@ -238,11 +326,21 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
   for (int b = 0; b < net.boundary_faces(); ++b) {
     if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
   }
+  const Vector x0 = x;
   StepResult r;
-  s.solve(rhs, x, r);
-  for (int i = 0; i < net.cells; ++i) p[i] = x[q[i]];
-  boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
-  r.balance_error = balance(r.inflow, r.outflow, 0.0);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (attempt == 1) {  // the stale-factor CG missed round-off balance: factorize
+      x = x0;
+      r = {};
+      s.solve(rhs, x, r, false);
+    } else {
+      s.solve(rhs, x, r);
+    }
+    for (int i = 0; i < net.cells; ++i) p[i] = x[q[i]];
+    boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
+    r.balance_error = balance(r.inflow, r.outflow, 0.0);
+    if (!s.used_stale || r.balance_error <= kStaleBalance) break;
+  }
   return r;
 }
 
@@ -271,7 +369,13 @@ StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, dou
   // the pressure-borne mass and not to the whole water mass.
   const double rho0 = kWaterDensity0, c = beta * rho0;
   const double h_max = safety * explicit_stable_step(net, bc, beta);
-  const int n = std::max(1, static_cast<int>(std::ceil(dt / h_max - 1e-12)));
+  const double n_real = std::ceil(dt / h_max - 1e-12);
+  if (!(n_real <= kMaxExplicitSubsteps)) {
+    throw std::runtime_error("explicit fluid step: dt = " + std::to_string(dt) + " s needs " + std::to_string(n_real) +
+                             " sub-steps of the stability limit " + std::to_string(h_max) + " s (more than " +
+                             std::to_string(kMaxExplicitSubsteps) + "); use the implicit scheme");
+  }
+  const int n = std::max(1, static_cast<int>(n_real));
   const double h = dt / n;
   const int nc = net.cells;
   const std::vector<double>& vp0 = vp_begin ? *vp_begin : net.pore_volume;

@@ -4,8 +4,9 @@
 // boundary faces of prescribed surfaces adding g_b (p_i - p_surface).
 // - implicit_step: backward Euler, sparse SPD system, sparse Cholesky
 //   (CHOLMOD or Eigen) with the symbolic analysis kept while the topology is
-//   unchanged and the numeric factor kept while the matrix is unchanged;
-//   or warm-started preconditioned CG.
+//   unchanged and the numeric factor kept while the matrix is unchanged (and
+//   reused as a CG preconditioner while the mesh only moves); or warm-started
+//   incomplete-Cholesky CG.
 // - explicit_step: the thesis' mass form (M per cell, rho = M / V_p, p from
 //   the state equation, M += rho_upwind Q dt), automatic sub-stepping.
 // - steady: incompressible (beta = 0), needs a prescribed surface.
@@ -29,7 +30,7 @@ struct StepResult {
 
 class PressureSolver {
  public:
-  explicit PressureSolver(LinearBackend backend = LinearBackend::Cholmod);
+  explicit PressureSolver(LinearBackend backend = LinearBackend::Auto);
   ~PressureSolver();
   PressureSolver(PressureSolver&&) noexcept;
   PressureSolver& operator=(PressureSolver&&) noexcept;
@@ -41,10 +42,16 @@ class PressureSolver {
   // Incompressible steady state; p is the warm start for CG and the result.
   StepResult steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p);
 
-  LinearBackend backend() const;
+  LinearBackend backend() const;  // the backend in use (Auto resolved at the last pattern build)
   int analyses() const;        // symbolic analyses so far
   int factorizations() const;  // numeric factorizations so far
   double cg_tolerance = 1e-12; // relative residual for the CG backend
+  // Direct backends, same pattern, new values (moving mesh): first try CG
+  // preconditioned by the previous factor, warm-started from p, to a relative
+  // residual of 1e-13 in at most this many iterations; refactorize if it
+  // does not converge (or needed more than half of them last time). 0: always
+  // refactorize.
+  int stale_factor_iterations = 20;
   // Wall seconds of the last call's phases (0 when skipped).
   struct PhaseTimes { double analyze = 0, factorize = 0, solve = 0; };
   const PhaseTimes& last_times() const;
@@ -56,7 +63,9 @@ class PressureSolver {
 
 // Explicit step of length dt [s]: vp_begin are the pore volumes at the start
 // of the step (null: net.pore_volume throughout), linearly interpolated to
-// net.pore_volume over the sub-steps. rho = rho0 (1 + beta p).
+// net.pore_volume over the sub-steps. rho = rho0 (1 + beta p). Throws
+// std::runtime_error when dt needs more than 1e7 sub-steps (with water's
+// stiffness a pore-scale mesh allows ~1e-11 s: use the implicit scheme).
 StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
                          std::vector<double>& p, const std::vector<double>* vp_begin = nullptr,
                          double safety = 0.9);
