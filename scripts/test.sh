@@ -7,4 +7,5 @@ bash scripts/build.sh
 # Tests run side by side and some use 2 OpenMP threads: passive waiting keeps
 # an oversubscribed machine from spinning in barriers (results are unchanged).
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}  # CHOLMOD's BLAS, where OpenBLAS provides it
 ctest --test-dir build -LE long --output-on-failure --timeout 1500 -j "$(nproc)"

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   register_bench_dem(*bench, &exit_code);
   register_bench_fluid(*bench, &exit_code);
+  register_bench_coupled(*bench, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

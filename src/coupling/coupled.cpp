@@ -1,0 +1,101 @@
+#include "coupling/coupled.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <numbers>
+
+namespace dfmdem {
+
+CoupledModel::CoupledModel(DemEngine& dem, fluid::DfmSetup setup, CouplingOptions opt)
+    : dem_(dem), dfm_(std::move(setup)), opt_(opt) {
+  if (opt_.fluid_every < 1 || opt_.remesh_every < 1)
+    throw std::invalid_argument("coupling: fluid_every and remesh_every must be >= 1");
+}
+
+void CoupledModel::fluid_update(bool rebuild) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const ParticleStore& P = dem_.particles;
+  // Vertices and fines in id order: the order is stable across the engine's
+  // re-sorting, so a moved mesh keeps its vertex numbering.
+  std::vector<std::pair<std::int64_t, std::uint32_t>> coarse, fines;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    (P.kind[i] == Kind::Fine ? fines : coarse).push_back({P.id[i], static_cast<std::uint32_t>(i)});
+  std::sort(coarse.begin(), coarse.end());
+  std::sort(fines.begin(), fines.end());
+  std::vector<Vec3> vx, fx;
+  std::vector<double> vr, fr;
+  for (const auto& [id, i] : coarse) {
+    vx.push_back(P.x[i]);
+    vr.push_back(P.r[i]);
+  }
+  for (const auto& [id, i] : fines) {
+    fx.push_back(P.x[i]);
+    fr.push_back(P.r[i]);
+  }
+  const bool same_vertices = dfm_.mesh().particle_vertices == static_cast<int>(vx.size());
+  if (rebuild || !same_vertices || dfm_.mesh().cell_count() == 0) {
+    dfm_.rebuild(vx, vr, fx, fr);
+    ++stats_.rebuilds;
+  } else {
+    dfm_.move(vx, fx, fr);
+  }
+  const double dt_f = opt_.fluid_every * dem_.dt();
+  dfm_.solve(bc_, dt_f);
+  const fluid::CellVelocities cv = dfm_.velocities(bc_);
+  const std::vector<Vec3> fp = dfm_.coarse_forces(bc_);
+  const std::size_t nid = static_cast<std::size_t>(P.next_id());
+  u_by_id_.assign(nid, Vec3{});
+  fp_by_id_.assign(nid, Vec3{});
+  phi_by_id_.assign(nid, 1.0);
+  for (std::size_t k = 0; k < coarse.size(); ++k) fp_by_id_[coarse[k].first] = fp[k];
+  const std::vector<int>& cell = dfm_.fine_cells();
+  const std::vector<double>& phi = dfm_.medium().porosity;
+  for (std::size_t k = 0; k < fines.size(); ++k) {
+    const int c = cell[k];
+    if (c < 0) continue;
+    u_by_id_[fines[k].first] = cv.interstitial[c];
+    phi_by_id_[fines[k].first] = std::clamp(phi[c], 1e-3, 1.0);
+  }
+  ++stats_.fluid_steps;
+  stats_.last_update_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats_.fluid_wall_s += stats_.last_update_s;
+}
+
+void CoupledModel::apply_fluid_forces() {
+  ParticleStore& P = dem_.particles;
+  P.external_forces_active = true;
+  const Vec3 g = dem_.settings.gravity;
+  double re_max = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const std::int64_t id = P.id[i];
+    const double r = P.r[i];
+    Vec3 f = opt_.buoyancy ? buoyancy(opt_.fluid.density, 4.0 / 3.0 * std::numbers::pi * r * r * r, g) : Vec3{};
+    if (static_cast<std::size_t>(id) < u_by_id_.size()) {
+      if (P.kind[i] == Kind::Fine) {
+        const DragResult d = drag_force(opt_.drag, opt_.fluid, 2 * r, phi_by_id_[id], u_by_id_[id] - P.v[i]);
+        f += d.force;
+        re_max = std::max(re_max, d.reynolds);
+      } else {
+        f += fp_by_id_[id];
+      }
+    }
+    P.f_ext[i] = f;
+  }
+  stats_.re_max = re_max;
+}
+
+void CoupledModel::step() {
+  if (dem_steps_ % opt_.fluid_every == 0) {
+    const std::uint64_t fluid_step = dem_steps_ / opt_.fluid_every;
+    fluid_update(fluid_step % opt_.remesh_every == 0);
+  }
+  apply_fluid_forces();
+  dem_.step();
+  ++dem_steps_;
+}
+
+void CoupledModel::run(std::uint64_t dem_steps) {
+  for (std::uint64_t s = 0; s < dem_steps; ++s) step();
+}
+
+}  // namespace dfmdem

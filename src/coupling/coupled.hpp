@@ -1,0 +1,73 @@
+#pragma once
+// CoupledModel: one DEM engine and one Dynamic Fluid Mesh stepped together
+// (SPEC §6-7). The coarse particles are the mesh vertices; the fines are
+// booked into the cells holding their centres.
+//
+// Every DEM step: drag on each fine from the interstitial velocity and
+// porosity of its cell at the last fluid step (re-evaluated with the fine's
+// current velocity), buoyancy on every particle, the stored pressure force
+// on every coarse particle, then the DEM step itself.
+// Every `fluid_every` DEM steps: rebuild the mesh (every `remesh_every`
+// fluid steps, or when it is missing) or move it with the coarse particles,
+// re-book the fines, solve the pressure, refresh cell velocities and the
+// coarse pressure forces.
+#include <cstdint>
+#include <vector>
+
+#include "coupling/drag.hpp"
+#include "dem/engine.hpp"
+#include "fluid/boundary.hpp"
+#include "fluid/dfm.hpp"
+
+namespace dfmdem {
+
+struct CouplingOptions {
+  int fluid_every = 100;   // DEM steps per fluid step
+  int remesh_every = 1;    // fluid steps per mesh rebuild (between: the mesh moves)
+  DragModel drag = DragModel::DiFelice;
+  FluidProperties fluid;   // rho_f, mu_f for drag and buoyancy
+  bool buoyancy = true;
+};
+
+struct FluidStepStats {
+  std::uint64_t fluid_steps = 0, rebuilds = 0;
+  double re_max = 0;          // largest fine Reynolds number at the last DEM step [-]
+  double last_update_s = 0;   // wall time of the last fluid update [s]
+  double fluid_wall_s = 0;    // total wall time in fluid updates [s]
+};
+
+class CoupledModel {
+ public:
+  CoupledModel(DemEngine& dem, fluid::DfmSetup setup, CouplingOptions opt);
+
+  // Pressure boundary conditions used from the next fluid step on.
+  void set_boundary(const fluid::BoundaryPressure& bc) { bc_ = bc; }
+  // One DEM step, with a fluid step first when it is due.
+  void step();
+  void run(std::uint64_t dem_steps);
+  // Fluid update now (mesh, fines, solve, velocities, coarse forces).
+  void fluid_update(bool rebuild);
+
+  const fluid::DfmFluid& fluid() const { return dfm_; }
+  const FluidStepStats& stats() const { return stats_; }
+  // Fluid state seen by particle `id` at the last fluid step (fines: their
+  // cell's interstitial velocity and porosity; coarse: the pressure force).
+  Vec3 cell_velocity_of(std::int64_t id) const { return u_by_id_.at(id); }
+  double porosity_of(std::int64_t id) const { return phi_by_id_.at(id); }
+  Vec3 pressure_force_of(std::int64_t id) const { return fp_by_id_.at(id); }
+
+ private:
+  void apply_fluid_forces();
+
+  DemEngine& dem_;
+  fluid::DfmFluid dfm_;
+  CouplingOptions opt_;
+  fluid::BoundaryPressure bc_;
+  std::uint64_t dem_steps_ = 0;
+  FluidStepStats stats_;
+  // Per stable particle id (sized to next_id()).
+  std::vector<Vec3> u_by_id_, fp_by_id_;
+  std::vector<double> phi_by_id_;
+};
+
+}  // namespace dfmdem

@@ -1,0 +1,65 @@
+// CoupledModel wiring: on the frozen ch3 packing with 10 kPa top / 0 bottom,
+// the pressure forces on the coarse skeleton push along the flow with the
+// magnitude of -V grad p of a near-linear field, the fines' cells carry a
+// downward flow, and their drag points along it.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <numbers>
+
+#include "coupling/coupled.hpp"
+#include "dem/benchmark_setup.hpp"
+
+namespace dfmdem {
+namespace {
+
+TEST(CoupledModel, PressureForcesAndFineVelocitiesFollowTheFlow) {
+  ProtocolOptions p;
+  p.box = Vec3{0.01, 0.01, 0.02};
+  DemEngine e = make_protocol_engine(DFMDEM_SHARED_DIR "/bench/packing-ch3.txt", p);
+  for (std::size_t i = 0; i < e.particles.size(); ++i) e.particles.set_flags(i, kFixed | kNoRotate);
+  fluid::DfmSetup setup;
+  setup.container = fluid::Container::box({0, 0, 0}, *p.box);
+  setup.options = fluid::fluid_preset("dfmdem");
+  setup.options.scheme = fluid::Scheme::Steady;
+  CoupledModel model(e, setup, CouplingOptions{});
+  const double dp = 1e4, L = 0.02;
+  model.set_boundary(fluid::BoundaryPressure::top_bottom(dp, 0.0));
+  model.fluid_update(true);
+
+  double Fz = 0, Vc = 0;
+  double uz = 0;
+  std::size_t fines = 0, down = 0;
+  for (std::size_t i = 0; i < e.particles.size(); ++i) {
+    const std::int64_t id = e.particles.id[i];
+    if (e.particles.kind[i] == Kind::Coarse) {
+      Fz += model.pressure_force_of(id).z;
+      Vc += 4.0 / 3.0 * std::numbers::pi * std::pow(e.particles.r[i], 3);
+    } else {
+      uz += model.cell_velocity_of(id).z;
+      ++fines;
+      down += model.cell_velocity_of(id).z < 0;
+    }
+  }
+  // -V grad p with grad p = dp / L (pressure rises towards the top inlet).
+  const double expected = -Vc * dp / L;
+  std::printf("coarse pressure force / (-V dp/L) = %.4f\n", Fz / expected);
+  EXPECT_LT(Fz, 0.0);
+  EXPECT_NEAR(Fz / expected, 1.0, 0.25) << "sum of coarse pressure forces " << Fz << " N, -V dp/L " << expected;
+  EXPECT_LT(uz / fines, 0.0);
+  EXPECT_GT(down, fines * 3 / 4);  // most fines sit in cells flowing downwards
+
+  // One coupled step: fines get drag along the flow (plus buoyancy, up).
+  model.step();
+  double drag_z = 0;
+  for (std::size_t i = 0; i < e.particles.size(); ++i)
+    if (e.particles.kind[i] == Kind::Fine) {
+      const double V = 4.0 / 3.0 * std::numbers::pi * std::pow(e.particles.r[i], 3);
+      drag_z += e.particles.f_ext[i].z - 999.75 * V * 9.81;  // remove the buoyancy
+    }
+  EXPECT_LT(drag_z, 0.0);
+  EXPECT_EQ(model.stats().fluid_steps, 2u);  // the step was due a fluid update (step 0 of 100)
+}
+
+}  // namespace
+}  // namespace dfmdem
