@@ -16,11 +16,14 @@ DragResult drag_force(DragModel model, const FluidProperties& f, double d, doubl
   const double k = f.density * d * phi_re / f.viscosity;
   const double re = k * speed;
   // C_d |w| with C_d = (0.63 + 4.8 / sqrt(Re))^2 (DallaValle; erratum 3: the square).
-  const double cd_w = std::pow(0.63 * std::sqrt(speed) + 4.8 / std::sqrt(k), 2);
+  const double root = 0.63 * std::sqrt(speed) + 4.8 / std::sqrt(k);
+  const double cd_w = root * root;
   // chi = 3.7 - 0.65 exp(-(1.5 - log10 Re)^2 / 2) (erratum 4: log10); chi -> 3.7 as Re -> 0.
-  const double chi = re > 0 ? 3.7 - 0.65 * std::exp(-0.5 * std::pow(1.5 - std::log10(re), 2)) : 3.7;
+  const double lg = re > 0 ? 1.5 - std::log10(re) : 0.0;
+  const double chi = re > 0 ? 3.7 - 0.65 * std::exp(-0.5 * lg * lg) : 3.7;
   const double area = 0.25 * std::numbers::pi * d * d;
-  const double phi_factor = (model == DragModel::DiFelice ? phi * phi : 1.0) * std::pow(phi, -chi);
+  const double phi_factor =
+      (model == DragModel::DiFelice ? phi * phi : 1.0) * (phi < 1.0 ? std::exp(-chi * std::log(phi)) : 1.0);
   // Erratum 2: along the fluid velocity relative to the particle.
   return {(0.5 * cd_w * f.density * area * phi_factor) * w, re};
 }
