@@ -176,7 +176,7 @@ int run_seepage_scenario(const std::string& scenario_path, const std::string& ou
                         r.blocks.empty() ? 0.0 : r.blocks.back().time, r.wall_s);
       os << fmt::format("  \"threads\": 1,\n  \"seed\": 0,\n  \"dfmdem_version\": \"{}\"\n}}\n", dfmdem::kVersion);
     });
-    const std::string script = std::string(DFMDEM_SOURCE_DIR) + "/scripts/plot_seepage_profile.py";
+    const std::string script = std::string(DFMDEM_SOURCE_DIR) + "/python/plot_seepage_profile.py";
     const std::string cmd = fmt::format("\"{}\" \"{}\" \"{}\"", DFMDEM_PYTHON, script, out_dir);
     if (std::system(cmd.c_str()) != 0) {
       fmt::print(stderr, "dfmdem run: plotting failed: {}\n", cmd);

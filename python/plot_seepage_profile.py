@@ -2,7 +2,7 @@
 """Plots a seepage run's pressure profiles (profile.csv) against the analytic
 solution (profile_analytic.csv): RUN_DIR/plots/profile.png.
 
-Usage: /usr/bin/python3 scripts/plot_seepage_profile.py RUN_DIR
+Usage: /usr/bin/python3 python/plot_seepage_profile.py RUN_DIR
 """
 import csv
 import os
