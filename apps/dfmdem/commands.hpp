@@ -17,6 +17,7 @@ void register_bench_dem(CLI::App& bench, int* exit_code);    // cmd_bench_dem.cp
 void register_bench_fluid(CLI::App& bench, int* exit_code);  // cmd_fluid.cpp
 void register_specimen(CLI::App& app, int* exit_code);       // cmd_specimen.cpp
 void register_bench_coupled(CLI::App& bench, int* exit_code);  // cmd_bench_coupled.cpp
+void register_describe(CLI::App& app, int* exit_code);          // cmd_describe.cpp
 
 // Runs a fluid-only scenario ([simulation] kind = "seepage", e.g. S1); called
 // by `dfmdem run`. Returns an exit code.                        // cmd_fluid.cpp

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   int exit_code = kExitOk;
   register_run(app, &exit_code);
   register_specimen(app, &exit_code);
+  register_describe(app, &exit_code);
   auto* bench = app.add_subcommand("bench", "performance benchmarks (shared/bench protocol)");
   bench->require_subcommand(1);
   register_bench_dem(*bench, &exit_code);

@@ -70,17 +70,29 @@ bool make_plots(const std::string& plot_script, const std::string& run_dir) {
   return true;
 }
 
+DemRunSpec read_dem_run(ScenarioReader& reader) {
+  Section root = reader.root();
+  DemRunSpec spec;
+  spec.sim = read_simulation(root.sub("simulation"));
+  spec.box = read_container(root.sub("container"));
+  spec.materials = read_materials(root);
+  spec.cloud = read_cloud(root, spec.materials);
+  spec.dem = read_dem_settings(root.sub("dem"), spec.sim.threads);
+  spec.run = read_run(root.sub("run"));
+  root.finish();
+  return spec;
+}
+
 RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir,
                             const std::string& plot_script) {
   // --- read everything first: bad input fails before any output is written
-  Section root = reader.root();
-  const SimulationSpec sim = read_simulation(root.sub("simulation"));
-  const ContainerSpec box = read_container(root.sub("container"));
-  const auto mats = read_materials(root);
-  const auto cloud = read_cloud(root, mats);
-  DemSettings dem = read_dem_settings(root.sub("dem"), sim.threads);
-  const RunSpec run = read_run(root.sub("run"));
-  root.finish();
+  const DemRunSpec spec = read_dem_run(reader);
+  const SimulationSpec& sim = spec.sim;
+  const ContainerSpec& box = spec.box;
+  const auto& mats = spec.materials;
+  const auto& cloud = spec.cloud;
+  DemSettings dem = spec.dem;
+  const RunSpec& run = spec.run;
   if (cloud.empty())
     throw ScenarioError(reader.file() + ": a \"dem\" run needs at least one [[cloud]] class");
 

@@ -4,6 +4,8 @@
 // summary.json, timeseries.csv, layers.csv, vtk/ (particles + walls, .pvd), plots/.
 #include <string>
 
+#include "io/run_scenario.hpp"
+#include "io/scenario_common.hpp"
 #include "io/scenario_reader.hpp"
 
 namespace dfmdem {
@@ -12,6 +14,17 @@ struct RunOutcome {
   double sim_time = 0, wall_time = 0;
   std::uint64_t steps = 0;
 };
+
+// Every section of a "dem" scenario, read and checked (unknown keys are errors).
+struct DemRunSpec {
+  SimulationSpec sim;
+  ContainerSpec box;
+  std::vector<MaterialSpec> materials;
+  std::vector<CloudClass> cloud;
+  DemSettings dem;
+  RunSpec run;
+};
+DemRunSpec read_dem_run(ScenarioReader& reader);
 
 // Reads every section of the scenario (unknown keys are errors), runs it and
 // writes its outputs into out_dir. Throws ScenarioError / std::invalid_argument

@@ -89,7 +89,7 @@ std::vector<MaterialSpec> read_materials(Section root) {
     } else {
       m.kn = s.number("kn", 1e6, "N/m", 1e-3, 1e15,
                       "normal stiffness of one particle (series rule between two)");
-      m.kt = s.number("kt", 0.5 * m.kn, "N/m", 0, 1e15, "tangential stiffness of one particle");
+      m.kt = s.number("kt", 0.5 * m.kn, "N/m", 0, 1e15, "tangential stiffness of one particle (default: kn / 2)");
     }
     m.friction = s.number("friction", 0.5, "-", 0, 10, "Coulomb friction coefficient mu");
     m.restitution = s.number("restitution", 1.0, "-", 1e-6, 1,

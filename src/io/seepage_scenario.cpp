@@ -6,6 +6,10 @@ namespace dfmdem {
 
 SeepageScenario read_seepage_scenario(const std::string& path) {
   ScenarioReader reader = ScenarioReader::from_file(path);
+  return read_seepage_scenario(reader);
+}
+
+SeepageScenario read_seepage_scenario(ScenarioReader& reader) {
   Section root = reader.root();
   SeepageScenario s;
   fluid::SeepageSpec& sp = s.spec;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "fluid/seepage.hpp"
+#include "io/scenario_reader.hpp"
 
 namespace dfmdem {
 
@@ -22,5 +23,6 @@ struct SeepageScenario {
 };
 
 SeepageScenario read_seepage_scenario(const std::string& path);
+SeepageScenario read_seepage_scenario(ScenarioReader& reader);
 
 }  // namespace dfmdem
