@@ -104,7 +104,7 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
   p.place_solid_fraction = s.number("place_solid_fraction", p.place_solid_fraction, "-", 0.01, 0.45,
       "grow: solid fraction of the random placement at reduced radius");
   p.grow_friction = s.number("grow_friction", p.grow_friction, "-", 0, 10, "grow: friction while the radii grow");
-  p.grow_rate = s.number("grow_rate", p.grow_rate, "-", 1e-8, 1e-2, "grow: largest relative radius increase per step");
+  p.grow_rate = s.number("grow_rate", p.grow_rate, "-", 1e-8, 1e-2, "grow: largest relative radius increase per step (the fines stage of coarse-first: 5 x)");
   p.coarse_first = s.choice("grow_order", "coarse-first", {"coarse-first", "together"},
       "grow: \"coarse-first\" grows the coarse skeleton with the fines at half size in its pores, then the fines; "
       "\"together\" grows all radii alike") == "coarse-first";

@@ -71,7 +71,7 @@ class Generator {
   void set_materials(double friction_override, bool generation_dashpot);
   void prepare_generation(double zeta);
   void set_damping(double zeta);
-  double grow(int kind);              // returns the radius scale reached (1: done)
+  double grow(int kind, double rate);  // returns the radius scale reached (1: done)
   double porosity_now(int kind) const;
   void grow_attempt(double n0);
   void relax(const std::string& phase, std::uint64_t min_steps);
@@ -185,7 +185,7 @@ double Generator::porosity_now(int kind) const {
 // Radius growth of the spheres of `kind` (-1: all): grow while every overlap
 // is below grow_overlap; stop at the true radii or when the packing jams (the
 // porosity falls by less than 5e-4 over 20,000 steps). Returns the scale reached.
-double Generator::grow(int kind) {
+double Generator::grow(int kind, double rate) {
   auto& P = e_.particles;
   std::size_t first = 0;
   while (first < P.size() && kind >= 0 && static_cast<int>(P.kind[first]) != kind) ++first;
@@ -201,7 +201,7 @@ double Generator::grow(int kind) {
     st_.steps_grow += kCheck;
     const OverlapStats ov = overlap_stats(e_);
     if (ov.max_rel < sp_.grow_overlap) {
-      const double s_new = std::min(1.0, s * (1.0 + sp_.grow_rate * kCheck));
+      const double s_new = std::min(1.0, s * (1.0 + rate * kCheck));
       e_.scale_radii(s_new / s, kind);
       s = s_new;
     }
@@ -309,12 +309,14 @@ void Generator::grow_attempt(double n0) {
   int jam_kind = -1;
   if (sp_.coarse_first) {
     e_.scale_radii(0.5, static_cast<int>(Kind::Fine));  // fines at half their placed size while the skeleton forms
-    s = grow(static_cast<int>(Kind::Coarse));
-    if (s >= 1.0) s = grow(static_cast<int>(Kind::Fine));
+    s = grow(static_cast<int>(Kind::Coarse), sp_.grow_rate);
+    // Fines grow in the skeleton's pores: most have room, so a faster cap
+    // (the overlap pause still holds them back where they touch).
+    if (s >= 1.0) s = grow(static_cast<int>(Kind::Fine), 5 * sp_.grow_rate);
     else jam_kind = static_cast<int>(Kind::Coarse);
     if (s < 1.0 && jam_kind < 0) jam_kind = static_cast<int>(Kind::Fine);
   } else {
-    s = grow(-1);
+    s = grow(-1, sp_.grow_rate);
   }
   double densest = porosity_now(jam_kind);
   if (s >= 1.0) {
@@ -332,7 +334,7 @@ void Generator::grow_attempt(double n0) {
   }
   throw UnreachablePorosity(
       fmt::format("{}: [specimen] porosity = {:.4f} is not reachable: the radius growth jammed at radius scale {:.4f} "
-                  "({}), i.e. at porosity {:.4f}, the densest this generator reached for this grading and container. "
+                  "({}), i.e. at porosity {:.4f} (spheres not grown yet counted at full size), the densest this generator reached for this grading and container. "
                   "Hint: set porosity >= {:.3f}, or porosity = \"densest\"; a lower grow_friction (now {}) or "
                   "grow_rate (now {:.2g}) packs slightly denser.",
                   sc_.file, n0, s, jam_kind < 0 ? "all spheres" : kind_name(static_cast<Kind>(jam_kind)), densest,
