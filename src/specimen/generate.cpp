@@ -153,20 +153,10 @@ void Generator::set_materials(double friction_override, bool generation_dashpot)
   }
 }
 
-// Global viscous damping eta = 2 zeta sqrt(m k) per particle. Under gravity
-// the rate eta/m is capped at kFallRateCap, so that light, stiff particles
-// (fines) are not held floating in the pores: their free-fall terminal
-// velocity g m / eta stays above ~0.1 m/s.
-constexpr double kFallRateCap = 100.0;  // [1/s]
-
 void Generator::set_damping(double zeta) {
   auto& P = e_.particles;
-  const bool gravity = norm2(e_.settings.gravity) > 0;
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    double eta = 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn);
-    if (gravity) eta = std::min(eta, kFallRateCap * P.m[i]);
-    P.eta[i] = eta;
-  }
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.eta[i] = 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn);
 }
 
 void Generator::prepare_generation(double zeta) {
