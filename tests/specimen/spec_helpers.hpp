@@ -17,6 +17,7 @@ struct Checked {
   double max_overlap_rel = 0;   // pairs and walls, relative to the smaller radius
   std::vector<double> layer_share;  // fines mass per layer, bottom up
   std::size_t coarse = 0, fine = 0;
+  std::size_t touching_pairs = 0;  // pairs with d < r_i + r_j
 };
 
 inline Checked check_specimen(const Specimen& s, const SpecimenScenario& sc, int layers = 5) {
@@ -53,6 +54,7 @@ inline Checked check_specimen(const Specimen& s, const SpecimenScenario& sc, int
       const double rs = P.r[i] + P.r[j];
       const double d2 = norm2(P.x[j] - P.x[i]);
       if (d2 >= rs * rs) continue;
+      ++c.touching_pairs;
       c.max_overlap_rel = std::max(c.max_overlap_rel, (rs - std::sqrt(d2)) / std::min(P.r[i], P.r[j]));
     }
   }

@@ -72,7 +72,11 @@ TEST(Generate, GrowMethodMeetsPorosityFinesEquilibriumAndOverlap) {
   EXPECT_NEAR(r.fines_content, c.fines_content, 1e-12);
   EXPECT_NEAR(r.overlap.max_rel, c.max_overlap_rel, 1e-9);
   EXPECT_EQ(r.count_fine, c.fine);
-  EXPECT_GT(r.coordination, 0.5);
+  // Coordination from the geometry (contacts of the last force evaluation
+  // against overlaps at the final positions: a few may differ).
+  const double z = 2.0 * static_cast<double>(c.touching_pairs) / static_cast<double>(c.coarse + c.fine);
+  EXPECT_GT(z, 0.0);
+  EXPECT_NEAR(r.coordination / z, 1.0, 0.02);
 }
 
 TEST(Generate, SameSeedSameSpecimenBitForBit) {
