@@ -8,8 +8,8 @@
 
 #include "commands.hpp"
 #include "io/specimen_scenario.hpp"
-#include "specimen/generate.hpp"
-#include "specimen/output.hpp"
+#include "coupling/specimen_generate.hpp"
+#include "coupling/specimen_output.hpp"
 
 namespace dfmdem::cli {
 

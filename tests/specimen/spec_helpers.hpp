@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "io/specimen_scenario.hpp"
-#include "specimen/generate.hpp"
+#include "coupling/specimen_generate.hpp"
 
 namespace dfmdem::test {
 

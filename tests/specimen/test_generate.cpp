@@ -6,7 +6,7 @@
 #include "io/packing.hpp"
 #include "spec_helpers.hpp"
 #include "specimen/grading.hpp"
-#include "specimen/report.hpp"
+#include "coupling/specimen_report.hpp"
 
 namespace dfmdem {
 namespace {

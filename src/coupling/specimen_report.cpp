@@ -1,4 +1,4 @@
-#include "specimen/report.hpp"
+#include "coupling/specimen_report.hpp"
 
 #include <algorithm>
 #include <cmath>

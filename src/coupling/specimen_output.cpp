@@ -1,4 +1,4 @@
-#include "specimen/output.hpp"
+#include "coupling/specimen_output.hpp"
 
 #include <algorithm>
 #include <numeric>

@@ -4,8 +4,8 @@
 #include <string>
 
 #include "io/json_writer.hpp"
-#include "specimen/generate.hpp"
-#include "specimen/report.hpp"
+#include "coupling/specimen_generate.hpp"
+#include "coupling/specimen_report.hpp"
 
 namespace dfmdem {
 

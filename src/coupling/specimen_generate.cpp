@@ -1,4 +1,4 @@
-#include "specimen/generate.hpp"
+#include "coupling/specimen_generate.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,7 +11,7 @@
 #include "io/packing.hpp"
 #include "specimen/grading.hpp"
 #include "specimen/placement.hpp"
-#include "specimen/report.hpp"
+#include "coupling/specimen_report.hpp"
 
 namespace dfmdem {
 
