@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -63,6 +64,7 @@ bool make_plots(const std::string& plot_script, const std::string& run_dir) {
     return false;
   }
   const std::string cmd = fmt::format("{} '{}' '{}'", DFMDEM_PYTHON_EXE, plot_script, run_dir);
+  std::fflush(stdout);  // our lines first, then the script's
   if (std::system(cmd.c_str()) != 0) {
     fmt::print(stderr, "warning: `{}` failed; no plots written (needs python3-matplotlib)\n", cmd);
     return false;
