@@ -148,4 +148,26 @@ TEST(Cli, BenchDemPrintsTheProtocolResultLine) {
   EXPECT_NE(r.output.find(" contacts="), std::string::npos);
 }
 
+TEST(Cli, DescribeListsTheKeysWithUnitsAndRanges) {
+  const Result all = run(std::string(DFMDEM_CLI) + " describe");
+  ASSERT_EQ(all.code, 0) << all.output;
+  for (const char* s : {"[simulation]", "[container]", "[materials[]]", "[dem]", "[run]", "[fluid]", "damping",
+                        "fraction of optimal damping"})
+    EXPECT_NE(all.output.find(s), std::string::npos) << s;
+  const Result dem = run(std::string(DFMDEM_CLI) + " describe dem");
+  ASSERT_EQ(dem.code, 0);
+  EXPECT_EQ(dem.output.find("[container]"), std::string::npos);
+  EXPECT_NE(dem.output.find("skin"), std::string::npos);
+  EXPECT_EQ(run(std::string(DFMDEM_CLI) + " describe nosuchsection").code, 2);
+}
+
+TEST(Cli, BenchCoupledPrintsItsResultLine) {
+  const Result r = run(std::string(DFMDEM_CLI) + " bench coupled --packing " DFMDEM_SHARED_DIR
+                       "/bench/packing-ch3.txt --steps 20 --remesh-every 10 --fluid-every 10 --box 0.01 0.01 0.02");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("RESULT tool=dfmdem kind=coupled N=4735 steps=20 loop_s="), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" ms_per_step="), std::string::npos);
+  EXPECT_NE(r.output.find("2 fluid steps (2 rebuilds)"), std::string::npos) << r.output;
+}
+
 }  // namespace
