@@ -30,22 +30,15 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
   in.virtual_radius = setup_.options.virtual_radius_factor * mean_r;
   TetMesh fresh = triangulate(in);
   timings_.triangulate = seconds_since(t0);
-  if (mesh_.cell_count() > 0 && !p_.empty() && mesh_.particle_vertices == static_cast<int>(vx.size())) {
-    // Old mesh moved to the current positions, then its state -> new cells.
-    const double tri = timings_.triangulate;
-    move(vx, fx, fr);
-    timings_.triangulate = tri;
-    t0 = std::chrono::steady_clock::now();
-    const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
-    const CellGeometry new_cells = cell_geometry(fresh, setup_.options.porosity_min);
-    p_ = transfer_pressure(mesh_, cells_, p_old, new_cells.centroid, setup_.options.transfer);
-    mesh_ = std::move(fresh);
-    timings_.geometry = seconds_since(t0);
-    refresh_medium(fx, fr, true);
-    transfer_ = transfer_report(vp_old, p_old, medium_.pore_volume, p_, setup_.options.compressibility);
-  } else if (mesh_.cell_count() > 0 && !p_.empty()) {
-    // Vertex set changed (particles removed or added): transfer from the old
-    // mesh as it was last moved.
+  if (mesh_.cell_count() > 0 && !p_.empty()) {
+    // Transfer the state of the old mesh to the new cells. With the same
+    // vertex set the old mesh is first moved to the current positions; when
+    // particles were removed or added it is taken as it was last moved.
+    if (mesh_.particle_vertices == static_cast<int>(vx.size())) {
+      const double tri = timings_.triangulate;
+      move(vx, fx, fr);
+      timings_.triangulate = tri;
+    }
     t0 = std::chrono::steady_clock::now();
     const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
     const CellGeometry new_cells = cell_geometry(fresh, setup_.options.porosity_min);
