@@ -13,6 +13,7 @@
 #include "io/run_scenario.hpp"
 #include "io/seepage_scenario.hpp"
 #include "io/specimen_scenario.hpp"
+#include "io/suffusion_scenario.hpp"
 
 namespace dfmdem::cli {
 
@@ -29,8 +30,13 @@ std::vector<KeyDoc> collect_key_docs() {
     }
   };
   {
-    ScenarioReader r = ScenarioReader::from_string(default_scenario_toml(), "<embedded default>");
+    ScenarioReader r = ScenarioReader::from_string(dem_example_scenario_toml(), "<dem example>");
     read_dem_run(r);
+    take(r);
+  }
+  {
+    ScenarioReader r = ScenarioReader::from_string(default_scenario_toml(), "<embedded default>");
+    read_suffusion_scenario(r);
     take(r);
   }
   const std::string dir = std::string(DFMDEM_SOURCE_DIR) + "/scenarios/";
@@ -44,7 +50,7 @@ std::vector<KeyDoc> collect_key_docs() {
     if (std::filesystem::exists(dir + f)) {
       ScenarioReader r = ScenarioReader::from_file(dir + f);
       try {
-        read_specimen_scenario(r);
+        read_suffusion_scenario(r);
       } catch (const std::exception&) {
         // keys read before a failure are still recorded
       }

@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "commands.hpp"
 #include "coupling/dem_run.hpp"
+#include "coupling/suffusion_run.hpp"
 #include "io/run_scenario.hpp"
 #include "io/scenario_reader.hpp"
 
@@ -32,15 +35,31 @@ std::string scenario_kind(const std::string& path) {
   return sim.choice("kind", "dem", {"dem", "seepage", "suffusion"});
 }
 
-int run_command(const std::string& scenario, const std::string& out) {
+std::string scenario_text(const std::string& path) {
+  if (path.empty()) return default_scenario_toml();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(fmt::format("cannot read scenario file {}", path));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run_command(const std::string& scenario, const std::string& out, const std::string& restart) {
   try {
+    SuffusionRunOptions so;
+    so.plot_script = plot_script();
+    if (!restart.empty()) {
+      if (!scenario.empty())
+        throw ScenarioError("--restart continues the scenario stored in the checkpoint; give no scenario file");
+      restart_suffusion_run(restart, out, so);
+      return kExitOk;
+    }
     const std::string kind = scenario_kind(scenario);
     if (kind == "seepage") return run_seepage_scenario(scenario, out);
     if (kind == "suffusion") {
-      fmt::print(stderr,
-                 "{}: kind = \"suffusion\" runs need the fluid coupling, which is not built yet\n",
-                 scenario);
-      return kExitRuntime;
+      run_suffusion_scenario(scenario_text(scenario), scenario.empty() ? "<embedded default scenario>" : scenario,
+                             out, so);
+      return kExitOk;
     }
     ScenarioReader r = open_scenario(scenario);
     run_dem_scenario(r, out, plot_script());
@@ -62,10 +81,13 @@ int run_command(const std::string& scenario, const std::string& out) {
 
 void register_run(CLI::App& app, int* exit_code) {
   auto* sub = app.add_subcommand("run", "run a scenario (no file: the embedded default)");
-  static std::string scenario, out = "runs/default";
+  static std::string scenario, out = "runs/default", restart;
   sub->add_option("scenario", scenario, "scenario file (TOML); omitted: the embedded default");
   sub->add_option("--out", out, "run directory (created; files in it are replaced)");
-  sub->callback([exit_code] { *exit_code = run_command(scenario, out); });
+  sub->add_option("--restart", restart,
+                  "continue from a checkpoint (DIR/checkpoints/*.ckpt) in the run directory --out")
+      ->check(CLI::ExistingFile);
+  sub->callback([exit_code] { *exit_code = run_command(scenario, out, restart); });
 
   auto* plot = app.add_subcommand("plot", "(re)draw the PNG plots of a run directory");
   static std::string dir;

@@ -40,8 +40,9 @@ void CoupledModel::fluid_update(bool rebuild) {
     dfm_.move(vx, fx, fr);
   }
   const double dt_f = opt_.fluid_every * dem_.dt();
-  dfm_.solve(bc_, dt_f);
-  const fluid::CellVelocities cv = dfm_.velocities(bc_);
+  stats_.last_solve = dfm_.solve(bc_, dt_f);
+  cv_ = dfm_.velocities(bc_);
+  const fluid::CellVelocities& cv = cv_;
   const std::vector<Vec3> fp = dfm_.coarse_forces(bc_);
   const std::size_t nid = static_cast<std::size_t>(P.next_id());
   u_by_id_.assign(nid, Vec3{});
@@ -56,36 +57,74 @@ void CoupledModel::fluid_update(bool rebuild) {
     u_by_id_[fines[k].first] = cv.interstitial[c];
     phi_by_id_[fines[k].first] = std::clamp(phi[c], 1e-3, 1.0);
   }
+  refresh_particle_terms();
+  updated_at_ = dem_steps_;
   ++stats_.fluid_steps;
   stats_.last_update_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stats_.fluid_wall_s += stats_.last_update_s;
 }
 
-void CoupledModel::apply_fluid_forces() {
-  ParticleStore& P = dem_.particles;
-  P.external_forces_active = true;
+void CoupledModel::refresh_particle_terms() {
+  const ParticleStore& P = dem_.particles;
   const Vec3 g = dem_.settings.gravity;
-  double re_max = 0;
+  const std::size_t nid = u_by_id_.size();
+  f_base_by_id_.assign(nid, Vec3{});
+  drag_by_id_.assign(nid, DragCoefficients{});
   for (std::size_t i = 0; i < P.size(); ++i) {
-    const std::int64_t id = P.id[i];
+    const auto id = static_cast<std::size_t>(P.id[i]);
+    if (id >= nid) continue;
     const double r = P.r[i];
     Vec3 f = opt_.buoyancy ? buoyancy(opt_.fluid.density, 4.0 / 3.0 * std::numbers::pi * r * r * r, g) : Vec3{};
-    if (static_cast<std::size_t>(id) < u_by_id_.size()) {
-      if (P.kind[i] == Kind::Fine) {
-        const DragResult d = drag_force(opt_.drag, opt_.fluid, 2 * r, phi_by_id_[id], u_by_id_[id] - P.v[i]);
-        f += d.force;
-        re_max = std::max(re_max, d.reynolds);
-      } else {
-        f += fp_by_id_[id];
-      }
+    if (P.kind[i] == Kind::Fine)
+      drag_by_id_[id] = drag_coefficients(opt_.drag, opt_.fluid, 2 * r, phi_by_id_[id]);
+    else
+      f += fp_by_id_[id];
+    f_base_by_id_[id] = f;
+  }
+}
+
+void CoupledModel::apply_fluid_forces() {
+  const auto t0 = std::chrono::steady_clock::now();
+  ParticleStore& P = dem_.particles;
+  P.external_forces_active = true;
+  const std::size_t nid = f_base_by_id_.size();
+  double re_max = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const auto id = static_cast<std::size_t>(P.id[i]);
+    if (id >= nid) {
+      P.f_ext[i] = Vec3{};
+      continue;
+    }
+    Vec3 f = f_base_by_id_[id];
+    if (P.kind[i] == Kind::Fine) {
+      const DragResult d = drag_by_id_[id].force(u_by_id_[id] - P.v[i]);
+      f += d.force;
+      re_max = std::max(re_max, d.reynolds);
     }
     P.f_ext[i] = f;
   }
   stats_.re_max = re_max;
+  stats_.drag_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+CoupledModel::State CoupledModel::state() const {
+  return {dem_steps_, updated_at_, stats_, bc_, u_by_id_, fp_by_id_, phi_by_id_};
+}
+
+void CoupledModel::restore(const State& s) {
+  dem_steps_ = s.dem_steps;
+  updated_at_ = s.updated_at;
+  stats_ = s.stats;
+  bc_ = s.bc;
+  u_by_id_ = s.u_by_id;
+  fp_by_id_ = s.fp_by_id;
+  phi_by_id_ = s.phi_by_id;
+  refresh_particle_terms();
+  if (dfm_.mesh().cell_count() > 0) cv_ = dfm_.velocities(bc_);
 }
 
 void CoupledModel::step() {
-  if (dem_steps_ % opt_.fluid_every == 0) {
+  if (fluid_due()) {
     const std::uint64_t fluid_step = dem_steps_ / opt_.fluid_every;
     fluid_update(fluid_step % opt_.remesh_every == 0);
   }

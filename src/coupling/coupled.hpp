@@ -31,9 +31,11 @@ struct CouplingOptions {
 
 struct FluidStepStats {
   std::uint64_t fluid_steps = 0, rebuilds = 0;
+  fluid::StepResult last_solve;  // fluxes and mass balance of the last fluid step
   double re_max = 0;          // largest fine Reynolds number at the last DEM step [-]
   double last_update_s = 0;   // wall time of the last fluid update [s]
   double fluid_wall_s = 0;    // total wall time in fluid updates [s]
+  double drag_wall_s = 0;     // total wall time in the per-step fluid forces (drag, buoyancy) [s]
 };
 
 class CoupledModel {
@@ -42,6 +44,8 @@ class CoupledModel {
 
   // Pressure boundary conditions used from the next fluid step on.
   void set_boundary(const fluid::BoundaryPressure& bc) { bc_ = bc; }
+  // True when the next step() starts with a fluid step.
+  bool fluid_due() const { return dem_steps_ % opt_.fluid_every == 0 && updated_at_ != dem_steps_; }
   // One DEM step, with a fluid step first when it is due.
   void step();
   void run(std::uint64_t dem_steps);
@@ -49,7 +53,26 @@ class CoupledModel {
   void fluid_update(bool rebuild);
 
   const fluid::DfmFluid& fluid() const { return dfm_; }
+  fluid::DfmFluid& fluid() { return dfm_; }
   const FluidStepStats& stats() const { return stats_; }
+  const CouplingOptions& options() const { return opt_; }
+  const fluid::BoundaryPressure& boundary() const { return bc_; }
+  // Cell velocities of the last fluid step.
+  const fluid::CellVelocities& cell_velocities() const { return cv_; }
+  std::uint64_t dem_steps() const { return dem_steps_; }
+
+  // Everything beyond the DEM engine and the fluid mesh that the next steps
+  // depend on (for checkpoints): restore() on a model built from the same
+  // scenario continues the same trajectory.
+  struct State {
+    std::uint64_t dem_steps = 0, updated_at = 0;
+    FluidStepStats stats;
+    fluid::BoundaryPressure bc;
+    std::vector<Vec3> u_by_id, fp_by_id;
+    std::vector<double> phi_by_id;
+  };
+  State state() const;
+  void restore(const State& s);
   // Fluid state seen by particle `id` at the last fluid step (fines: their
   // cell's interstitial velocity and porosity; coarse: the pressure force).
   Vec3 cell_velocity_of(std::int64_t id) const { return u_by_id_.at(id); }
@@ -58,16 +81,23 @@ class CoupledModel {
 
  private:
   void apply_fluid_forces();
+  void refresh_particle_terms();  // per-id constant forces and drag coefficients
 
   DemEngine& dem_;
   fluid::DfmFluid dfm_;
   CouplingOptions opt_;
   fluid::BoundaryPressure bc_;
   std::uint64_t dem_steps_ = 0;
+  std::uint64_t updated_at_ = ~std::uint64_t{0};  // dem_steps_ of the last fluid update
   FluidStepStats stats_;
   // Per stable particle id (sized to next_id()).
   std::vector<Vec3> u_by_id_, fp_by_id_;
   std::vector<double> phi_by_id_;
+  // Derived from the above at each fluid step: buoyancy + pressure force,
+  // drag coefficients of the fines (k = 0: no cell, no drag).
+  std::vector<Vec3> f_base_by_id_;
+  std::vector<DragCoefficients> drag_by_id_;
+  fluid::CellVelocities cv_;
 };
 
 }  // namespace dfmdem

@@ -28,4 +28,17 @@ DragResult drag_force(DragModel model, const FluidProperties& f, double d, doubl
   return {(0.5 * cd_w * f.density * area * phi_factor) * w, re};
 }
 
+DragCoefficients drag_coefficients(DragModel model, const FluidProperties& f, double d, double phi) {
+  if (!(d > 0) || !(phi > 0 && phi <= 1))
+    throw std::invalid_argument("drag_coefficients: need d > 0 and 0 < phi <= 1");
+  DragCoefficients c;
+  const bool di_felice = model == DragModel::DiFelice;
+  c.k = f.density * d * (di_felice ? phi : 1.0) / f.viscosity;
+  c.c0 = 4.8 / std::sqrt(c.k);
+  c.coef = 0.5 * f.density * 0.25 * std::numbers::pi * d * d * (di_felice ? phi * phi : 1.0);
+  c.ln_phi = phi < 1.0 ? std::log(phi) : 0.0;
+  c.phi_37 = phi < 1.0 ? std::exp(-3.7 * c.ln_phi) : 1.0;
+  return c;
+}
+
 }  // namespace dfmdem

@@ -1,6 +1,8 @@
 #pragma once
 // Fluid forces on a fine (SPEC §6, errata 1-4 of §14 applied): Di Felice drag
 // with the DallaValle drag coefficient, and buoyancy. Pure functions.
+#include <cmath>
+
 #include "dem/vec3.hpp"
 
 namespace dfmdem {
@@ -27,6 +29,30 @@ struct DragResult {
 // nothing divides by zero.
 DragResult drag_force(DragModel model, const FluidProperties& f, double d, double phi,
                       const Vec3& w);
+
+// The drag law with everything that depends on the fine and its cell only
+// (d, phi) evaluated once per fluid step; force() is what runs every DEM step.
+// Equal to drag_force() up to round-off.
+struct DragCoefficients {
+  double k = 0;        // Re = k |w| [s/m]
+  double c0 = 0;       // 4.8 / sqrt(k) [sqrt(m/s)]
+  double coef = 0;     // 0.5 rho_f (pi d^2 / 4) (phi^2 | 1) [kg/m]
+  double ln_phi = 0;   // ln phi [-]
+  double phi_37 = 1;   // phi^(-3.7) [-]
+
+  DragResult force(const Vec3& w) const {
+    const double w2 = dot(w, w);
+    if (!(w2 > 0)) return {Vec3{}, 0.0};
+    const double speed = std::sqrt(w2);
+    const double root = 0.63 * std::sqrt(speed) + c0;
+    const double re = k * speed;
+    const double lg = 1.5 - std::log10(re);
+    // phi^(-chi) = phi^(-3.7) exp(0.65 E ln phi), E = exp(-lg^2 / 2).
+    const double phi_factor = ln_phi != 0 ? phi_37 * std::exp(0.65 * std::exp(-0.5 * lg * lg) * ln_phi) : 1.0;
+    return {(coef * root * root * phi_factor) * w, re};
+  }
+};
+DragCoefficients drag_coefficients(DragModel model, const FluidProperties& f, double d, double phi);
 
 // Buoyancy -rho_f V g [N] of a volume V [m^3] under gravity g [m/s^2].
 inline Vec3 buoyancy(double rho_f, double volume, const Vec3& g) {

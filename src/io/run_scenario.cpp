@@ -4,7 +4,7 @@
 
 namespace dfmdem {
 
-RunSpec read_run(Section s) {
+RunSpec read_run_keys(Section& s) {
   RunSpec r;
   r.duration = s.number("duration", r.duration, "s", 0, 1e6, "simulated time");
   r.monitor_interval =
@@ -14,6 +14,11 @@ RunSpec read_run(Section s) {
   r.layers = static_cast<int>(
       s.integer("layers", r.layers, 1, 1000, "number of horizontal layers for the fines shares"));
   r.plots = s.boolean("plots", r.plots, "write PNG plots at the end");
+  return r;
+}
+
+RunSpec read_run(Section s) {
+  const RunSpec r = read_run_keys(s);
   s.finish();
   return r;
 }
@@ -41,9 +46,87 @@ std::vector<CloudClass> read_cloud(Section root, const std::vector<MaterialSpec>
 }
 
 const char* default_scenario_toml() {
-  return R"toml(# dfmdem embedded default: a loose bimodal mixture (S2 sizes and materials)
-# settling under gravity into a 10 x 10 x 15 mm box. Coupled suffusion
-# replaces this demo once the fluid coupling lands.
+  return R"toml(# dfmdem embedded default (`dfmdem run` with no file): a reduced S2 box
+# (SPEC §12: coarse 1.6-1.8 mm, fines 0.26-0.34 mm, the thesis' springs)
+# standing on a perforated outlet plate whose 0.8 mm holes let the fines wash
+# out and hold the coarse. The specimen is grown to n0 = 0.42, settles in
+# still water for 2 ms, then a downward gradient i = 5 drives the flow.
+[simulation]
+kind = "suffusion"
+name = "default-suffusion"
+seed = 1
+threads = 1
+
+[container]
+shape = "box"
+size = ["8 mm", "8 mm", "16 mm"]
+
+[[materials]]
+name = "coarse"
+density = 2650
+kn = 4.5e8
+kt = 8.0e7
+friction = 0.5
+restitution = 0.5
+
+[[materials]]
+name = "fine"
+density = 2650
+kn = 8.0e5
+kt = 1.8e5
+friction = 0.5
+restitution = 0.5
+
+[grading]
+[[grading.class]]
+kind = "coarse"
+d_min = "1.6 mm"
+d_max = "1.8 mm"
+fraction = 0.90
+material = "coarse"
+
+[[grading.class]]
+kind = "fine"
+d_min = "0.26 mm"
+d_max = "0.34 mm"
+fraction = 0.10
+material = "fine"
+
+[specimen]
+method = "grow"
+porosity = 0.42
+wall_material = "coarse"
+
+[plate]
+hole = "0.8 mm"
+pitch = "1.0 mm"
+
+[dem]
+dt = "1e-7 s"
+damping = 0.0   # the dashpots (restitution 0.5) dissipate; see docs/user-guide.md
+
+[fluid]
+model = "dfmdem"
+steps_per_update = 100   # dt_f = 1e-5 s, as in S2
+viscosity = "1e-3 Pa s"
+
+[flow]
+gradient = 5.0
+direction = "downward"
+start = "2 ms"
+
+[run]
+duration = "30 ms"
+monitor_interval = "0.5 ms"
+vtk_interval = "5 ms"
+layers = 5
+layer_numbering = "top-down"
+)toml";
+}
+
+const char* dem_example_scenario_toml() {
+  return R"toml(# A loose bimodal mixture (S2 sizes and materials) settling under gravity
+# into a 10 x 10 x 15 mm box: a DEM-only run (kind = "dem").
 [simulation]
 kind = "dem"
 name = "default-settling"

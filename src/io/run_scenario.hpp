@@ -21,6 +21,8 @@ struct RunSpec {
   bool plots = true;               // PNG plots at the end (needs /usr/bin/python3 + matplotlib)
 };
 RunSpec read_run(Section s);
+// The same keys without finish() (a run kind that adds keys of its own).
+RunSpec read_run_keys(Section& s);
 
 struct CloudClass {
   std::size_t count = 0;
@@ -31,7 +33,10 @@ struct CloudClass {
 // [[cloud]] tables; material names resolved against `mats`.
 std::vector<CloudClass> read_cloud(Section root, const std::vector<MaterialSpec>& mats);
 
-// The embedded default scenario of `dfmdem run` with no file.
+// The embedded default scenario of `dfmdem run` with no file: a reduced S2
+// suffusion box on a perforated outlet plate (kind = "suffusion").
 const char* default_scenario_toml();
+// A DEM-only settling run (kind = "dem"), as examples/01-dem-settling.toml.
+const char* dem_example_scenario_toml();
 
 }  // namespace dfmdem

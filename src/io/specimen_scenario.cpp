@@ -164,9 +164,13 @@ void cross_check(Section root, SpecimenScenario& sc) {
 }  // namespace
 
 SpecimenScenario read_specimen_scenario(ScenarioReader& reader) {
-  SpecimenScenario sc;
-  sc.file = reader.file();
   Section root = reader.root();
+  return read_specimen_sections(root);
+}
+
+SpecimenScenario read_specimen_sections(Section& root) {
+  SpecimenScenario sc;
+  sc.file = root.file();
   sc.simulation = read_simulation(root.sub("simulation"));
   sc.container = read_container(root.sub("container"));
   sc.materials = read_materials(root);

@@ -77,5 +77,8 @@ struct SpecimenScenario {
 // d_min > d_max, fines that cannot pass the plate holes, unknown materials).
 SpecimenScenario read_specimen_scenario(ScenarioReader& reader);
 SpecimenScenario read_specimen_scenario(const std::string& path);
+// The same on the root section of a reader whose other sections the caller
+// reads too (root.finish() is the caller's).
+SpecimenScenario read_specimen_sections(Section& root);
 
 }  // namespace dfmdem
