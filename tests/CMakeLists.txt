@@ -26,3 +26,32 @@ dfmdem_test_folder(specimen unit)
 dfmdem_test_folder(coupling unit)
 dfmdem_test_folder(cli unit)
 dfmdem_test_folder(long long)
+
+# VTK readback (SPEC §8, §15): a short DEM run, then its ParaView series read
+# back with Debian's python3-vtk9 (tests/python/check_vtk.py), and view.py
+# byte-compiled (paraview.simple itself need not be installed).
+set(VTK_RUN_DIR ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback_run)
+add_test(NAME vtk_readback.run
+  COMMAND $<TARGET_FILE:dfmdem_cli> run ${PROJECT_SOURCE_DIR}/tests/data/vtk-readback.toml --out ${VTK_RUN_DIR})
+set_tests_properties(vtk_readback.run PROPERTIES LABELS unit FIXTURES_SETUP vtk_readback_run)
+add_test(NAME vtk_readback.view_py_compiles
+  COMMAND ${DFMDEM_PYTHON} -m py_compile ${VTK_RUN_DIR}/view.py)
+set_tests_properties(vtk_readback.view_py_compiles PROPERTIES LABELS unit FIXTURES_REQUIRED vtk_readback_run)
+execute_process(COMMAND ${DFMDEM_PYTHON} -c "import numpy, vtkmodules.vtkIOXML"
+  RESULT_VARIABLE DFMDEM_PYTHON_VTK_MISSING OUTPUT_QUIET ERROR_QUIET)
+if(DFMDEM_PYTHON_VTK_MISSING)
+  message(STATUS "${DFMDEM_PYTHON} lacks vtk or numpy (python3-vtk9): VTK readback check skipped")
+else()
+  add_test(NAME vtk_readback.check
+    COMMAND ${DFMDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_vtk.py ${VTK_RUN_DIR}
+      --series particles:radius,velocity,kind,id
+      --series contacts:normal_force_N,force_N,type,strong,overlap_m
+      --series walls)
+  set_tests_properties(vtk_readback.check PROPERTIES LABELS unit FIXTURES_REQUIRED vtk_readback_run)
+  # The checker itself: a missing array must fail it.
+  add_test(NAME vtk_readback.check_rejects_missing_array
+    COMMAND ${DFMDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_vtk.py ${VTK_RUN_DIR}
+      --series contacts:no_such_array)
+  set_tests_properties(vtk_readback.check_rejects_missing_array PROPERTIES
+    LABELS unit FIXTURES_REQUIRED vtk_readback_run WILL_FAIL TRUE)
+endif()

@@ -8,6 +8,7 @@
 
 #include "analysis/layers.hpp"
 #include "coupling/monitors.hpp"
+#include "coupling/snapshots.hpp"
 #include "dem/engine.hpp"
 #include "dfmdem/version.hpp"
 #include "io/atomic_file.hpp"
@@ -131,15 +132,19 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir,
   CsvWriter ts(out_dir + "/timeseries.csv", kColumns);
   CsvWriter layers(out_dir + "/layers.csv",
                    {"time_s", "layer", "z_min_m", "z_max_m", "fines_mass_kg", "fines_share"});
-  PvdSeries pvd(out_dir + "/vtk/particles.pvd"), pvd_walls(out_dir + "/vtk/walls.pvd");
+  PvdSeries pvd(out_dir + "/vtk/particles.pvd"), pvd_walls(out_dir + "/vtk/walls.pvd"),
+      pvd_contacts(out_dir + "/vtk/contacts.pvd");
   int snapshot = 0;
   auto write_snapshot = [&] {
     const std::string f = fmt::format("particles_{:05d}.vtu", snapshot),
-                      w = fmt::format("walls_{:05d}.vtu", snapshot);
+                      w = fmt::format("walls_{:05d}.vtu", snapshot),
+                      c = fmt::format("contacts_{:05d}.vtu", snapshot);
     write_particles_vtu(out_dir + "/vtk/" + f, e.particles);
     write_walls_vtu(out_dir + "/vtk/" + w, e.walls, box.lo(), box.hi());
+    write_contacts_vtu(out_dir + "/vtk/" + c, e);
     pvd.add(e.time(), f);
     pvd_walls.add(e.time(), w);
+    pvd_contacts.add(e.time(), c);
     ++snapshot;
   };
   Progress progress(sim.name, run.duration);
@@ -246,6 +251,7 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir,
       {"kinetic_energy_J", e.kinetic_energy()},
       {"list_builds", static_cast<I>(e.list_builds())}};
   write_json_atomically(out_dir + "/summary.json", summary);
+  write_paraview_state(out_dir);
   if (run.plots) make_plots(plot_script, out_dir);
   fmt::print("{}: done, {} steps in {:.1f} s; results in {}\n", sim.name, e.steps(), out.wall_time,
              out_dir);

@@ -1,7 +1,8 @@
 #pragma once
 // A DEM-only run ([simulation] kind = "dem"): a loose cloud of spheres
 // settles in its container. Writes the run directory of SPEC §15:
-// summary.json, timeseries.csv, layers.csv, vtk/ (particles + walls, .pvd), plots/.
+// summary.json, timeseries.csv, layers.csv, vtk/ (particles, contacts, walls; .pvd each),
+// view.py (ParaView), plots/.
 #include <string>
 
 #include "io/run_scenario.hpp"
