@@ -10,7 +10,9 @@ namespace dfmdem {
 
 namespace {
 
-void push3(VtkArray& a, const Vec3& v) { a.values.insert(a.values.end(), {v.x, v.y, v.z}); }
+void push3(VtkArray& a, const Vec3& v) {
+  a.values.insert(a.values.end(), {v.x, v.y, v.z});
+}
 
 VtkArray vec_cells(const std::string& name, const std::vector<Vec3>& v) {
   VtkArray a{name, 3, {}};
@@ -102,7 +104,8 @@ void write_fluid_vtu(const std::string& path, const fluid::DfmFluid& f,
 namespace {
 
 // The pvpython script (raw string; RUN_DIR_AT_WRITE is replaced on writing).
-constexpr const char* kViewScript = R"PY(# ParaView view of a dfmdem run directory (written by dfmdem).
+constexpr const char* kViewScript =
+    R"PY(# ParaView view of a dfmdem run directory (written by dfmdem).
 #
 # Opens the series in vtk/ that exist:
 #   particles.pvd  Point Gaussian spheres scaled by `radius`, coloured by `kind`

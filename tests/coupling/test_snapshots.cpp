@@ -76,7 +76,8 @@ TEST(Snapshots, ContactsAsLinesWithTypeStrongFlagAndForces) {
   const Vec3 b{0, 0, R - d_wall + R + r - d_cf};
   e.particles.add(b, r, 2650, 0, Kind::Fine);
   e.particles.add(b + Vec3{2 * r - d_ff, 0, 0}, r, 2650, 0, Kind::Fine);
-  for (std::size_t i = 0; i < 3; ++i) e.particles.set_flags(i, kFixed | kNoRotate);  // keep the overlaps
+  for (std::size_t i = 0; i < 3; ++i)
+    e.particles.set_flags(i, kFixed | kNoRotate);  // keep the overlaps
   e.walls = {make_plane("zmin", {0, 0, 0}, {0, 0, 1}, 0)};
   e.prepare();
   e.step();  // forces of the initial state
@@ -97,7 +98,8 @@ TEST(Snapshots, ContactsAsLinesWithTypeStrongFlagAndForces) {
 
   const double kn = e.contact_table()(0, 0).kn;
   std::map<int, std::size_t> by_type;  // type -> cell
-  for (std::size_t c = 0; c < v.cells; ++c) by_type[static_cast<int>(v.arrays.at("type").values[c])] = c;
+  for (std::size_t c = 0; c < v.cells; ++c)
+    by_type[static_cast<int>(v.arrays.at("type").values[c])] = c;
   ASSERT_EQ(by_type.size(), 3u);
   ASSERT_TRUE(by_type.count(1) && by_type.count(2) && by_type.count(3));
   const auto& fn = v.arrays.at("normal_force_N").values;
@@ -117,10 +119,12 @@ TEST(Snapshots, ContactsAsLinesWithTypeStrongFlagAndForces) {
   const auto& F = v.arrays.at("force_N").values;
   for (std::size_t c = 0; c < v.cells; ++c) {
     double along = 0;
-    for (int k = 0; k < 3; ++k) along += F[3 * c + k] * (X[3 * (2 * c + 1) + k] - X[3 * (2 * c) + k]);
+    for (int k = 0; k < 3; ++k)
+      along += F[3 * c + k] * (X[3 * (2 * c + 1) + k] - X[3 * (2 * c) + k]);
     EXPECT_GT(along, 0.0) << "cell " << c;
   }
-  EXPECT_NEAR(X[3 * (2 * by_type[3] + 1) + 2], 0.0, 1e-12);  // the wall contact point lies on the floor
+  EXPECT_NEAR(X[3 * (2 * by_type[3] + 1) + 2], 0.0,
+              1e-12);  // the wall contact point lies on the floor
   EXPECT_EQ(v.arrays.at("particle_id").values[2 * by_type[3] + 1], -1.0);
 }
 
@@ -166,9 +170,9 @@ TEST(Snapshots, FluidCellsCarryOneValuePerCell) {
   EXPECT_EQ(v.cells, nc);
   EXPECT_EQ(v.points, static_cast<std::size_t>(f.mesh().vertex_count()));
   const std::map<std::string, int> cell_arrays = {
-      {"pressure_Pa", 1},        {"porosity", 1},         {"permeability_m2", 1},
-      {"velocity_m_s", 3},       {"darcy_velocity_m_s", 3}, {"volume_m3", 1},
-      {"pore_volume_m3", 1},     {"grain_diameter_m", 1}, {"fines", 1},
+      {"pressure_Pa", 1},    {"porosity", 1},           {"permeability_m2", 1},
+      {"velocity_m_s", 3},   {"darcy_velocity_m_s", 3}, {"volume_m3", 1},
+      {"pore_volume_m3", 1}, {"grain_diameter_m", 1},   {"fines", 1},
       {"clipped", 1}};
   for (const auto& [name, comps] : cell_arrays) {
     ASSERT_TRUE(v.arrays.count(name)) << name;
@@ -203,11 +207,12 @@ TEST(Snapshots, ParaViewStateScriptNamesTheSeries) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string s = ss.str(), abs_dir = dir.string();
-  for (const char* needle : {"particles", "contacts", "fluid", "walls", "pressure_Pa", "Point Gaussian",
-                             "pvpython view.py", abs_dir.c_str()})
+  for (const char* needle : {"particles", "contacts", "fluid", "walls", "pressure_Pa",
+                             "Point Gaussian", "pvpython view.py", abs_dir.c_str()})
     EXPECT_NE(s.find(needle), std::string::npos) << needle;
   EXPECT_EQ(s.find("@RUN_DIR@"), std::string::npos);
-  const std::string cmd = std::string(DFMDEM_PYTHON) + " -m py_compile '" + (dir / "view.py").string() + "'";
+  const std::string cmd =
+      std::string(DFMDEM_PYTHON) + " -m py_compile '" + (dir / "view.py").string() + "'";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
 }
 

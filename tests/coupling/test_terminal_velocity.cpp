@@ -55,17 +55,17 @@ struct SettlingCase {
   double dt = 1e-5;        // DEM step [s]
   double duration = 0.25;  // [s]
   fluid::Scheme scheme = fluid::Scheme::Implicit;
-  int remesh_every = 1;                // fluid steps per mesh rebuild
+  int remesh_every = 1;                 // fluid steps per mesh rebuild
   bool fines_in_storage_change = true;  // FluidOptions: fines hopping cells count in dV_p/dt
 };
 
 struct Settled {
-  double speed = 0;       // downward speed of the fine at the end [m/s]
-  double speed_90 = 0;    // ... at 90 % of the duration [m/s]
-  double phi = 0;         // porosity of its cell at the end [-]
+  double speed = 0;                 // downward speed of the fine at the end [m/s]
+  double speed_90 = 0;              // ... at 90 % of the duration [m/s]
+  double phi = 0;                   // porosity of its cell at the end [-]
   double phi_min = 1, phi_max = 0;  // over the last 10 % [-]
-  double u_max = 0;       // largest |interstitial velocity| of its cell seen [m/s]
-  double z0 = 0, z1 = 0;  // start and end height of its centre [m]
+  double u_max = 0;                 // largest |interstitial velocity| of its cell seen [m/s]
+  double z0 = 0, z1 = 0;            // start and end height of its centre [m]
   double mass = 0, volume = 0;
   std::size_t contacts = 0;  // touching contacts at any sampled step
   int cell_changes = 0;      // fluid cells the fine moved into
@@ -143,15 +143,16 @@ Settled settle(const SettlingCase& c) {
 // relaxation, the water still (still_water: to round-off; else the cell
 // velocity stays below 2 % of the settling speed); returns the relative error
 // against the drag balance.
-double check_settled(const SettlingCase& c, const Settled& s, const char* label, bool still_water = true) {
+double check_settled(const SettlingCase& c, const Settled& s, const char* label,
+                     bool still_water = true) {
   const double net_weight = (s.mass - kRhoF * s.volume) * kG;
   const double v_t = terminal_speed(c.model, c.mu, c.d, s.phi, net_weight);
   // Drag relaxation time m / (dF/dw) at the terminal speed (the linearised
   // approach to it): the explicit drag needs dt well below it.
   const double h = 1e-6 * v_t;
-  const double dfdw =
-      (spec_drag(c.model, c.mu, c.d, s.phi, v_t + h) - spec_drag(c.model, c.mu, c.d, s.phi, v_t - h)) /
-      (2 * h);
+  const double dfdw = (spec_drag(c.model, c.mu, c.d, s.phi, v_t + h) -
+                       spec_drag(c.model, c.mu, c.d, s.phi, v_t - h)) /
+                      (2 * h);
   const double tau = s.mass / dfdw;
   const double err = s.speed / v_t - 1;
   std::printf(
@@ -159,8 +160,9 @@ double check_settled(const SettlingCase& c, const Settled& s, const char* label,
       "  v = %.6g m/s, drag balance %.6g m/s, error %+.2e; v(90 %%) / v = %.6f\n"
       "  tau = m / (dF/dw) = %.3g s, dt / tau = %.2g, duration / tau = %.0f; fall %.4g m, "
       "max |u_cell| = %.3g m/s, cells entered %d\n",
-      label, c.d, c.mu, s.phi, s.phi_min, s.phi_max, s.re_max, s.speed, v_t, err, s.speed_90 / s.speed,
-      tau, c.dt / tau, c.duration / tau, s.z0 - s.z1, s.u_max, s.cell_changes);
+      label, c.d, c.mu, s.phi, s.phi_min, s.phi_max, s.re_max, s.speed, v_t, err,
+      s.speed_90 / s.speed, tau, c.dt / tau, c.duration / tau, s.z0 - s.z1, s.u_max,
+      s.cell_changes);
   EXPECT_LT(c.dt / tau, 0.02) << label << ": the DEM step does not resolve the drag relaxation";
   EXPECT_GT(c.duration / tau, 15.0) << label << ": too short to settle";
   EXPECT_NEAR(s.speed_90 / s.speed, 1.0, 1e-3) << label << ": still accelerating";
@@ -209,7 +211,8 @@ TEST(TerminalVelocity, StokesLimitAtLowReynolds) {
   const Settled s = settle(c);
   check_settled(c, s, "Stokes limit");
   const double net_weight = (s.mass - kRhoF * s.volume) * kG;
-  const double stokes_coeff = 4.8 * 4.8 * std::numbers::pi / 8 * c.mu * c.d * std::pow(s.phi, 1 - 3.7);
+  const double stokes_coeff =
+      4.8 * 4.8 * std::numbers::pi / 8 * c.mu * c.d * std::pow(s.phi, 1 - 3.7);
   const double v_stokes = net_weight / stokes_coeff;
   const double re = kRhoF * c.d * s.phi * v_stokes / c.mu;
   std::printf("  closed-form Re -> 0 limit %.6g m/s (Re %.2e), error %+.2e\n", v_stokes, re,
@@ -234,7 +237,8 @@ TEST(TerminalVelocity, MovingMeshWithAndWithoutFinesInTheStorageChange) {
     c.fines_in_storage_change = fines_dv;
     const Settled s = settle(c);
     EXPECT_GT(s.cell_changes, 0);
-    check_settled(c, s, fines_dv ? "moving mesh, fines in dV_p/dt" : "moving mesh, fines out of dV_p/dt",
+    check_settled(c, s,
+                  fines_dv ? "moving mesh, fines in dV_p/dt" : "moving mesh, fines out of dV_p/dt",
                   !fines_dv);
   }
 }
