@@ -37,3 +37,8 @@ if(DFMDEM_CGAL_SOURCES)
 endif()
 set_target_properties(dfmdem PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(dfmdem PRIVATE DFMDEM_PYTHON_EXE="${DFMDEM_PYTHON}")
+# The per-step drag kernel: SIMD transcendental functions (glibc's libmvec)
+# need -ffast-math; the kernel avoids divisions by zero and NaNs by itself
+# (tests/coupling/test_drag.cpp compares it with the scalar law).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/coupling/drag_kernel.cpp
+  PROPERTIES COMPILE_OPTIONS "-O3;-ffast-math;-fopenmp-simd")

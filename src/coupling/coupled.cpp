@@ -69,39 +69,83 @@ void CoupledModel::refresh_particle_terms() {
   const Vec3 g = dem_.settings.gravity;
   const std::size_t nid = u_by_id_.size();
   f_base_by_id_.assign(nid, Vec3{});
-  drag_by_id_.assign(nid, DragCoefficients{});
+  FineArrays& F = fines_;
+  F = FineArrays{};
   for (std::size_t i = 0; i < P.size(); ++i) {
     const auto id = static_cast<std::size_t>(P.id[i]);
     if (id >= nid) continue;
     const double r = P.r[i];
     Vec3 f = opt_.buoyancy ? buoyancy(opt_.fluid.density, 4.0 / 3.0 * std::numbers::pi * r * r * r, g) : Vec3{};
-    if (P.kind[i] == Kind::Fine)
-      drag_by_id_[id] = drag_coefficients(opt_.drag, opt_.fluid, 2 * r, phi_by_id_[id]);
-    else
+    if (P.kind[i] == Kind::Fine) {
+      const DragCoefficients c = drag_coefficients(opt_.drag, opt_.fluid, 2 * r, phi_by_id_[id]);
+      F.id.push_back(P.id[i]);
+      F.k.push_back(c.k);
+      F.c0.push_back(c.c0);
+      F.coef.push_back(c.coef);
+      F.ln_phi.push_back(c.ln_phi);
+      F.phi_37.push_back(c.phi_37);
+      F.ux.push_back(u_by_id_[id].x);
+      F.uy.push_back(u_by_id_[id].y);
+      F.uz.push_back(u_by_id_[id].z);
+    } else {
       f += fp_by_id_[id];
+    }
     f_base_by_id_[id] = f;
   }
+  const std::size_t n = F.id.size();
+  for (auto* v : {&F.wx, &F.wy, &F.wz, &F.fx, &F.fy, &F.fz, &F.re}) v->assign(n, 0.0);
+  mapped_permutations_ = ~std::uint64_t{0};  // map_slots() at the next step
+}
+
+void CoupledModel::map_slots() {
+  const ParticleStore& P = dem_.particles;
+  FineArrays& F = fines_;
+  // Drop removed fines (keeping the order), find the others' slots.
+  std::size_t kept = 0;
+  F.slot.resize(F.id.size());
+  for (std::size_t j = 0; j < F.id.size(); ++j) {
+    const std::int64_t i = P.index_of(F.id[j]);
+    if (i < 0) continue;
+    for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.ux, &F.uy, &F.uz}) (*v)[kept] = (*v)[j];
+    F.id[kept] = F.id[j];
+    F.slot[kept] = static_cast<std::uint32_t>(i);
+    ++kept;
+  }
+  for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.ux, &F.uy, &F.uz, &F.wx, &F.wy, &F.wz, &F.fx, &F.fy,
+                  &F.fz, &F.re})
+    v->resize(kept);
+  F.id.resize(kept);
+  F.slot.resize(kept);
+  f_base_slot_.assign(P.size(), Vec3{});
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const auto id = static_cast<std::size_t>(P.id[i]);
+    if (id < f_base_by_id_.size()) f_base_slot_[i] = f_base_by_id_[id];
+  }
+  mapped_permutations_ = P.permutation_count();
+  mapped_size_ = P.size();
 }
 
 void CoupledModel::apply_fluid_forces() {
   const auto t0 = std::chrono::steady_clock::now();
   ParticleStore& P = dem_.particles;
   P.external_forces_active = true;
-  const std::size_t nid = f_base_by_id_.size();
+  if (P.permutation_count() != mapped_permutations_ || P.size() != mapped_size_) map_slots();
+  std::copy(f_base_slot_.begin(), f_base_slot_.end(), P.f_ext.begin());
+  FineArrays& F = fines_;
+  const std::size_t n = F.slot.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3& v = P.v[F.slot[j]];
+    F.wx[j] = F.ux[j] - v.x;
+    F.wy[j] = F.uy[j] - v.y;
+    F.wz[j] = F.uz[j] - v.z;
+  }
+  drag_forces(n, {F.wx.data(), F.wy.data(), F.wz.data(), F.k.data(), F.c0.data(), F.coef.data(), F.ln_phi.data(),
+                  F.phi_37.data()},
+              F.fx.data(), F.fy.data(), F.fz.data(), F.re.data());
   double re_max = 0;
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    const auto id = static_cast<std::size_t>(P.id[i]);
-    if (id >= nid) {
-      P.f_ext[i] = Vec3{};
-      continue;
-    }
-    Vec3 f = f_base_by_id_[id];
-    if (P.kind[i] == Kind::Fine) {
-      const DragResult d = drag_by_id_[id].force(u_by_id_[id] - P.v[i]);
-      f += d.force;
-      re_max = std::max(re_max, d.reynolds);
-    }
-    P.f_ext[i] = f;
+  for (std::size_t j = 0; j < n; ++j) {
+    P.f_ext[F.slot[j]] += Vec3{F.fx[j], F.fy[j], F.fz[j]};
+    re_max = std::max(re_max, F.re[j]);
   }
   stats_.re_max = re_max;
   stats_.drag_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

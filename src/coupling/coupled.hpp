@@ -82,6 +82,7 @@ class CoupledModel {
  private:
   void apply_fluid_forces();
   void refresh_particle_terms();  // per-id constant forces and drag coefficients
+  void map_slots();               // slots of the fines and per-slot base forces after a re-sort or removal
 
   DemEngine& dem_;
   fluid::DfmFluid dfm_;
@@ -96,7 +97,17 @@ class CoupledModel {
   // Derived from the above at each fluid step: buoyancy + pressure force,
   // drag coefficients of the fines (k = 0: no cell, no drag).
   std::vector<Vec3> f_base_by_id_;
-  std::vector<DragCoefficients> drag_by_id_;
+  // The fines as arrays for the vectorised drag (DragBatch): id, current
+  // slot, coefficients, cell velocity; scratch for w and the forces.
+  struct FineArrays {
+    std::vector<std::int64_t> id;
+    std::vector<std::uint32_t> slot;
+    std::vector<double> k, c0, coef, ln_phi, phi_37, ux, uy, uz;
+    std::vector<double> wx, wy, wz, fx, fy, fz, re;
+  } fines_;
+  std::vector<Vec3> f_base_slot_;  // f_base_by_id_ in slot order
+  std::uint64_t mapped_permutations_ = ~std::uint64_t{0};
+  std::size_t mapped_size_ = 0;
   fluid::CellVelocities cv_;
 };
 

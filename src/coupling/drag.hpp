@@ -2,6 +2,7 @@
 // Fluid forces on a fine (SPEC §6, errata 1-4 of §14 applied): Di Felice drag
 // with the DallaValle drag coefficient, and buoyancy. Pure functions.
 #include <cmath>
+#include <cstddef>
 
 #include "dem/vec3.hpp"
 
@@ -53,6 +54,16 @@ struct DragCoefficients {
   }
 };
 DragCoefficients drag_coefficients(DragModel model, const FluidProperties& f, double d, double phi);
+
+// Many fines at once: relative velocities w and the DragCoefficients fields
+// as separate arrays of length n. Writes the force components [N] and Re.
+// The same law as DragCoefficients::force (phi = 1 needs ln_phi = 0,
+// phi_37 = 1, as drag_coefficients sets them), vectorised.
+struct DragBatch {
+  const double *wx, *wy, *wz;
+  const double *k, *c0, *coef, *ln_phi, *phi_37;
+};
+void drag_forces(std::size_t n, const DragBatch& in, double* fx, double* fy, double* fz, double* re);
 
 // Buoyancy -rho_f V g [N] of a volume V [m^3] under gravity g [m/s^2].
 inline Vec3 buoyancy(double rho_f, double volume, const Vec3& g) {

@@ -16,6 +16,7 @@
 #include "coupling/coupled.hpp"
 #include "coupling/dem_run.hpp"
 #include "coupling/monitors.hpp"
+#include "coupling/snapshots.hpp"
 #include "coupling/specimen_generate.hpp"
 #include "coupling/specimen_output.hpp"
 #include "dfmdem/version.hpp"
@@ -136,7 +137,7 @@ class SuffusionRun {
   std::size_t eroded_fines_ = 0, coarse_escaped_ = 0;
 
   std::unique_ptr<CsvWriter> ts_, layers_, eroded_csv_, regions_;
-  std::unique_ptr<PvdSeries> pvd_particles_, pvd_walls_;
+  std::unique_ptr<PvdSeries> pvd_particles_, pvd_walls_, pvd_contacts_, pvd_fluid_;
   int snapshot_ = 0;
   double last_strain_energy_ = kNaN, last_strain_time_ = 0;
   ContactStats last_stats_;
@@ -334,7 +335,8 @@ void SuffusionRun::snapshot() {
   const auto t0 = Clock::now();
   DemEngine& e = *e_;
   const ParticleStore& P = e.particles;
-  const std::string pf = fmt::format("particles_{:05d}.vtu", snapshot_), wf = fmt::format("walls_{:05d}.vtu", snapshot_);
+  const std::string pf = fmt::format("particles_{:05d}.vtu", snapshot_), wf = fmt::format("walls_{:05d}.vtu", snapshot_),
+                    cf = fmt::format("contacts_{:05d}.vtu", snapshot_), ff = fmt::format("fluid_{:05d}.vtu", snapshot_);
   VtkArray disp{"displacement_m", 3, {}}, fext{"fluid_force_N", 3, {}};
   disp.values.reserve(3 * P.size());
   fext.values.reserve(3 * P.size());
@@ -346,8 +348,12 @@ void SuffusionRun::snapshot() {
   }
   write_particles_vtu(out_ + "/vtk/" + pf, P, {disp, fext});
   write_walls_vtu(out_ + "/vtk/" + wf, e.walls, sc().container.lo(), sc().container.hi());
+  write_contacts_vtu(out_ + "/vtk/" + cf, e);
+  write_fluid_vtu(out_ + "/vtk/" + ff, model_->fluid(), model_->boundary());
   pvd_particles_->add(run_time(), pf);
   pvd_walls_->add(run_time(), wf);
+  pvd_contacts_->add(run_time(), cf);
+  pvd_fluid_->add(run_time(), ff);
   ++snapshot_;
   prof_output_ += seconds_since(t0);
 }
@@ -402,6 +408,9 @@ SuffusionOutcome SuffusionRun::run() {
                                                                     "fluid_velocity_z_m_s"});
   pvd_particles_ = std::make_unique<PvdSeries>(out_ + "/vtk/particles.pvd");
   pvd_walls_ = std::make_unique<PvdSeries>(out_ + "/vtk/walls.pvd");
+  pvd_contacts_ = std::make_unique<PvdSeries>(out_ + "/vtk/contacts.pvd");
+  pvd_fluid_ = std::make_unique<PvdSeries>(out_ + "/vtk/fluid.pvd");
+  write_paraview_state(out_);
 
   const RunSpec& run = spec_.run.run;
   const double dt = e.dt();

@@ -49,7 +49,7 @@ const char* default_scenario_toml() {
   return R"toml(# dfmdem embedded default (`dfmdem run` with no file): a reduced S2 box
 # (SPEC §12: coarse 1.6-1.8 mm, fines 0.26-0.34 mm, the thesis' springs)
 # standing on a perforated outlet plate whose 0.8 mm holes let the fines wash
-# out and hold the coarse. The specimen is grown to n0 = 0.42, settles in
+# out and hold the coarse. The specimen is grown to n0 = 0.44, settles in
 # still water for 2 ms, then a downward gradient i = 5 drives the flow.
 [simulation]
 kind = "suffusion"
@@ -59,7 +59,7 @@ threads = 1
 
 [container]
 shape = "box"
-size = ["8 mm", "8 mm", "16 mm"]
+size = ["6 mm", "6 mm", "12 mm"]
 
 [[materials]]
 name = "coarse"
@@ -94,7 +94,7 @@ material = "fine"
 
 [specimen]
 method = "grow"
-porosity = 0.42
+porosity = 0.44
 wall_material = "coarse"
 
 [plate]
@@ -116,9 +116,9 @@ direction = "downward"
 start = "2 ms"
 
 [run]
-duration = "30 ms"
-monitor_interval = "0.5 ms"
-vtk_interval = "5 ms"
+duration = "20 ms"
+monitor_interval = "0.25 ms"
+vtk_interval = "2 ms"
 layers = 5
 layer_numbering = "top-down"
 )toml";

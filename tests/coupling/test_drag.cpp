@@ -95,3 +95,41 @@ TEST(V5Settling, DragOpposesTheRelativeMotion) {
 
 }  // namespace
 }  // namespace dfmdem
+
+namespace dfmdem {
+namespace {
+
+// The vectorised kernel (compiled with -ffast-math) and the per-fluid-step
+// coefficients reproduce the scalar law to round-off, zero velocity included.
+TEST(DragKernel, MatchesTheScalarLaw) {
+  const FluidProperties water{999.75, 1.0e-3};
+  for (DragModel model : {DragModel::DiFelice, DragModel::Thesis}) {
+    std::vector<double> wx, wy, wz, k, c0, coef, lp, p37;
+    std::vector<DragResult> expect;
+    for (double phi : {0.05, 0.3, 0.6, 0.999, 1.0})
+      for (double d : {1e-4, 3e-4, 2.5e-3})
+        for (double s : {0.0, 1e-9, 1e-4, 0.03, 1.0, 20.0}) {
+          const Vec3 w{0.3 * s, -0.5 * s, std::sqrt(0.66) * s};
+          expect.push_back(drag_force(model, water, d, phi, w));
+          const DragCoefficients c = drag_coefficients(model, water, d, phi);
+          const DragResult one = c.force(w);
+          EXPECT_NEAR(one.force.z, expect.back().force.z, 1e-12 * std::abs(expect.back().force.z) + 1e-300);
+          wx.push_back(w.x), wy.push_back(w.y), wz.push_back(w.z);
+          k.push_back(c.k), c0.push_back(c.c0), coef.push_back(c.coef), lp.push_back(c.ln_phi), p37.push_back(c.phi_37);
+        }
+    const std::size_t n = wx.size();
+    std::vector<double> fx(n), fy(n), fz(n), re(n);
+    drag_forces(n, {wx.data(), wy.data(), wz.data(), k.data(), c0.data(), coef.data(), lp.data(), p37.data()},
+                fx.data(), fy.data(), fz.data(), re.data());
+    for (std::size_t j = 0; j < n; ++j) {
+      const Vec3 f = expect[j].force;
+      const double scale = norm(f);
+      EXPECT_TRUE(std::isfinite(fx[j]) && std::isfinite(fz[j])) << j;
+      EXPECT_LE(norm(Vec3{fx[j], fy[j], fz[j]} - f), 1e-12 * scale + 1e-300) << "case " << j << " |F| " << scale;
+      EXPECT_NEAR(re[j], expect[j].reynolds, 1e-12 * expect[j].reynolds + 1e-100) << j;  // w = 0: Re ~ 1e-149
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dfmdem
