@@ -53,6 +53,15 @@ struct ContactView {
   const ContactParams* params;
 };
 
+// Tangential-spring history of one touching (or bonded) list entry, keyed by
+// stable ids so that it can leave the engine (checkpoints) and come back.
+struct ContactHistory {
+  std::int64_t id = 0;     // particle id of the list row
+  std::int64_t other = 0;  // partner particle id (pairs) or wall index (walls)
+  Vec3 ft;                 // tangential spring as stored: force on the partner [N]
+  std::uint8_t state = 0;  // kTouching | kBonded (dem/contact_law.hpp)
+};
+
 class DemEngine {
  public:
   ParticleStore particles;
@@ -68,7 +77,9 @@ class DemEngine {
   // benchmark's "same stiffness everywhere" rule). Call refresh_time_step()
   // after changing stiffnesses.
   ContactTable& contact_table() { return table_; }
+  const ContactTable& contact_table() const { return table_; }
   void refresh_time_step();
+  bool prepared() const { return prepared_; }
   TimeStepLimit time_step_limit() const;
 
   void step();
@@ -93,6 +104,21 @@ class DemEngine {
   std::size_t list_pairs() const { return pairs_.pairs(); }
   std::size_t wall_list_entries() const { return wl_i_.size(); }
   double dt() const { return settings.dt; }
+
+  // Checkpoints. The history of every list entry with a non-zero state, in
+  // list order (pairs: row particle id, partner id; walls: particle id, wall
+  // index). Taken right after invalidate_neighbors(), it is exactly what the
+  // next rebuild carries over.
+  std::vector<ContactHistory> pair_history() const;
+  std::vector<ContactHistory> wall_history() const;
+  // Restart: on a prepared engine whose particles and walls hold the
+  // checkpoint's state, sets time, step and list-build counters and makes the
+  // given history the "old lists" of the next step's rebuild, which carries
+  // it over as it would have in the uninterrupted run. Throws
+  // std::invalid_argument if an entry names a particle id that is not live or
+  // a wall index out of range, std::logic_error if not prepared.
+  void restore(double time, std::uint64_t steps, std::uint64_t list_builds,
+               const std::vector<ContactHistory>& pairs, const std::vector<ContactHistory>& walls);
 
   // Analysis over touching contacts (pairs and walls).
   void for_each_contact(const std::function<void(const ContactView&)>& f) const;

@@ -134,6 +134,86 @@ void DemEngine::rebuild() {
   partition_rows();
 }
 
+// ---------------------------------------------------------------- checkpoints
+
+std::vector<ContactHistory> DemEngine::pair_history() const {
+  std::vector<ContactHistory> out;
+  if (pairs_.start.size() != build_ids_.size() + 1) return out;  // no lists yet
+  for (std::size_t a = 0; a < build_ids_.size(); ++a)
+    for (std::uint32_t e = pairs_.start[a]; e < pairs_.start[a + 1]; ++e)
+      if (state_[e]) out.push_back({build_ids_[a], build_ids_[pairs_.j[e]], ft_[e], state_[e]});
+  return out;
+}
+
+std::vector<ContactHistory> DemEngine::wall_history() const {
+  std::vector<ContactHistory> out;
+  if (pairs_.start.size() != build_ids_.size() + 1) return out;
+  for (std::size_t e = 0; e < wl_i_.size(); ++e)
+    if (wstate_[e]) out.push_back({build_ids_[wl_i_[e]], wl_w_[e], wft_[e], wstate_[e]});
+  return out;
+}
+
+void DemEngine::restore(double time, std::uint64_t steps, std::uint64_t list_builds,
+                        const std::vector<ContactHistory>& pairs,
+                        const std::vector<ContactHistory>& wall_entries) {
+  if (!prepared_) throw std::logic_error("DemEngine::restore: call prepare() first");
+  const std::size_t n = particles.size();
+  auto slot = [&](std::int64_t pid) {
+    const std::int64_t i = particles.index_of(pid);
+    if (i < 0)
+      throw std::invalid_argument(
+          fmt::format("contact history names particle id {}, which is not live", pid));
+    return static_cast<std::uint32_t>(i);
+  };
+  // The old lists as rebuild() reads them: rows are the current slots, each
+  // row holding its history entries in their original order.
+  build_ids_ = particles.id;
+  pairs_.start.assign(n + 1, 0);
+  for (const ContactHistory& h : pairs) ++pairs_.start[slot(h.id) + 1];
+  for (std::size_t i = 0; i < n; ++i) pairs_.start[i + 1] += pairs_.start[i];
+  pairs_.j.assign(pairs.size(), 0);
+  ft_.assign(pairs.size(), Vec3{});
+  state_.assign(pairs.size(), 0);
+  std::vector<std::uint32_t> fill(pairs_.start.begin(), pairs_.start.end() - 1);
+  for (const ContactHistory& h : pairs) {
+    const std::uint32_t e = fill[slot(h.id)]++;
+    pairs_.j[e] = slot(h.other);
+    ft_[e] = h.ft;
+    state_[e] = h.state;
+  }
+  // Wall entries sorted by particle slot (stable: per particle, original order).
+  std::vector<std::size_t> order(wall_entries.size());
+  std::vector<std::uint32_t> wslot(wall_entries.size());
+  for (std::size_t k = 0; k < wall_entries.size(); ++k) {
+    order[k] = k;
+    wslot[k] = slot(wall_entries[k].id);
+    if (wall_entries[k].other < 0 ||
+        wall_entries[k].other >= static_cast<std::int64_t>(walls.size()))
+      throw std::invalid_argument(fmt::format("contact history names wall {}, but there are {}",
+                                              wall_entries[k].other, walls.size()));
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return wslot[a] < wslot[b]; });
+  wl_i_.clear();
+  wl_w_.clear();
+  wft_.clear();
+  wstate_.clear();
+  for (std::size_t k : order) {
+    wl_i_.push_back(wslot[k]);
+    wl_w_.push_back(static_cast<std::uint16_t>(wall_entries[k].other));
+    wft_.push_back(wall_entries[k].ft);
+    wstate_.push_back(wall_entries[k].state);
+  }
+  r_build_ = particles.r;
+  walls_build_ = walls;
+  max_disp_ = 0;
+  list_extra_ = settings.skin + table_.max_bond_range();
+  time_ = time;
+  steps_ = steps;
+  builds_ = list_builds;
+  needs_rebuild_ = true;
+}
+
 void DemEngine::partition_rows() {
   const int T = settings.threads;
   const std::size_t n = particles.size();

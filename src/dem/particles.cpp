@@ -126,4 +126,25 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   ++permutations_;
 }
 
+void ParticleStore::restore_index(std::int64_t next, std::uint64_t permutations) {
+  const std::size_t n = x.size();
+  const std::size_t sizes[] = {v.size(),   w.size(),    f.size(),     t.size(),     f_ext.size(),
+                               r.size(),   m.size(),    inv_m.size(), inv_I.size(), eta.size(),
+                               mat.size(), kind.size(), flags.size(), id.size()};
+  for (std::size_t s : sizes)
+    if (s != n) throw std::invalid_argument("ParticleStore::restore_index: arrays of unequal size");
+  if (next < static_cast<std::int64_t>(n))
+    throw std::invalid_argument("ParticleStore::restore_index: next_id below the particle count");
+  std::vector<std::int64_t> slot(static_cast<std::size_t>(next), -1);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (id[k] < 0 || id[k] >= next || slot[id[k]] != -1)
+      throw std::invalid_argument(
+          "ParticleStore::restore_index: particle id out of range or "
+          "repeated");
+    slot[id[k]] = static_cast<std::int64_t>(k);
+  }
+  slot_of_id_.swap(slot);
+  permutations_ = permutations;
+}
+
 }  // namespace dfmdem

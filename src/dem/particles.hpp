@@ -63,6 +63,11 @@ struct ParticleStore {
   }
   std::int64_t next_id() const { return static_cast<std::int64_t>(slot_of_id_.size()); }
   std::uint64_t permutation_count() const { return permutations_; }
+  // Checkpoint restart: after the public arrays were assigned (all of one
+  // size, ids unique), rebuilds the id -> slot map with ids below next_id
+  // that are not in `id` retired, and sets the permutation counter.
+  // Throws std::invalid_argument on inconsistent arrays.
+  void restore_index(std::int64_t next_id, std::uint64_t permutations);
   double density(std::size_t i) const;
 
  private:
