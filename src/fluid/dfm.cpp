@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
+#include <string>
 
 #include "fluid/forces.hpp"
 
@@ -55,6 +57,11 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
   }
   vp_previous_ = medium_.pore_volume;
   vc_previous_ = coarse_pore_volume();
+  inputs_ = {};
+  inputs_.rebuild_vx = vx;
+  inputs_.rebuild_vr = vr;
+  inputs_.rebuild_fx = fx;
+  inputs_.rebuild_fr = fr;
 }
 
 std::vector<double> DfmFluid::coarse_pore_volume() const {
@@ -68,8 +75,57 @@ std::vector<double> DfmFluid::coarse_pore_volume() const {
 
 void DfmFluid::move(const std::vector<Vec3>& vx, const std::vector<Vec3>& fx, const std::vector<double>& fr) {
   timings_ = {};
+  inputs_.moved = true;
+  inputs_.move_vx = vx;
+  inputs_.move_fx = fx;
+  inputs_.move_fr = fr;
+  inputs_.move_hints = fine_hint_;
   for (int i = 0; i < mesh_.particle_vertices && i < static_cast<int>(vx.size()); ++i) mesh_.x[i] = vx[i];
   refresh_medium(fx, fr, false);
+}
+
+DfmState DfmFluid::export_state() const {
+  DfmState s = inputs_;
+  s.fine_cells = fine_hint_;
+  s.cells = mesh_.cell_count();
+  s.p = p_;
+  s.vp_previous = vp_previous_;
+  s.vc_previous = vc_previous_;
+  s.transfer = transfer_;
+  return s;
+}
+
+void DfmFluid::restore(const DfmState& s) {
+  if (s.rebuild_vx.size() != s.rebuild_vr.size() || s.rebuild_fx.size() != s.rebuild_fr.size() ||
+      s.move_fx.size() != s.move_fr.size())
+    throw std::runtime_error("DfmFluid::restore: input arrays of unequal length");
+  mesh_ = {};  // a fresh start: no pressure transfer from an old mesh
+  p_.clear();
+  reset_solver();
+  rebuild(s.rebuild_vx, s.rebuild_vr, s.rebuild_fx, s.rebuild_fr);
+  if (s.moved) {
+    fine_hint_ = s.move_hints;
+    move(s.move_vx, s.move_fx, s.move_fr);
+  }
+  if (mesh_.cell_count() != s.cells || fine_hint_ != s.fine_cells)
+    throw std::runtime_error(
+        "DfmFluid::restore: the replayed mesh differs from the checkpoint's (" +
+        std::to_string(mesh_.cell_count()) + " cells, checkpoint " + std::to_string(s.cells) +
+        (fine_hint_ != s.fine_cells ? "; fines booked to other cells)" : ")"));
+  const std::size_t nc = static_cast<std::size_t>(s.cells);
+  if (s.p.size() != nc || s.vp_previous.size() != nc || s.vc_previous.size() != nc)
+    throw std::runtime_error("DfmFluid::restore: pressure or pore-volume arrays do not match the mesh");
+  p_ = s.p;
+  vp_previous_ = s.vp_previous;
+  vc_previous_ = s.vc_previous;
+  transfer_ = s.transfer;
+}
+
+void DfmFluid::reset_solver() {
+  PressureSolver fresh(setup_.options.backend);
+  fresh.cg_tolerance = solver_.cg_tolerance;
+  fresh.stale_factor_iterations = solver_.stale_factor_iterations;
+  solver_ = std::move(fresh);
 }
 
 void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology) {

@@ -27,6 +27,23 @@ struct UpdateTimings {  // wall seconds of the last update, by stage
   double total() const { return triangulate + geometry + fines + network + solve; }
 };
 
+// What a checkpoint keeps of a DfmFluid: the inputs that rebuild the same
+// mesh and medium (the last rebuild's, then the last move's if it moved
+// since) and the hydraulic state on top of them.
+struct DfmState {
+  std::vector<Vec3> rebuild_vx, rebuild_fx;  // last rebuild(vx, vr, fx, fr) [m]
+  std::vector<double> rebuild_vr, rebuild_fr;
+  bool moved = false;  // move() called since the last rebuild
+  std::vector<Vec3> move_vx, move_fx;  // last move(vx, fx, fr) [m]
+  std::vector<double> move_fr;
+  std::vector<int> move_hints;   // fine cells the last move's walks started from
+  std::vector<int> fine_cells;   // fine cells after it (checked on restore)
+  int cells = 0;                 // cell count (checked on restore)
+  std::vector<double> p;                         // cell pressures [Pa]
+  std::vector<double> vp_previous, vc_previous;  // pore volumes at the last solve [m^3]
+  TransferReport transfer;
+};
+
 class DfmFluid {
  public:
   explicit DfmFluid(DfmSetup setup);
@@ -62,6 +79,18 @@ class DfmFluid {
   PressureSolver& solver() { return solver_; }
   const DfmSetup& setup() const { return setup_; }
 
+  // Checkpoints. export_state() is valid after the first rebuild. restore()
+  // replays that rebuild (and move) on this object, which must have the
+  // exporter's setup, then sets the hydraulic state; throws
+  // std::runtime_error if the replayed mesh differs (cell count, fine cells).
+  // The restored object starts with a fresh pressure solver: for a bitwise
+  // restart the running object calls reset_solver() at the checkpoint moment
+  // (as the DEM engine calls invalidate_neighbors()).
+  DfmState export_state() const;
+  void restore(const DfmState& s);
+  // Drops the solver's symbolic analysis and factor (the next solve redoes both).
+  void reset_solver();
+
  private:
   void refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology);
 
@@ -80,6 +109,8 @@ class DfmFluid {
   PressureSolver solver_;
   TransferReport transfer_;
   UpdateTimings timings_;
+  // Inputs of the last rebuild and move (for checkpoints).
+  DfmState inputs_;
 };
 
 }  // namespace dfmdem::fluid
