@@ -40,17 +40,21 @@ TEST(CheckpointFluid, RestoredFluidSolvesBitwiseLikeTheOriginal) {
   DfmFluid a(setup);
   a.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
   for (int k = 0; k < 5; ++k) a.solve(bc, dt);
-  // A remesh with a state transfer, then moves (the solver reuses its factor).
+  // A remesh with a state transfer, then tiny moves: the solver answers them
+  // by CG preconditioned with the remesh's factor, which the restored object
+  // does not have. Without reset_solver() below the test fails.
   const auto x1 = jiggle(pk.coarse_x, pk.coarse_r, 0.02, 1);
   a.rebuild(x1, pk.coarse_r, pk.fine_x, pk.fine_r);
   a.solve(bc, dt);
-  const auto x2 = jiggle(x1, pk.coarse_r, 0.002, 2);
-  const auto f2 = jiggle(pk.fine_x, pk.fine_r, 0.01, 3);
+  const auto x2 = jiggle(x1, pk.coarse_r, 1e-5, 2);
+  const auto f2 = jiggle(pk.fine_x, pk.fine_r, 1e-5, 3);
   a.move(x2, f2, pk.fine_r);
   a.solve(bc, dt);
-  const auto x3 = jiggle(x2, pk.coarse_r, 0.002, 4);
+  const auto x3 = jiggle(x2, pk.coarse_r, 1e-5, 4);
   a.move(x3, f2, pk.fine_r);
-  a.solve(bc, dt);
+  const fluid::StepResult last = a.solve(bc, dt);
+  std::printf("last solve before the checkpoint: %s, %d CG iterations\n",
+              last.refactorized ? "refactorized" : "stale factor", last.iterations);
 
   a.reset_solver();  // the checkpoint moment
   const std::string path = ::testing::TempDir() + "dfmdem_fluid.ckpt";
