@@ -58,7 +58,10 @@ TEST(CoupledModel, PressureForcesAndFineVelocitiesFollowTheFlow) {
       drag_z += e.particles.f_ext[i].z - 999.75 * V * 9.81;  // remove the buoyancy
     }
   EXPECT_LT(drag_z, 0.0);
-  EXPECT_EQ(model.stats().fluid_steps, 2u);  // the step was due a fluid update (step 0 of 100)
+  // Step 0 was due a fluid update, but fluid_update() ran at this step already.
+  EXPECT_EQ(model.stats().fluid_steps, 1u);
+  model.run(100);
+  EXPECT_EQ(model.stats().fluid_steps, 2u);  // the next one at step 100
 }
 
 }  // namespace
