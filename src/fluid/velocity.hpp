@@ -1,7 +1,10 @@
 #pragma once
-// Cell velocities from face fluxes (SPEC §5.4): interstitial
-// v_i = (1 / (phi_i V_i)) sum_f Q_f (x_f - x_c,i) with Q_f the outward face
-// flux (exact for a uniform Darcy flux), Darcy velocity q_i = phi_i v_i.
+// Cell velocities from face fluxes (SPEC §5.4). Darcy velocity
+// q_i = (1 / V_i) sum_f Q_f (x_f - x_c,i) (Q_f the outward face flux; exact
+// for a uniform Darcy flux by the divergence theorem), interstitial
+// v_i = q_i / phi_i, except along the directions a flat cell's faces cannot
+// resolve (docs/theory/fluid.md §4, "Velocities"): there the component is the
+// pore-volume mean interstitial velocity of the face neighbours.
 #include <vector>
 
 #include "fluid/geometry.hpp"
@@ -12,7 +15,14 @@ namespace dfmdem::fluid {
 struct CellVelocities {
   std::vector<Vec3> interstitial;  // v [m/s]
   std::vector<Vec3> darcy;         // q = phi v [m/s]
+  int degenerate = 0;              // cells with a direction taken from the neighbours
 };
+
+// Eigenvalue ratio of M = sum_f (A_f n_f)(A_f n_f)^T below which a direction of
+// a cell counts as unresolved by its own faces: the divergence formula's error
+// along eigenvector e grows like sqrt(mu_max / mu_e), so the own fluxes are
+// trusted up to an amplification of 1 / sqrt(0.05) ~ 4.5.
+inline constexpr double kUnresolvedDirectionRatio = 0.05;
 
 CellVelocities cell_velocities(const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg,
                                const std::vector<double>& porosity, const FlowNetwork& net,
@@ -20,8 +30,10 @@ CellVelocities cell_velocities(const TetMesh& m, const CellGeometry& cg, const F
 
 // The same from given fluxes: q_interior[f] from faces[f].cell[0] to cell[1],
 // q_boundary[b] out of the domain through hull face interior_faces + b [m^3/s].
+// ratio: kUnresolvedDirectionRatio; 0 gives the plain divergence formula.
 CellVelocities velocities_from_fluxes(const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg,
                                       const std::vector<double>& porosity, const std::vector<double>& q_interior,
-                                      const std::vector<double>& q_boundary);
+                                      const std::vector<double>& q_boundary,
+                                      double ratio = kUnresolvedDirectionRatio);
 
 }  // namespace dfmdem::fluid

@@ -1,12 +1,14 @@
 // Mesh adapter, cell geometry and walking point location (SPEC §5.1–5.2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 
 #include "fixtures.hpp"
 #include "fluid/geometry.hpp"
+#include "fluid/dfm.hpp"
 #include "fluid/locate.hpp"
 #include "fluid/medium.hpp"
 #include "fluid/velocity.hpp"
@@ -214,4 +216,74 @@ TEST(FluidVelocity, UniformFluxGivesExactCellVelocity) {
     worst = std::max(worst, norm(v.interstitial[c] - q / 0.25) / norm(q / 0.25));
   }
   EXPECT_LT(worst, 1e-10);
+}
+
+TEST(FluidVelocity, UniformFluxExactInEveryCellOfTheSharedPackingIncludingSlivers) {
+  // The ch3 coarse mesh has flat boundary cells (a corner sphere, its two
+  // wall projections and the edge lattice point at the same height: volume
+  // down to 6e-13 m^3, thickness/edge 0.005). Exact face fluxes of a uniform
+  // Darcy flux (a linear pressure in a uniform medium) must give it back in
+  // every cell, the flat ones included (their in-plane part comes from the
+  // neighbours): relative error below 1e-9.
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  MeshInput in;
+  in.centres = &pk.coarse_x;
+  in.radii = &pk.coarse_r;
+  in.container = pk.box;
+  const TetMesh m = triangulate(in);
+  const CellGeometry cg = cell_geometry(m, 0.0);
+  const FaceGeometry fg = face_geometry(m, 0.0);
+  const Vec3 q{0.3, -0.2, -1.0};
+  std::vector<double> qi(m.interior_faces), qb(m.face_count() - m.interior_faces);
+  for (int f = 0; f < m.face_count(); ++f) {
+    const double flux = dot(q, fg.normal[f]) * fg.area[f];
+    if (f < m.interior_faces) qi[f] = flux; else qb[f - m.interior_faces] = flux;
+  }
+  const std::vector<double> phi(m.cell_count(), 0.4);
+  const CellVelocities v = velocities_from_fluxes(m, cg, fg, phi, qi, qb);
+  EXPECT_GT(v.degenerate, 0);
+  double worst = 0, smallest = 1;
+  for (int c = 0; c < m.cell_count(); ++c) {
+    worst = std::max(worst, norm(v.interstitial[c] - q / 0.4) / norm(q / 0.4));
+    smallest = std::min(smallest, cg.volume[c] / pk.box.volume() * m.cell_count());
+  }
+  std::printf("ch3 coarse mesh: %d cells, %d with a direction from the neighbours, smallest V / mean V %.2g, "
+              "worst relative error %.2g\n", m.cell_count(), v.degenerate, smallest, worst);
+  EXPECT_LT(smallest, 1e-2);  // the slivers are there
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(FluidVelocity, SteadyFlowOnSharedPackingHasNoSliverOutliers) {
+  // ch3, steady 10 kPa: the cell speeds stay within the range the face fluxes
+  // themselves span. Measured: median 2.48 m/s, max 53.4 m/s (a phi = 1 cell
+  // of the corner channel, where the face speeds reach 33.8 m/s); the plain
+  // divergence formula gave 2.6e3 m/s in a flat corner cell.
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmSetup setup;
+  setup.container = pk.box;
+  setup.options.scheme = Scheme::Steady;
+  DfmFluid fluid(setup);
+  fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  const BoundaryPressure bc = BoundaryPressure::top_bottom(1e4, 0.0);
+  const StepResult r = fluid.solve(bc, 0.0);
+  EXPECT_LT(r.balance_error, 1e-10);
+  const CellVelocities v = fluid.velocities(bc);
+  const TetMesh& m = fluid.mesh();
+  const std::vector<double>& phi = fluid.medium().porosity;
+  std::vector<double> speed;
+  for (const Vec3& u : v.interstitial) speed.push_back(norm(u));
+  std::sort(speed.begin(), speed.end());
+  const double median = speed[speed.size() / 2], max = speed.back();
+  const std::vector<double> q = face_fluxes(fluid.network(), fluid.pressure());
+  double face_max = 0;
+  for (int f = 0; f < m.interior_faces; ++f) {
+    const double phi_f = 0.5 * (phi[m.faces[f].cell[0]] + phi[m.faces[f].cell[1]]);
+    face_max = std::max(face_max, std::abs(q[f]) / (fluid.faces().area[f] * phi_f));
+  }
+  std::printf("ch3 steady: interstitial speed median %.3g m/s, max %.3g m/s (%.1f x), largest face speed %.3g m/s; "
+              "%d cells with a direction from the neighbours\n", median, max, max / median, face_max, v.degenerate);
+  EXPECT_GT(median, 1.0);  // Darcy estimate K / mu dp / L / phi ~ 2 m/s
+  EXPECT_LT(median, 5.0);
+  EXPECT_LT(max, 2.0 * face_max);
+  EXPECT_LT(max, 30.0 * median);
 }
