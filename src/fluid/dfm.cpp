@@ -41,8 +41,14 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     }
     t0 = std::chrono::steady_clock::now();
     const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
-    const CellGeometry new_cells = cell_geometry(fresh, setup_.options.porosity_min);
-    p_ = transfer_pressure(mesh_, cells_, p_old, new_cells.centroid, setup_.options.transfer);
+    // Only the new centroids are needed here (the full geometry follows in
+    // refresh_medium); the same expression as cell_geometry's.
+    std::vector<Vec3> new_centroids(fresh.cell_count());
+    for (int c = 0; c < fresh.cell_count(); ++c) {
+      const auto& v = fresh.cells[c];
+      new_centroids[c] = (fresh.x[v[0]] + fresh.x[v[1]] + fresh.x[v[2]] + fresh.x[v[3]]) * 0.25;
+    }
+    p_ = transfer_pressure(mesh_, cells_, p_old, new_centroids, setup_.options.transfer);
     mesh_ = std::move(fresh);
     timings_.geometry = seconds_since(t0);
     refresh_medium(fx, fr, true);

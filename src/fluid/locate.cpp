@@ -3,6 +3,8 @@
 #include "fluid/locate.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <utility>
 
 namespace dfmdem::fluid {
 
@@ -79,15 +81,65 @@ Location locate_brute(const TetMesh& m, const Vec3& x, double tol) {
   return loc;
 }
 
+namespace {
+// Spreads the low 10 bits of v to every third bit.
+std::uint32_t spread3(std::uint32_t v) {
+  v &= 0x3ffu;
+  v = (v | (v << 16)) & 0x030000ffu;
+  v = (v | (v << 8)) & 0x0300f00fu;
+  v = (v | (v << 4)) & 0x030c30c3u;
+  v = (v | (v << 2)) & 0x09249249u;
+  return v;
+}
+}  // namespace
+
+std::vector<int> spatial_order(const std::vector<Vec3>& points) {
+  const int n = static_cast<int>(points.size());
+  std::vector<int> idx(n);
+  if (n == 0) return idx;
+  Vec3 lo = points[0], hi = points[0];
+  for (const Vec3& x : points) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], x[k]);
+      hi[k] = std::max(hi[k], x[k]);
+    }
+  }
+  std::vector<std::pair<std::uint32_t, int>> key(n);
+  for (int i = 0; i < n; ++i) {
+    std::uint32_t code = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double span = hi[k] - lo[k];
+      const double u = span > 0 ? (points[i][k] - lo[k]) / span : 0.0;
+      code |= spread3(static_cast<std::uint32_t>(std::clamp(u, 0.0, 1.0) * 1023.0)) << k;
+    }
+    key[i] = {code, i};
+  }
+  std::sort(key.begin(), key.end());
+  for (int i = 0; i < n; ++i) idx[i] = key[i].second;
+  return idx;
+}
+
 int locate_all(const TetMesh& m, const std::vector<Vec3>& points, std::vector<int>& hint) {
   hint.resize(points.size(), -1);
   int outside = 0;
-  int last = 0;
+  std::vector<int> fresh;  // points without a usable previous cell
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const int start = hint[i] >= 0 && hint[i] < m.cell_count() ? hint[i] : last;
-    const Location l = locate_walk(m, points[i], start);
-    hint[i] = l.cell;
-    last = l.cell;
+    if (hint[i] >= 0 && hint[i] < m.cell_count()) {
+      const Location l = locate_walk(m, points[i], hint[i]);
+      hint[i] = l.cell;
+      if (!l.inside) ++outside;
+    } else {
+      fresh.push_back(static_cast<int>(i));
+    }
+  }
+  if (fresh.empty()) return outside;
+  std::vector<Vec3> pts(fresh.size());
+  for (std::size_t k = 0; k < fresh.size(); ++k) pts[k] = points[fresh[k]];
+  int last = 0;
+  for (int k : spatial_order(pts)) {
+    const int i = fresh[k];
+    const Location l = locate_walk(m, points[i], last);
+    hint[i] = last = l.cell;
     if (!l.inside) ++outside;
   }
   return outside;

@@ -25,8 +25,13 @@ Location locate_walk(const TetMesh& m, const Vec3& x, int start);
 // >= -tol, or inside = false.
 Location locate_brute(const TetMesh& m, const Vec3& x, double tol = 1e-12);
 
+// Indices of points in Morton (Z-curve) order over their bounding box, so that
+// consecutive points are close: chained walks then take a few steps each.
+std::vector<int> spatial_order(const std::vector<Vec3>& points);
+
 // Locates many points, each walk starting from hint[i] (its previous cell;
-// -1 or stale values are fine). Updates hint with the result. Returns the
+// -1 or stale values are fine: such points are walked in spatial order, each
+// from the cell of the one before). Updates hint with the result. Returns the
 // number of points outside the hull (booked to the nearest hull cell found).
 int locate_all(const TetMesh& m, const std::vector<Vec3>& points, std::vector<int>& hint);
 

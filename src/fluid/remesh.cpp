@@ -77,8 +77,10 @@ std::vector<double> transfer_pressure(const TetMesh& old_mesh, const CellGeometr
   std::vector<int> local;
   std::vector<int>& h = hint ? *hint : local;
   h.resize(new_centroids.size(), -1);
+  // New cells in spatial order, each walk from the previous one's old cell
+  // (unless a hint is given): a few steps per cell.
   int last = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (int i : spatial_order(new_centroids)) {
     const int start = h[i] >= 0 && h[i] < old_mesh.cell_count() ? h[i] : last;
     const Location l = locate_walk(old_mesh, new_centroids[i], start);
     h[i] = last = l.cell;
