@@ -44,10 +44,12 @@ std::string scenario_text(const std::string& path) {
   return s.str();
 }
 
-int run_command(const std::string& scenario, const std::string& out, const std::string& restart) {
+int run_command(const std::string& scenario, const std::string& out, const std::string& restart,
+                std::uint64_t stop_after) {
   try {
     SuffusionRunOptions so;
     so.plot_script = plot_script();
+    so.stop_after_steps = stop_after;
     if (!restart.empty()) {
       if (!scenario.empty())
         throw ScenarioError("--restart continues the scenario stored in the checkpoint; give no scenario file");
@@ -82,12 +84,16 @@ int run_command(const std::string& scenario, const std::string& out, const std::
 void register_run(CLI::App& app, int* exit_code) {
   auto* sub = app.add_subcommand("run", "run a scenario (no file: the embedded default)");
   static std::string scenario, out = "runs/default", restart;
+  static std::uint64_t stop_after = 0;
   sub->add_option("scenario", scenario, "scenario file (TOML); omitted: the embedded default");
   sub->add_option("--out", out, "run directory (created; files in it are replaced)");
   sub->add_option("--restart", restart,
                   "continue from a checkpoint (DIR/checkpoints/*.ckpt) in the run directory --out")
       ->check(CLI::ExistingFile);
-  sub->callback([exit_code] { *exit_code = run_command(scenario, out, restart); });
+  sub->add_option("--stop-after-steps", stop_after,
+                  "testing aid: stop after N steps without the final outputs, as an interrupted run")
+      ->group("");  // hidden
+  sub->callback([exit_code] { *exit_code = run_command(scenario, out, restart, stop_after); });
 
   auto* plot = app.add_subcommand("plot", "(re)draw the PNG plots of a run directory");
   static std::string dir;

@@ -21,6 +21,9 @@
 #include "coupling/specimen_output.hpp"
 #include "dfmdem/version.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/checkpoint_dem.hpp"
+#include "io/checkpoint_fluid.hpp"
 #include "io/csv_writer.hpp"
 #include "io/json_writer.hpp"
 #include "io/suffusion_scenario.hpp"
@@ -85,14 +88,6 @@ fluid::Container fluid_container(const ContainerSpec& c) {
   return fluid::Container::cylinder(0, 0, 0.5 * c.diameter, 0, c.height);
 }
 
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class SuffusionRun {
  public:
   SuffusionRun(const std::string& text, const std::string& source, const std::string& out_dir,
@@ -102,9 +97,20 @@ class SuffusionRun {
     spec_ = read_suffusion_scenario(reader);  // all input checked before anything is written
   }
 
-  SuffusionOutcome run();
+  // A fresh run, or (restart != null) the continuation of a checkpoint whose
+  // "run.scenario" section has been read.
+  SuffusionOutcome run(BinaryReader* restart);
 
  private:
+  static constexpr int kSeries = 4;
+  static constexpr const char* kSeriesNames[kSeries] = {"particles", "walls", "contacts", "fluid"};
+  void start_fresh();
+  void resume(BinaryReader& r);
+  void make_model();
+  void open_outputs(bool append);
+  std::vector<std::string> growing_files() const;
+  void write_checkpoint();
+  double wall_now() const { return wall_offset_ + seconds_since(t0_); }
   const SpecimenScenario& sc() const { return spec_.specimen; }
   double gradient_at(double t) const {
     return t < spec_.flow.start ? 0.0 : spec_.flow.schedule.at(t - spec_.flow.start);
@@ -137,7 +143,9 @@ class SuffusionRun {
   std::size_t eroded_fines_ = 0, coarse_escaped_ = 0;
 
   std::unique_ptr<CsvWriter> ts_, layers_, eroded_csv_, regions_;
-  std::unique_ptr<PvdSeries> pvd_particles_, pvd_walls_, pvd_contacts_, pvd_fluid_;
+  std::unique_ptr<PvdSeries> pvd_[kSeries];  // kSeriesNames
+  CheckpointSchedule ckpt_;
+  double wall_offset_ = 0;  // wall seconds of the run before a restart
   int snapshot_ = 0;
   double last_strain_energy_ = kNaN, last_strain_time_ = 0;
   ContactStats last_stats_;
@@ -297,7 +305,7 @@ void SuffusionRun::monitor() {
             static_cast<double>(f.medium().floored),
             f.last_transfer().mass_change(),
             sr.balance_error,
-            seconds_since(t0_)});
+            wall_now()});
   const Vec3 lo = sc().container.lo(), hi = sc().container.hi();
   for (const auto& l :
        fines_by_layer(P.x, P.m, P.kind, lo.z, hi.z, spec_.run.run.layers, spec_.run.layers_top_down))
@@ -350,24 +358,178 @@ void SuffusionRun::snapshot() {
   write_walls_vtu(out_ + "/vtk/" + wf, e.walls, sc().container.lo(), sc().container.hi());
   write_contacts_vtu(out_ + "/vtk/" + cf, e);
   write_fluid_vtu(out_ + "/vtk/" + ff, model_->fluid(), model_->boundary());
-  pvd_particles_->add(run_time(), pf);
-  pvd_walls_->add(run_time(), wf);
-  pvd_contacts_->add(run_time(), cf);
-  pvd_fluid_->add(run_time(), ff);
+  pvd_[0]->add(run_time(), pf);
+  pvd_[1]->add(run_time(), wf);
+  pvd_[2]->add(run_time(), cf);
+  pvd_[3]->add(run_time(), ff);
   ++snapshot_;
   prof_output_ += seconds_since(t0);
 }
 
-SuffusionOutcome SuffusionRun::run() {
-  const SpecimenScenario& s = sc();
+void SuffusionRun::make_model() {
+  fluid::DfmSetup setup;
+  setup.container = fluid_container(sc().container);
+  setup.options = spec_.fluid.options;
+  CouplingOptions co;
+  co.fluid_every = spec_.fluid.steps_per_update;
+  co.remesh_every = spec_.fluid.remesh_every;
+  co.drag = spec_.fluid.drag == "thesis" ? DragModel::Thesis : DragModel::DiFelice;
+  co.fluid = {spec_.fluid.options.density, spec_.fluid.options.viscosity};
+  co.buoyancy = spec_.fluid.buoyancy;
+  model_ = std::make_unique<CoupledModel>(*e_, setup, co);
+}
+
+void SuffusionRun::open_outputs(bool append) {
   make_directories(out_);
   make_directories(out_ + "/vtk");
   make_directories(out_ + "/plots");
   make_directories(out_ + "/checkpoints");
+  ts_ = std::make_unique<CsvWriter>(out_ + "/timeseries.csv", kColumns, append);
+  layers_ = std::make_unique<CsvWriter>(out_ + "/layers.csv", std::vector<std::string>{"time_s", "layer", "z_min_m",
+                                                                                     "z_max_m", "fines_mass_kg",
+                                                                                     "fines_share"},
+                                        append);
+  eroded_csv_ = std::make_unique<CsvWriter>(
+      out_ + "/eroded.csv",
+      std::vector<std::string>{"id", "time_s", "diameter_m", "mass_kg", "x0_m", "y0_m", "z0_m", "kind"}, append);
+  if (!spec_.run.regions.empty())
+    regions_ = std::make_unique<CsvWriter>(out_ + "/regions.csv",
+                                           std::vector<std::string>{"time_s", "region", "fines", "fines_density_1_m3",
+                                                                    "porosity", "fluid_speed_m_s",
+                                                                    "fluid_velocity_z_m_s"},
+                                           append);
+  for (int k = 0; k < kSeries; ++k)
+    pvd_[k] = std::make_unique<PvdSeries>(out_ + "/vtk/" + kSeriesNames[k] + ".pvd");
+  write_paraview_state(out_);
+}
+
+// Every output file that grows during the run, in checkpoint order.
+std::vector<std::string> SuffusionRun::growing_files() const {
+  std::vector<std::string> f = {out_ + "/timeseries.csv", out_ + "/layers.csv", out_ + "/eroded.csv"};
+  if (!spec_.run.regions.empty()) f.push_back(out_ + "/regions.csv");
+  return f;
+}
+
+void SuffusionRun::write_checkpoint() {
+  const auto t0 = Clock::now();
+  const std::uint64_t step = model_->dem_steps();
+  BinaryWriter w(checkpoint_path(out_, step));
+  w.begin_section("run.scenario");
+  w.str(text_);
+  w.str(source_);
+  w.end_section();
+  save_engine(w, *e_);
+  save_fluid(w, model_->fluid());
+  const CoupledModel::State cs = model_->state();
+  w.begin_section("coupled");
+  w.pod(cs.dem_steps);
+  w.pod(cs.updated_at);
+  w.pod(cs.stats);
+  w.pod(cs.bc);
+  w.vec(cs.u_by_id);
+  w.vec(cs.fp_by_id);
+  w.vec(cs.phi_by_id);
+  w.end_section();
+  w.begin_section("run.state");
+  w.vec(x0_by_id_);
+  for (double v : {mass0_total_, mass0_fines_, specimen_porosity_, porosity_initial_, height0_, eroded_fines_mass_,
+                   last_strain_energy_, last_strain_time_, prof_monitor_, prof_output_, prof_step_, wall_now()})
+    w.pod(v);
+  for (std::uint64_t v : {std::uint64_t(count0_coarse_), std::uint64_t(count0_fine_), std::uint64_t(eroded_fines_),
+                          std::uint64_t(coarse_escaped_), std::uint64_t(snapshot_), run_steps_})
+    w.pod(v);
+  w.vec(eroded_);
+  w.end_section();
+  w.begin_section("run.outputs");
+  const auto files = growing_files();
+  w.pod(static_cast<std::uint64_t>(files.size()));
+  for (const auto& f : files) w.pod(static_cast<std::uint64_t>(std::filesystem::file_size(f)));
+  for (const auto& series : pvd_) {
+    std::vector<double> times;
+    w.pod(static_cast<std::uint64_t>(series->entries().size()));
+    for (const auto& [t, name] : series->entries()) {
+      w.pod(t);
+      w.str(name);
+    }
+  }
+  w.end_section();
+  w.commit();
+  ckpt_.written(step, wall_now());
+  // Keep the newest checkpoint_keep files.
+  std::vector<std::string> all;
+  for (const auto& entry : std::filesystem::directory_iterator(out_ + "/checkpoints"))
+    if (entry.path().extension() == ".ckpt") all.push_back(entry.path().string());
+  std::sort(all.begin(), all.end());  // zero-padded step numbers
+  for (std::size_t k = 0; k + spec_.run.checkpoint_keep < all.size(); ++k) std::filesystem::remove(all[k]);
+  prof_output_ += seconds_since(t0);
+}
+
+void SuffusionRun::resume(BinaryReader& r) {
+  // The engine and model as a fresh run builds them, then their state.
+  e_ = std::make_unique<DemEngine>();
+  configure_engine(*e_, sc());
+  load_engine(r, *e_);
+  make_model();
+  load_fluid(r, model_->fluid());
+  CoupledModel::State cs;
+  r.begin_section("coupled");
+  r.pod(cs.dem_steps);
+  r.pod(cs.updated_at);
+  r.pod(cs.stats);
+  r.pod(cs.bc);
+  r.vec(cs.u_by_id);
+  r.vec(cs.fp_by_id);
+  r.vec(cs.phi_by_id);
+  r.end_section();
+  model_->restore(cs);
+  r.begin_section("run.state");
+  r.vec(x0_by_id_);
+  for (double* v : {&mass0_total_, &mass0_fines_, &specimen_porosity_, &porosity_initial_, &height0_,
+                    &eroded_fines_mass_, &last_strain_energy_, &last_strain_time_, &prof_monitor_, &prof_output_,
+                    &prof_step_, &wall_offset_})
+    r.pod(*v);
+  std::uint64_t u[6];
+  for (auto& v : u) r.pod(v);
+  count0_coarse_ = u[0];
+  count0_fine_ = u[1];
+  eroded_fines_ = u[2];
+  coarse_escaped_ = u[3];
+  snapshot_ = static_cast<int>(u[4]);
+  run_steps_ = u[5];
+  r.vec(eroded_);
+  r.end_section();
+  // Outputs: cut back to the checkpoint's moment, then continued.
+  r.begin_section("run.outputs");
+  const auto files = growing_files();
+  if (r.get<std::uint64_t>() != files.size()) r.fail("the run's output files differ from the checkpoint's");
+  for (const auto& f : files) {
+    const auto size = r.get<std::uint64_t>();
+    if (!std::filesystem::exists(f) || std::filesystem::file_size(f) < size)
+      r.fail(fmt::format("{} is missing or shorter than when the checkpoint was written ({} bytes): restart in the "
+                         "run directory the checkpoint belongs to",
+                         f, size));
+    std::filesystem::resize_file(f, size);
+  }
+  open_outputs(true);
+  for (auto& series : pvd_) {
+    std::vector<std::pair<double, std::string>> entries(r.get<std::uint64_t>());
+    for (auto& [t, name] : entries) {
+      r.pod(t);
+      name = r.str();
+    }
+    series->restore(std::move(entries));
+  }
+  r.end_section();
+  ckpt_.written(model_->dem_steps(), wall_offset_);
+  fmt::print("{}: restarting from {} at t = {:.6g} s (step {})\n", sc().simulation.name, r.path(), run_time(),
+             model_->dem_steps());
+}
+
+void SuffusionRun::start_fresh() {
+  open_outputs(false);
   write_atomically(out_ + "/scenario.toml", [&](std::ostream& o) { o << text_; });
   build_fresh();
-  DemEngine& e = *e_;
-  const ParticleStore& P = e.particles;
+  const ParticleStore& P = e_->particles;
   x0_by_id_.assign(P.next_id(), Vec3{});
   for (std::size_t i = 0; i < P.size(); ++i) {
     x0_by_id_[P.id[i]] = P.x[i];
@@ -380,38 +542,26 @@ SuffusionOutcome SuffusionRun::run() {
       height0_ = std::max(height0_, P.x[i].z + P.r[i]);
     }
   }
+  make_model();
+  // First fluid step and the initial row.
+  t0_ = Clock::now();
+  model_->set_boundary(boundary_at(0.0));
+  model_->fluid_update(true);
+  monitor();
+  snapshot();
+}
 
-  // --- the coupling
-  fluid::DfmSetup setup;
-  setup.container = fluid_container(s.container);
-  setup.options = spec_.fluid.options;
-  CouplingOptions co;
-  co.fluid_every = spec_.fluid.steps_per_update;
-  co.remesh_every = spec_.fluid.remesh_every;
-  co.drag = spec_.fluid.drag == "thesis" ? DragModel::Thesis : DragModel::DiFelice;
-  co.fluid = {spec_.fluid.options.density, spec_.fluid.options.viscosity};
-  co.buoyancy = spec_.fluid.buoyancy;
-  model_ = std::make_unique<CoupledModel>(e, setup, co);
-
-  // --- outputs
-  ts_ = std::make_unique<CsvWriter>(out_ + "/timeseries.csv", kColumns);
-  layers_ = std::make_unique<CsvWriter>(out_ + "/layers.csv", std::vector<std::string>{"time_s", "layer", "z_min_m",
-                                                                                     "z_max_m", "fines_mass_kg",
-                                                                                     "fines_share"});
-  eroded_csv_ = std::make_unique<CsvWriter>(
-      out_ + "/eroded.csv",
-      std::vector<std::string>{"id", "time_s", "diameter_m", "mass_kg", "x0_m", "y0_m", "z0_m", "kind"});
-  if (!spec_.run.regions.empty())
-    regions_ = std::make_unique<CsvWriter>(out_ + "/regions.csv",
-                                           std::vector<std::string>{"time_s", "region", "fines", "fines_density_1_m3",
-                                                                    "porosity", "fluid_speed_m_s",
-                                                                    "fluid_velocity_z_m_s"});
-  pvd_particles_ = std::make_unique<PvdSeries>(out_ + "/vtk/particles.pvd");
-  pvd_walls_ = std::make_unique<PvdSeries>(out_ + "/vtk/walls.pvd");
-  pvd_contacts_ = std::make_unique<PvdSeries>(out_ + "/vtk/contacts.pvd");
-  pvd_fluid_ = std::make_unique<PvdSeries>(out_ + "/vtk/fluid.pvd");
-  write_paraview_state(out_);
-
+SuffusionOutcome SuffusionRun::run(BinaryReader* restart) {
+  const SpecimenScenario& s = sc();
+  if (restart)
+    resume(*restart);
+  else
+    start_fresh();
+  DemEngine& e = *e_;
+  const ParticleStore& P = e.particles;
+  const CouplingOptions& co = model_->options();
+  ckpt_.every_steps = spec_.run.checkpoint_steps;
+  ckpt_.every_seconds = spec_.run.checkpoint_wall;
   const RunSpec& run = spec_.run.run;
   const double dt = e.dt();
   const auto steps_total = static_cast<std::uint64_t>(std::llround(run.duration / dt));
@@ -424,15 +574,10 @@ SuffusionOutcome SuffusionRun::run() {
              steps_total, out_);
   std::fflush(stdout);
   Progress progress(s.simulation.name, run.duration);
-  t0_ = Clock::now();
-
-  // First fluid step and the initial row.
-  model_->set_boundary(boundary_at(0.0));
-  model_->fluid_update(true);
-  monitor();
-  snapshot();
+  if (restart) t0_ = Clock::now();
   while (model_->dem_steps() < steps_total) {
     if (model_->fluid_due()) {
+      if (ckpt_.due(model_->dem_steps(), wall_now())) write_checkpoint();
       erosion_check();
       model_->set_boundary(boundary_at(run_time()));
     }
@@ -449,7 +594,14 @@ SuffusionOutcome SuffusionRun::run() {
                                   model_->stats().re_max));
     }
     if (every_vtk && k % every_vtk == 0) snapshot();
-    if (opt_.stop_after_steps && run_steps_ >= opt_.stop_after_steps) break;
+    if (opt_.stop_after_steps && run_steps_ >= opt_.stop_after_steps) {
+      fmt::print(stderr, "{}: stopped after {} steps (--stop-after-steps), as if interrupted\n", s.simulation.name,
+                 run_steps_);
+      SuffusionOutcome cut;
+      cut.sim_time = run_time();
+      cut.steps = model_->dem_steps();
+      return cut;
+    }
   }
   const bool complete = model_->dem_steps() >= steps_total;
   erosion_check();
@@ -460,7 +612,7 @@ SuffusionOutcome SuffusionRun::run() {
   // --- summary
   SuffusionOutcome out;
   out.sim_time = run_time();
-  out.wall_time = seconds_since(t0_);
+  out.wall_time = wall_now();
   out.steps = model_->dem_steps();
   out.eroded_mass = eroded_fines_mass_;
   out.eroded = eroded_fines_;
@@ -548,16 +700,18 @@ SuffusionOutcome SuffusionRun::run() {
 SuffusionOutcome run_suffusion_scenario(const std::string& toml_text, const std::string& source,
                                         const std::string& out_dir, const SuffusionRunOptions& opt) {
   SuffusionRun r(toml_text, source, out_dir, opt);
-  return r.run();
+  return r.run(nullptr);
 }
 
 SuffusionOutcome restart_suffusion_run(const std::string& checkpoint, const std::string& out_dir,
                                        const SuffusionRunOptions& opt) {
-  (void)checkpoint;
-  (void)out_dir;
-  (void)opt;
-  (void)read_text_file;
-  throw std::runtime_error("restart: not built yet");
+  BinaryReader in(checkpoint);
+  in.begin_section("run.scenario");
+  const std::string text = in.str();
+  const std::string source = in.str();
+  in.end_section();
+  SuffusionRun r(text, source, out_dir, opt);
+  return r.run(&in);
 }
 
 }  // namespace dfmdem

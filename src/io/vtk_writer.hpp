@@ -42,8 +42,13 @@ class PvdSeries {
  public:
   explicit PvdSeries(std::string path) : path_(std::move(path)) {}
   void add(double time, const std::string& relative_file);
+  // The snapshots recorded so far; restore() replaces them and rewrites the
+  // collection (a restart continuing a series).
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
+  void restore(std::vector<std::pair<double, std::string>> entries);
 
  private:
+  void write() const;
   std::string path_;
   std::vector<std::pair<double, std::string>> entries_;
 };
