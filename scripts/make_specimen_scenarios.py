@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Writes the reference scenario files of SPEC §12 (S2-S5) that specimen
-generation reads (issue 3): scenarios/s2-*.toml, s3-*.toml, s4-*.toml,
-s5-*.toml. Values from SPEC §12; the flow/fluid parameters the thesis gives
-are written as comments for the coupled-runs issue to turn into keys.
+"""Writes the reference scenario files of SPEC §12 (S2-S6): scenarios/s2-*.toml,
+s3-*.toml, s4-*.toml, s5-*.toml, s6-stepwise.toml. Values from SPEC §12: the
+specimen sections (`dfmdem specimen`) and, for S2, S3, S4 and S6, the fluid,
+flow and run sections of the coupled suffusion run (`dfmdem run`).
 
     /usr/bin/python3 scripts/make_specimen_scenarios.py   # from the repository root
 """
@@ -27,10 +27,11 @@ def s2(fc, porosity, tag):
 # S2 - box suffusion (thesis ch. III, SPEC §12): fines {fc} % of the mass.
 # Thesis counts (fines 5 %): 554 coarse, 5195 fines. E = 1e9 Pa, nu = 0.2 (the
 # springs below are the thesis' explicit values).
-# Flow (for the coupled-runs issue): fluid dt = 1e-5 s (100 DEM steps);
-# mu_f = 1e-3 Pa s; inlet top 10 kPa, outlet bottom 0 (the bottom passes water
-# but retains particles); duration 0.05 s; five zones I-V by height, zone I at
-# the top (inlet). 10 kPa over 20 mm is a gradient of about 51 (errata 13).
+# Flow: fluid dt = 1e-5 s (100 DEM steps); mu_f = 1e-3 Pa s; inlet top 10 kPa,
+# outlet bottom 0; the bottom passes water but retains particles (a plain base,
+# no [plate]: the thesis tracks fines between zones, not out of the box);
+# duration 0.05 s; five zones I-V by height, zone I at the top (inlet).
+# 10 kPa over 20 mm is a gradient of about 51 (errata 13).
 [simulation]
 kind = "suffusion"
 name = "s2-box-{tag}"
@@ -78,16 +79,53 @@ wall_material = "coarse"   # walls with the particles' properties
 [dem]
 dt = "1e-7 s"
 damping = 0.01
+
+[fluid]
+model = "dfmdem"
+dt = "1e-5 s"
+viscosity = "1e-3 Pa s"
+
+[flow]
+dp = "10 kPa"
+direction = "downward"
+
+[run]
+duration = "0.05 s"
+monitor_interval = "0.25 ms"
+vtk_interval = "5 ms"
+layers = 5
+layer_numbering = "top-down"   # zone I at the top (inlet)
 """)
 
 
-def s3(n0, fc, name, gradient):
-    write(name, f"""
+FLOW_S3 = """
+[fluid]
+model = "dfmdem"
+dt = "1e-4 s"
+viscosity = "1e-3 Pa s"
+
+# Gravity settling in still water for 0.05 s, then the flow for 0.5 s.
+[flow]
+{flow}direction = "downward"
+start = "0.05 s"
+
+[run]
+duration = "0.55 s"
+monitor_interval = "2 ms"
+vtk_interval = "25 ms"
+layers = 5                     # 0.05 m each
+layer_numbering = "top-down"
+"""
+
+
+def s3(n0, fc, name, gradient, flow=None, title=None):
+    flow = flow or f"gradient = {gradient}\n"
+    write(name, (f"# {title}\n" if title else "") + f"""
 # S3 - cylinder suffusion (thesis ch. IV, SPEC §12): n0 = {n0}, FC = {fc} %.
 # E = 9e7 Pa, nu = 0.2 in the thesis; the springs below are its explicit values.
-# Flow (for the coupled-runs issue): hydraulic gradient i = {gradient};
-# fluid dt = 1e-4 s; mu_f = 1e-3 Pa s; gravity settling before flow;
-# duration 0.5 s; five layers of 0.05 m numbered from the top.
+# Flow: hydraulic gradient i = {gradient}; fluid dt = 1e-4 s; mu_f = 1e-3 Pa s;
+# gravity settling before flow; duration 0.5 s; five layers of 0.05 m numbered
+# from the top.
 [simulation]
 kind = "suffusion"
 name = "{name[:-5]}"
@@ -131,7 +169,7 @@ pitch = "12 mm"
 [dem]
 dt = "1e-6 s"
 damping = 0.01
-""")
+""" + FLOW_S3.format(flow=flow))
 
 
 S4_CASES = [  # name, p' kPa, FC %, material, thesis count
@@ -146,7 +184,29 @@ MATERIALS = {
 }
 
 
-def s4_like(name, title, diameter, height, fc, material, extra_comment):
+FLOW_S4 = """
+[fluid]
+model = "dfmdem"
+dt = "2e-5 s"
+remesh_every = 1               # the mesh rebuilt every 100 DEM steps
+viscosity = "1e-3 Pa s"
+
+# NEEDS the confinement issue: the thesis consolidates to p' first; until
+# servo walls exist this run starts the flow on the specimen as generated.
+[flow]
+gradient = 10.0
+direction = "downward"
+
+[run]
+duration = "0.12 s"
+monitor_interval = "0.5 ms"
+vtk_interval = "10 ms"
+layers = 5
+layer_numbering = "bottom-up"  # layer 1 at the outlet
+"""
+
+
+def s4_like(name, title, diameter, height, fc, material, extra_comment, flow=True):
     write(name, f"""
 # {title}
 {extra_comment}[simulation]
@@ -189,7 +249,7 @@ pitch = "3.5 mm"
 [dem]
 dt = "2e-7 s"
 damping = 0.01
-""")
+""" + (FLOW_S4 if flow else ""))
 
 
 def main():
@@ -205,7 +265,7 @@ def main():
         s4_like(f"s4-{name}.toml", f"S4 - confined cylinder (thesis ch. V, SPEC §12): case {name}.",
                 25, 50, fc, mat,
                 f"# p' = {p} kPa, FC = {fc} %, {mat} material; thesis particle count {count}.\n"
-                "# Flow (for the coupled-runs issue): stress-controlled consolidation to p',\n"
+                "# Flow: stress-controlled consolidation to p' (needs the confinement issue),\n"
                 "# then i = 10 downward; fluid dt = 2e-5 s, mesh rebuilt every 100 DEM steps;\n"
                 "# mu_f = 1e-3 Pa s; damping 1 % of optimal; duration 0.12 s; five layers\n"
                 "# numbered from the bottom (outlet).\n")
@@ -213,7 +273,16 @@ def main():
         s4_like(f"s5-triaxial-{s3kpa}.toml", "S5 - triaxial calibration (SPEC §12): S4 grading, hard material.",
                 20, 40, 25, "hard",
                 f"# Drained compression at sigma_3 = {int(s3kpa)} kPa (for the triaxial issue). FC 25 % and\n"
-                "# n0 = 0.40 assumed (the S4 reference case C100-FC25-1).\n")
+                "# n0 = 0.40 assumed (the S4 reference case C100-FC25-1).\n", flow=False)
+    steps = [round(0.05 * k, 2) for k in range(1, 10)]
+    values = [round(0.2 * (k + 1), 1) for k in range(1, 10)]
+    s3(0.35, 15, "s6-stepwise.toml", None,
+       flow=("schedule = \"steps\"\n"
+             "gradient = 0.2                 # the first hold\n"
+             "step_times = [" + ", ".join(f'"{t} s"' for t in steps) + "]\n"
+             "step_values = [" + ", ".join(str(v) for v in values) + "]\n"),
+       title="S6 - stepwise gradient test (thesis ch. II, SPEC §12): i = 0.2, 0.4, ... 2.0 in ten\n"
+             "# holds of 0.05 s on the S3 specimen at n0 = 0.35 (downward; direction = \"upward\" as an option).")
 
 
 if __name__ == "__main__":
