@@ -62,6 +62,26 @@ struct ContactHistory {
   std::uint8_t state = 0;  // kTouching | kBonded (dem/contact_law.hpp)
 };
 
+// Everything DemEngine::restart_state() captures (see there). Pair and wall
+// lists index particle slots of the last list build, whose ids build_ids holds.
+struct DemRestartState {
+  double time = 0;
+  std::uint64_t steps = 0, list_builds = 0;
+  bool needs_rebuild = true;
+  PairList pairs;                     // half Verlet list (CSR over build-time slots)
+  std::vector<Vec3> ft;               // tangential spring per pair entry
+  std::vector<std::uint8_t> state;    // kTouching | kBonded per pair entry
+  std::vector<std::uint32_t> wall_i;  // wall candidate list, sorted by particle slot
+  std::vector<std::uint16_t> wall_w;
+  std::vector<Vec3> wall_ft;
+  std::vector<std::uint8_t> wall_state;
+  std::vector<std::int64_t> build_ids;  // particle id per slot at the last build
+  std::vector<double> r_build;          // radii at the last build
+  std::vector<Wall> walls_build;        // walls at the last build (rebuild trigger)
+  double max_disp = 0;                  // displacement bound since the last build [m]
+  double list_extra = 0;                // pair-list reach beyond contact [m]
+};
+
 class DemEngine {
  public:
   ParticleStore particles;
@@ -105,20 +125,24 @@ class DemEngine {
   std::size_t wall_list_entries() const { return wl_i_.size(); }
   double dt() const { return settings.dt; }
 
-  // Checkpoints. The history of every list entry with a non-zero state, in
-  // list order (pairs: row particle id, partner id; walls: particle id, wall
-  // index). Taken right after invalidate_neighbors(), it is exactly what the
-  // next rebuild carries over.
+  // The tangential-spring history of every list entry with a non-zero state,
+  // in list order (pairs: row particle id, partner id; walls: particle id,
+  // wall index). Analysis and tests; checkpoints use restart_state().
   std::vector<ContactHistory> pair_history() const;
   std::vector<ContactHistory> wall_history() const;
-  // Restart: on a prepared engine whose particles and walls hold the
-  // checkpoint's state, sets time, step and list-build counters and makes the
-  // given history the "old lists" of the next step's rebuild, which carries
-  // it over as it would have in the uninterrupted run. Throws
-  // std::invalid_argument if an entry names a particle id that is not live or
-  // a wall index out of range, std::logic_error if not prepared.
-  void restore(double time, std::uint64_t steps, std::uint64_t list_builds,
-               const std::vector<ContactHistory>& pairs, const std::vector<ContactHistory>& walls);
+  // Checkpoints: the engine's bookkeeping beyond particles, walls and
+  // settings (counters, neighbour lists with their history, the rebuild
+  // trigger's reference state), exactly as it is, stale lists included.
+  DemRestartState restart_state() const;
+  // Restart: on a prepared engine whose particles, walls and settings hold the
+  // checkpoint's state, installs `s` as it was taken; the next steps are those
+  // of the engine that took it (a rebuild exactly when that one would have
+  // rebuilt). The per-thread row partition is recomputed for this engine's
+  // settings.threads (bitwise continuation needs the same thread count).
+  // Throws std::invalid_argument if `s` is inconsistent with itself, the
+  // particles (ids not below next_id) or the walls (count, kinds),
+  // std::logic_error if not prepared.
+  void restore(DemRestartState s);
 
   // Analysis over touching contacts (pairs and walls).
   void for_each_contact(const std::function<void(const ContactView&)>& f) const;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "dem/contact_law.hpp"
 #include "dem/engine.hpp"
@@ -153,65 +155,90 @@ std::vector<ContactHistory> DemEngine::wall_history() const {
   return out;
 }
 
-void DemEngine::restore(double time, std::uint64_t steps, std::uint64_t list_builds,
-                        const std::vector<ContactHistory>& pairs,
-                        const std::vector<ContactHistory>& wall_entries) {
+DemRestartState DemEngine::restart_state() const {
+  DemRestartState s;
+  s.time = time_;
+  s.steps = steps_;
+  s.list_builds = builds_;
+  s.needs_rebuild = needs_rebuild_;
+  s.pairs = pairs_;
+  s.ft = ft_;
+  s.state = state_;
+  s.wall_i = wl_i_;
+  s.wall_w = wl_w_;
+  s.wall_ft = wft_;
+  s.wall_state = wstate_;
+  s.build_ids = build_ids_;
+  s.r_build = r_build_;
+  s.walls_build = walls_build_;
+  s.max_disp = max_disp_;
+  s.list_extra = list_extra_;
+  return s;
+}
+
+void DemEngine::restore(DemRestartState s) {
   if (!prepared_) throw std::logic_error("DemEngine::restore: call prepare() first");
-  const std::size_t n = particles.size();
-  auto slot = [&](std::int64_t pid) {
-    const std::int64_t i = particles.index_of(pid);
-    if (i < 0)
-      throw std::invalid_argument(
-          fmt::format("contact history names particle id {}, which is not live", pid));
-    return static_cast<std::uint32_t>(i);
-  };
-  // The old lists as rebuild() reads them: rows are the current slots, each
-  // row holding its history entries in their original order.
-  build_ids_ = particles.id;
-  pairs_.start.assign(n + 1, 0);
-  for (const ContactHistory& h : pairs) ++pairs_.start[slot(h.id) + 1];
-  for (std::size_t i = 0; i < n; ++i) pairs_.start[i + 1] += pairs_.start[i];
-  pairs_.j.assign(pairs.size(), 0);
-  ft_.assign(pairs.size(), Vec3{});
-  state_.assign(pairs.size(), 0);
-  std::vector<std::uint32_t> fill(pairs_.start.begin(), pairs_.start.end() - 1);
-  for (const ContactHistory& h : pairs) {
-    const std::uint32_t e = fill[slot(h.id)]++;
-    pairs_.j[e] = slot(h.other);
-    ft_[e] = h.ft;
-    state_[e] = h.state;
+  auto bad = [](const std::string& what) { throw std::invalid_argument("restart state: " + what); };
+  // Consistency, so that no later step indexes out of range.
+  const std::size_t nb = s.build_ids.size();
+  for (std::int64_t id : s.build_ids)
+    if (id < 0 || id >= particles.next_id())
+      bad(fmt::format("build-time particle id {} is not below the next id {}", id,
+                      particles.next_id()));
+  if (s.r_build.size() != nb)
+    bad(fmt::format("{} build-time radii for {} particles", s.r_build.size(), nb));
+  const PairList& pl = s.pairs;
+  if (pl.start.empty()) {
+    if (nb != 0 || !pl.j.empty()) bad("pair list without row offsets");
+  } else {
+    if (pl.start.size() != nb + 1)
+      bad(fmt::format("pair list of {} rows for {} particles", pl.start.size() - 1, nb));
+    if (pl.start.front() != 0 || pl.start.back() != pl.j.size())
+      bad("pair list offsets do not span its entries");
+    for (std::size_t a = 0; a < nb; ++a)
+      if (pl.start[a] > pl.start[a + 1]) bad("pair list offsets decrease");
   }
-  // Wall entries sorted by particle slot (stable: per particle, original order).
-  std::vector<std::size_t> order(wall_entries.size());
-  std::vector<std::uint32_t> wslot(wall_entries.size());
-  for (std::size_t k = 0; k < wall_entries.size(); ++k) {
-    order[k] = k;
-    wslot[k] = slot(wall_entries[k].id);
-    if (wall_entries[k].other < 0 ||
-        wall_entries[k].other >= static_cast<std::int64_t>(walls.size()))
-      throw std::invalid_argument(fmt::format("contact history names wall {}, but there are {}",
-                                              wall_entries[k].other, walls.size()));
+  for (std::uint32_t j : pl.j)
+    if (j >= nb) bad(fmt::format("pair list names slot {} of {}", j, nb));
+  if (s.ft.size() != pl.j.size() || s.state.size() != pl.j.size())
+    bad("pair history and pair list differ in length");
+  const std::size_t nw = s.wall_i.size();
+  if (s.wall_w.size() != nw || s.wall_ft.size() != nw || s.wall_state.size() != nw)
+    bad("wall list arrays of unequal length");
+  for (std::size_t e = 0; e < nw; ++e) {
+    if (s.wall_i[e] >= nb || (e > 0 && s.wall_i[e] < s.wall_i[e - 1]))
+      bad("wall list not sorted by build-time slot");
+    if (s.wall_w[e] >= s.walls_build.size())
+      bad(fmt::format("wall list names wall {} of {}", s.wall_w[e], s.walls_build.size()));
   }
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return wslot[a] < wslot[b]; });
-  wl_i_.clear();
-  wl_w_.clear();
-  wft_.clear();
-  wstate_.clear();
-  for (std::size_t k : order) {
-    wl_i_.push_back(wslot[k]);
-    wl_w_.push_back(static_cast<std::uint16_t>(wall_entries[k].other));
-    wft_.push_back(wall_entries[k].ft);
-    wstate_.push_back(wall_entries[k].state);
-  }
-  r_build_ = particles.r;
-  walls_build_ = walls;
-  max_disp_ = 0;
-  list_extra_ = settings.skin + table_.max_bond_range();
-  time_ = time;
-  steps_ = steps;
-  builds_ = list_builds;
-  needs_rebuild_ = true;
+  if (s.walls_build.size() == walls.size())  // else step() rebuilds first
+    for (std::size_t k = 0; k < walls.size(); ++k)
+      if (s.walls_build[k].geom.index() != walls[k].geom.index())
+        bad(fmt::format("wall {} ('{}') changed its type since the last list build", k,
+                        walls[k].name));
+
+  time_ = s.time;
+  steps_ = s.steps;
+  builds_ = s.list_builds;
+  needs_rebuild_ = s.needs_rebuild;
+  pairs_ = std::move(s.pairs);
+  ft_ = std::move(s.ft);
+  state_ = std::move(s.state);
+  wl_i_ = std::move(s.wall_i);
+  wl_w_ = std::move(s.wall_w);
+  wft_ = std::move(s.wall_ft);
+  wstate_ = std::move(s.wall_state);
+  build_ids_ = std::move(s.build_ids);
+  r_build_ = std::move(s.r_build);
+  walls_build_ = std::move(s.walls_build);
+  max_disp_ = s.max_disp;
+  list_extra_ = s.list_extra;
+  // The row partition rebuild() would have made, for this engine's threads.
+  // Lists of another particle count are stale: step() rebuilds them first.
+  if (pairs_.start.size() == particles.size() + 1)
+    partition_rows();
+  else
+    needs_rebuild_ = true;
 }
 
 void DemEngine::partition_rows() {

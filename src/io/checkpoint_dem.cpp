@@ -4,10 +4,17 @@
 
 #include <cstring>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace dfmdem {
 
 namespace {
+
+// Version of the "dem" section's layout, stored in its first sub-section
+// "dem.format". 1 (no "dem.format"): contact history keyed by ids, lists
+// rebuilt on load. 2: the neighbour lists exactly as they were.
+constexpr std::uint32_t kDemFormat = 2;
 
 const char* geom_name(std::size_t index) {
   static const char* kNames[] = {"plane", "cylinder", "plate"};
@@ -51,38 +58,48 @@ void load_geom(BinaryReader& in, WallGeom& g) {
   }
 }
 
-void save_history(BinaryWriter& out, const std::vector<ContactHistory>& h) {
-  std::vector<std::int64_t> id(h.size()), other(h.size());
-  std::vector<Vec3> ft(h.size());
-  std::vector<std::uint8_t> state(h.size());
-  for (std::size_t k = 0; k < h.size(); ++k) {
-    id[k] = h[k].id;
-    other[k] = h[k].other;
-    ft[k] = h[k].ft;
-    state[k] = h[k].state;
+WallGeom geom_of_kind(BinaryReader& in, std::uint8_t kind) {
+  switch (kind) {
+    case 0:
+      return PlaneGeom{};
+    case 1:
+      return CylinderGeom{};
+    case 2:
+      return PlateGeom{};
+    default:
+      in.fail(fmt::format("unknown wall type {}", kind));
   }
-  out.vec(id);
-  out.vec(other);
-  out.vec(ft);
-  out.vec(state);
 }
 
-std::vector<ContactHistory> load_history(BinaryReader& in) {
-  const auto id = in.vec<std::int64_t>();
-  const auto other = in.vec<std::int64_t>();
-  const auto ft = in.vec<Vec3>();
-  const auto state = in.vec<std::uint8_t>();
-  if (other.size() != id.size() || ft.size() != id.size() || state.size() != id.size())
-    in.fail("contact history arrays of unequal length");
-  std::vector<ContactHistory> h(id.size());
-  for (std::size_t k = 0; k < h.size(); ++k) h[k] = {id[k], other[k], ft[k], state[k]};
-  return h;
+// A whole wall: name, type, material, geometry, motion, last forces.
+void save_wall(BinaryWriter& out, const Wall& w) {
+  out.str(w.name);
+  out.pod(static_cast<std::uint8_t>(w.geom.index()));
+  out.pod(w.material);
+  save_geom(out, w.geom);
+  out.pod(w.velocity);
+  out.pod(w.radial_velocity);
+  out.pod(w.force);
+  out.pod(static_cast<std::uint64_t>(w.contacts));
+}
+
+// The rest of a wall after its name, type and material.
+void load_wall_state(BinaryReader& in, Wall& w) {
+  load_geom(in, w.geom);
+  in.pod(w.velocity);
+  in.pod(w.radial_velocity);
+  in.pod(w.force);
+  w.contacts = static_cast<std::size_t>(in.get<std::uint64_t>());
 }
 
 }  // namespace
 
 void save_engine(BinaryWriter& out, const DemEngine& e) {
   out.begin_section("dem");
+
+  out.begin_section("dem.format");
+  out.pod(kDemFormat);
+  out.end_section();
 
   out.begin_section("dem.settings");
   const DemSettings& s = e.settings;
@@ -125,24 +142,29 @@ void save_engine(BinaryWriter& out, const DemEngine& e) {
 
   out.begin_section("dem.walls");
   out.pod(static_cast<std::uint64_t>(e.walls.size()));
-  for (const Wall& w : e.walls) {
-    out.str(w.name);
-    out.pod(static_cast<std::uint8_t>(w.geom.index()));
-    out.pod(w.material);
-    save_geom(out, w.geom);
-    out.pod(w.velocity);
-    out.pod(w.radial_velocity);
-    out.pod(w.force);
-    out.pod(static_cast<std::uint64_t>(w.contacts));
-  }
+  for (const Wall& w : e.walls) save_wall(out, w);
   out.end_section();
 
-  out.begin_section("dem.history");
-  out.pod(e.time());
-  out.pod(e.steps());
-  out.pod(e.list_builds());
-  save_history(out, e.pair_history());
-  save_history(out, e.wall_history());
+  out.begin_section("dem.lists");
+  const DemRestartState st = e.restart_state();
+  out.pod(st.time);
+  out.pod(st.steps);
+  out.pod(st.list_builds);
+  out.pod(static_cast<std::uint8_t>(st.needs_rebuild));
+  out.pod(st.max_disp);
+  out.pod(st.list_extra);
+  out.vec(st.pairs.start);
+  out.vec(st.pairs.j);
+  out.vec(st.ft);
+  out.vec(st.state);
+  out.vec(st.wall_i);
+  out.vec(st.wall_w);
+  out.vec(st.wall_ft);
+  out.vec(st.wall_state);
+  out.vec(st.build_ids);
+  out.vec(st.r_build);
+  out.pod(static_cast<std::uint64_t>(st.walls_build.size()));
+  for (const Wall& w : st.walls_build) save_wall(out, w);
   out.end_section();
 
   out.end_section();
@@ -150,6 +172,20 @@ void save_engine(BinaryWriter& out, const DemEngine& e) {
 
 void load_engine(BinaryReader& in, DemEngine& e) {
   in.begin_section("dem");
+
+  if (in.peek_section() != "dem.format")
+    in.fail(fmt::format(
+        "its DEM state has format 1 (written by dfmdem {}), this build reads format {} only "
+        "(exact neighbour lists); restart from a checkpoint written by this build",
+        in.written_by(), kDemFormat));
+  in.begin_section("dem.format");
+  const auto format = in.get<std::uint32_t>();
+  if (format != kDemFormat)
+    in.fail(
+        fmt::format("its DEM state has format {} (written by dfmdem {}), this build reads "
+                    "format {} only",
+                    format, in.written_by(), kDemFormat));
+  in.end_section();
 
   in.begin_section("dem.settings");
   DemSettings& s = e.settings;
@@ -223,26 +259,42 @@ void load_engine(BinaryReader& in, DemEngine& e) {
           "wall '{}' ({}, material {}) in the checkpoint, '{}' ({}, material {}) "
           "in this engine",
           name, geom_name(kind), material, w.name, geom_name(w.geom.index()), w.material));
-    load_geom(in, w.geom);
-    in.pod(w.velocity);
-    in.pod(w.radial_velocity);
-    in.pod(w.force);
-    w.contacts = static_cast<std::size_t>(in.get<std::uint64_t>());
+    load_wall_state(in, w);
   }
   in.end_section();
 
-  in.begin_section("dem.history");
-  const auto time = in.get<double>();
-  const auto steps = in.get<std::uint64_t>();
-  const auto builds = in.get<std::uint64_t>();
-  const auto pair_h = load_history(in);
-  const auto wall_h = load_history(in);
+  in.begin_section("dem.lists");
+  DemRestartState st;
+  in.pod(st.time);
+  in.pod(st.steps);
+  in.pod(st.list_builds);
+  st.needs_rebuild = in.get<std::uint8_t>() != 0;
+  in.pod(st.max_disp);
+  in.pod(st.list_extra);
+  in.vec(st.pairs.start);
+  in.vec(st.pairs.j);
+  in.vec(st.ft);
+  in.vec(st.state);
+  in.vec(st.wall_i);
+  in.vec(st.wall_w);
+  in.vec(st.wall_ft);
+  in.vec(st.wall_state);
+  in.vec(st.build_ids);
+  in.vec(st.r_build);
+  const auto nwb = in.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nwb; ++k) {  // a bad count fails on reading past the section
+    Wall& w = st.walls_build.emplace_back();
+    w.name = in.str();
+    w.geom = geom_of_kind(in, in.get<std::uint8_t>());
+    in.pod(w.material);
+    load_wall_state(in, w);
+  }
+  in.end_section();
   try {
-    e.restore(time, steps, builds, pair_h, wall_h);
+    e.restore(std::move(st));
   } catch (const std::invalid_argument& err) {
     in.fail(err.what());
   }
-  in.end_section();
 
   in.end_section();
 }

@@ -1,6 +1,8 @@
-// DEM restart: an engine saved mid-run and loaded into a fresh one continues
-// bitwise like the uninterrupted run (same thread count), tangential history,
-// re-sorting, removed (retired) ids and a moving wall included.
+// DEM restart: an engine saved mid-run (with no special call at the
+// checkpoint moment) and loaded into a fresh one continues bitwise like the
+// uninterrupted run (same thread count): neighbour lists between rebuilds,
+// tangential history, re-sorting, removed (retired) ids and a moving wall
+// included.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -76,23 +78,43 @@ void expect_same_state(const DemEngine& a, const DemEngine& b) {
   EXPECT_TRUE(contacts(a) == contacts(b));
 }
 
-void restart_matches(int threads, bool remove_one) {
+void save(const DemEngine& e, const std::string& path) {
+  BinaryWriter w(path);
+  save_engine(w, e);
+  w.commit();
+}
+
+// Steps until the next step would rebuild the lists (or `limit` steps).
+void run_until_rebuild_due(DemEngine& e, int limit) {
+  for (int s = 0; s < limit; ++s) {
+    const std::uint64_t builds = e.list_builds();
+    DemEngine probe = e;
+    probe.step();
+    if (probe.list_builds() != builds) return;
+    e.step();
+  }
+}
+
+enum class Removal { None, Early, AtCheckpoint };
+
+// The reference engine `a` runs on without any special call at the
+// checkpoint: save_engine() alone captures it.
+void restart_matches(int threads, Removal removal) {
   const std::string path = ::testing::TempDir() + "dfmdem_dem_" + std::to_string(threads) +
-                           (remove_one ? "r" : "") + ".ckpt";
+                           (removal == Removal::None ? "" : "r") + ".ckpt";
   DemEngine a = settling_box(threads);
   a.run(3000);
   std::int64_t removed = -1;
-  if (remove_one) {
+  if (removal == Removal::Early) {
     removed = a.particles.id[17];
     a.remove_particle(17);
   }
   a.run(1500);
-  a.invalidate_neighbors();  // the checkpoint moment
-  {
-    BinaryWriter w(path);
-    save_engine(w, a);
-    w.commit();
+  if (removal == Removal::AtCheckpoint) {  // stale lists saved: the rebuild is due
+    removed = a.particles.id[17];
+    a.remove_particle(17);
   }
+  save(a, path);
   // The history is not trivial: springs of many touching contacts.
   const auto hist = a.pair_history();
   std::printf(
@@ -112,7 +134,8 @@ void restart_matches(int threads, bool remove_one) {
     load_engine(r, b);
   }
   EXPECT_EQ(b.steps(), a.steps());
-  if (remove_one) {
+  EXPECT_EQ(b.list_builds(), a.list_builds());
+  if (removal != Removal::None) {
     EXPECT_EQ(b.particles.index_of(removed), -1);
     EXPECT_EQ(b.particles.size(), 299u);
   }
@@ -120,6 +143,7 @@ void restart_matches(int threads, bool remove_one) {
   for (int chunk = 0; chunk < 4; ++chunk) {
     a.run(1000);
     b.run(1000);
+    EXPECT_EQ(a.list_builds(), b.list_builds()) << chunk;
   }
   EXPECT_GT(a.list_builds(), builds0 + static_cast<std::uint64_t>(a.settings.sort_every));
   expect_same_state(a, b);
@@ -131,24 +155,69 @@ void restart_matches(int threads, bool remove_one) {
 }
 
 TEST(CheckpointDem, RestartIsBitwiseOneThread) {
-  restart_matches(1, false);
+  restart_matches(1, Removal::None);
 }
 TEST(CheckpointDem, RestartIsBitwiseTwoThreads) {
-  restart_matches(2, false);
+  restart_matches(2, Removal::None);
 }
 TEST(CheckpointDem, RestartWithRemovedParticleIsBitwise) {
-  restart_matches(1, true);
-  restart_matches(2, true);
+  restart_matches(1, Removal::Early);
+  restart_matches(2, Removal::Early);
+  restart_matches(2, Removal::AtCheckpoint);
+}
+
+// A checkpoint between two list rebuilds: the restored engine keeps the
+// lists (no rebuild at its first steps) and rebuilds exactly when the
+// original does, also with the rebuild due at the very next step.
+TEST(CheckpointDem, CheckpointBetweenRebuildsKeepsTheLists) {
+  for (int threads : {1, 2}) {
+    for (bool due : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << threads << " threads, rebuild due " << due);
+      const std::string path = ::testing::TempDir() + "dfmdem_dem_between.ckpt";
+      DemEngine a = settling_box(threads);
+      a.run(2500);
+      // Just after a rebuild, so that the next one is some steps away.
+      const std::uint64_t before = a.list_builds();
+      for (int s = 0; s < 2000 && a.list_builds() == before; ++s) a.step();
+      ASSERT_GT(a.list_builds(), before);
+      a.run(3);
+      if (due) run_until_rebuild_due(a, 2000);
+      const std::uint64_t at_ckpt = a.list_builds();
+      save(a, path);
+
+      DemEngine b = settling_box(threads);
+      b.run(10);
+      {
+        BinaryReader r(path);
+        load_engine(r, b);
+      }
+      EXPECT_EQ(b.list_builds(), at_ckpt);
+      EXPECT_EQ(b.list_pairs(), a.list_pairs());
+      EXPECT_EQ(b.wall_list_entries(), a.wall_list_entries());
+      a.step();
+      b.step();
+      EXPECT_EQ(a.list_builds(), at_ckpt + (due ? 1u : 0u));
+      EXPECT_EQ(b.list_builds(), a.list_builds());
+      if (!due) {  // the lists of the checkpoint still in use, bitwise
+        EXPECT_TRUE(bitwise_equal(a.particles.f, b.particles.f));
+        EXPECT_TRUE(bitwise_equal(a.particles.x, b.particles.x));
+      }
+      for (int chunk = 0; chunk < 3; ++chunk) {
+        a.run(500);
+        b.run(500);
+        EXPECT_EQ(a.list_builds(), b.list_builds()) << chunk;
+      }
+      EXPECT_GT(a.list_builds(), at_ckpt + 1);
+      expect_same_state(a, b);
+    }
+  }
 }
 
 TEST(CheckpointDem, UnpreparedEngineIsPreparedByLoad) {
   const std::string path = ::testing::TempDir() + "dfmdem_dem_unprepared.ckpt";
   DemEngine a = settling_box(1);
   a.run(2000);
-  a.invalidate_neighbors();
-  BinaryWriter w(path);
-  save_engine(w, a);
-  w.commit();
+  save(a, path);
   DemEngine b;  // only what the scenario defines: materials, walls, settings
   b.materials = a.materials;
   b.walls = make_box({0, 0, 0}, {0.012, 0.012, 0.03}, 1);
@@ -165,9 +234,7 @@ TEST(CheckpointDem, MismatchedWallsAreNamed) {
   const std::string path = ::testing::TempDir() + "dfmdem_dem_walls.ckpt";
   DemEngine a = settling_box(1);
   a.run(10);
-  BinaryWriter w(path);
-  save_engine(w, a);
-  w.commit();
+  save(a, path);
   {
     DemEngine b = settling_box(1);
     b.walls.pop_back();
@@ -195,6 +262,99 @@ TEST(CheckpointDem, MismatchedWallsAreNamed) {
           << e.what();
     }
   }
+}
+
+TEST(CheckpointDem, MismatchedContactTableIsNamed) {
+  const std::string path = ::testing::TempDir() + "dfmdem_dem_table.ckpt";
+  DemEngine a = settling_box(1);
+  a.run(10);
+  save(a, path);
+  {
+    DemEngine b = settling_box(1);
+    ContactParams p = b.contact_table()(0, 1);
+    p.kn *= 2;  // an edit the original did not make
+    b.contact_table().set(0, 1, p);
+    BinaryReader r(path);
+    try {
+      load_engine(r, b);
+      FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("materials 0 and 1 differ"), std::string::npos)
+          << e.what();
+    }
+  }
+  {
+    DemEngine b = settling_box(1);
+    b.materials.push_back(b.materials[0]);
+    b.prepare();
+    BinaryReader r(path);
+    try {
+      load_engine(r, b);
+      FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("4 contact-table entries, this engine 9"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+// A "dem" section of the first format (no "dem.format", history only) or of
+// an unknown one is refused with its format named.
+TEST(CheckpointDem, OtherDemFormatsAreRefused) {
+  const std::string path = ::testing::TempDir() + "dfmdem_dem_format.ckpt";
+  {
+    BinaryWriter w(path);
+    w.begin_section("dem");
+    w.begin_section("dem.settings");
+    w.pod(1e-6);
+    w.end_section();
+    w.end_section();
+    w.commit();
+    DemEngine b = settling_box(1);
+    BinaryReader r(path);
+    try {
+      load_engine(r, b);
+      FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("format 1"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("reads format 2 only"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+  {
+    BinaryWriter w(path);
+    w.begin_section("dem");
+    w.begin_section("dem.format");
+    w.pod(std::uint32_t{3});
+    w.end_section();
+    w.end_section();
+    w.commit();
+    DemEngine b = settling_box(1);
+    BinaryReader r(path);
+    try {
+      load_engine(r, b);
+      FAIL() << "no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("format 3"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// restore() refuses a state that would index out of range.
+TEST(CheckpointDem, InconsistentRestartStateIsRefused) {
+  DemEngine a = settling_box(1);
+  a.run(100);
+  DemRestartState s = a.restart_state();
+  ASSERT_FALSE(s.pairs.j.empty());
+  s.pairs.j[0] = static_cast<std::uint32_t>(s.build_ids.size());
+  DemEngine b = settling_box(1);
+  EXPECT_THROW(b.restore(s), std::invalid_argument);
+  s = a.restart_state();
+  s.wall_ft.pop_back();
+  EXPECT_THROW(b.restore(s), std::invalid_argument);
+  b.restore(a.restart_state());  // the consistent one is accepted
+  EXPECT_EQ(b.list_builds(), a.list_builds());
 }
 
 }  // namespace
