@@ -98,6 +98,12 @@ DfmState DfmFluid::export_state() const {
   s.vp_previous = vp_previous_;
   s.vc_previous = vc_previous_;
   s.transfer = transfer_;
+  s.solver = solver_.export_state();
+  if (s.solver.cells == net_.cells && s.solver.face_a == net_.face_a && s.solver.face_b == net_.face_b) {
+    s.solver_pattern_is_network = true;
+    s.solver.face_a.clear();
+    s.solver.face_b.clear();
+  }
   return s;
 }
 
@@ -125,6 +131,19 @@ void DfmFluid::restore(const DfmState& s) {
   vp_previous_ = s.vp_previous;
   vc_previous_ = s.vc_previous;
   transfer_ = s.transfer;
+  try {
+    if (s.solver_pattern_is_network) {
+      if (s.solver.cells != net_.cells) throw std::runtime_error("the solver's pattern is not the replayed network's");
+      SolverState st = s.solver;
+      st.face_a = net_.face_a;
+      st.face_b = net_.face_b;
+      solver_.restore(st);
+    } else {
+      solver_.restore(s.solver);
+    }
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("DfmFluid::restore: ") + e.what());
+  }
 }
 
 void DfmFluid::reset_solver() {

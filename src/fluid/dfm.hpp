@@ -29,7 +29,9 @@ struct UpdateTimings {  // wall seconds of the last update, by stage
 
 // What a checkpoint keeps of a DfmFluid: the inputs that rebuild the same
 // mesh and medium (the last rebuild's, then the last move's if it moved
-// since) and the hydraulic state on top of them.
+// since), the hydraulic state on top of them and the pressure solver's state
+// (pattern and factorized values), so that the restored object continues
+// bitwise like the running one without any action of the latter.
 struct DfmState {
   std::vector<Vec3> rebuild_vx, rebuild_fx;  // last rebuild(vx, vr, fx, fr) [m]
   std::vector<double> rebuild_vr, rebuild_fr;
@@ -42,6 +44,11 @@ struct DfmState {
   std::vector<double> p;                         // cell pressures [Pa]
   std::vector<double> vp_previous, vc_previous;  // pore volumes at the last solve [m^3]
   TransferReport transfer;
+  // The pressure solver. When its pattern is the network's (the usual case)
+  // solver.face_a/face_b are left empty and solver_pattern_is_network is set:
+  // restore() takes them from the replayed network.
+  SolverState solver;
+  bool solver_pattern_is_network = false;
 };
 
 class DfmFluid {
@@ -79,16 +86,17 @@ class DfmFluid {
   PressureSolver& solver() { return solver_; }
   const DfmSetup& setup() const { return setup_; }
 
-  // Checkpoints. export_state() is valid after the first rebuild. restore()
-  // replays that rebuild (and move) on this object, which must have the
-  // exporter's setup, then sets the hydraulic state; throws
-  // std::runtime_error if the replayed mesh differs (cell count, fine cells).
-  // The restored object starts with a fresh pressure solver: for a bitwise
-  // restart the running object calls reset_solver() at the checkpoint moment
-  // (as the DEM engine calls invalidate_neighbors()).
+  // Checkpoints. export_state() is valid after the first rebuild and changes
+  // nothing. restore() replays that rebuild (and move) on this object, which
+  // must have the exporter's setup, then sets the hydraulic state and the
+  // pressure solver's (one symbolic analysis and numeric factorization of the
+  // exporter's factorized matrix); later updates and solves are bitwise the
+  // exporter's. Throws std::runtime_error if the replayed mesh differs (cell
+  // count, fine cells) or the solver state does not fit (backend, pattern).
   DfmState export_state() const;
   void restore(const DfmState& s);
-  // Drops the solver's symbolic analysis and factor (the next solve redoes both).
+  // Drops the solver's symbolic analysis and factor (the next solve redoes
+  // both); not needed for checkpoints.
   void reset_solver();
 
  private:

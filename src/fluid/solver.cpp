@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace dfmdem::fluid {
 
@@ -50,34 +51,44 @@ struct PressureSolver::Impl {
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_nat;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_amd;
   Eigen::ConjugateGradient<SpMat, Eigen::Lower, Eigen::IncompleteCholesky<double, Eigen::Lower>> cg;
+  // CHOLMOD's ordering settings as constructed: every pattern build starts
+  // from them, so that the analysis depends on the pattern alone (not on the
+  // sizes of earlier patterns) and a restored solver analyzes alike.
+  const int cholmod_nmethods0 = cholmod.cholmod().nmethods;
+  const int cholmod_ordering0 = cholmod.cholmod().method[0].ordering;
+  const int cholmod_postorder0 = cholmod.cholmod().postorder;
   int analyses = 0, factorizations = 0;
   PressureSolver::PhaseTimes times;
   static double now() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   }
 
-  void build_pattern(const FlowNetwork& net) {
+  void build_pattern(const FlowNetwork& net) { build_pattern(net.cells, net.face_a, net.face_b); }
+
+  // Pattern of n cells and the interior faces (fa[f], fb[f]).
+  void build_pattern(int n, const std::vector<int>& fa, const std::vector<int>& fb) {
     const double t0 = now();
     backend = requested;
     if (backend == LinearBackend::Auto) {
-      backend = net.cells > kCholmodAbove ? LinearBackend::Cholmod : LinearBackend::EigenLDLT;
+      backend = n > kCholmodAbove ? LinearBackend::Cholmod : LinearBackend::EigenLDLT;
     }
-    cells = net.cells;
-    face_a = net.face_a;
-    face_b = net.face_b;
-    q.resize(net.cells);
+    cells = n;
+    face_a = fa;
+    face_b = fb;
+    const int nf = static_cast<int>(fa.size());
+    q.resize(n);
     // A geometric nested dissection of the cell graph was tried here and
     // filled more than CHOLMOD's METIS choice (docs/benchmarks.md).
     permuted = false;
-    for (int i = 0; i < net.cells; ++i) q[i] = i;
+    for (int i = 0; i < n; ++i) q[i] = i;
     std::vector<Eigen::Triplet<double, int>> t;
-    t.reserve(net.cells + net.interior_faces());
-    for (int i = 0; i < net.cells; ++i) t.emplace_back(q[i], q[i], 1.0);
-    for (int f = 0; f < net.interior_faces(); ++f) {
-      const int a = q[net.face_a[f]], b = q[net.face_b[f]];
+    t.reserve(n + nf);
+    for (int i = 0; i < n; ++i) t.emplace_back(q[i], q[i], 1.0);
+    for (int f = 0; f < nf; ++f) {
+      const int a = q[fa[f]], b = q[fb[f]];
       t.emplace_back(std::max(a, b), std::min(a, b), 1.0);
     }
-    A.resize(net.cells, net.cells);
+    A.resize(n, n);
     A.setFromTriplets(t.begin(), t.end());
     A.makeCompressed();
     const int* outer = A.outerIndexPtr();
@@ -87,11 +98,11 @@ struct PressureSolver::Impl {
       const int* e = inner + outer[col + 1];
       return static_cast<int>(std::lower_bound(b, e, row) - inner);
     };
-    diag_pos.resize(net.cells);
-    for (int i = 0; i < net.cells; ++i) diag_pos[i] = find(q[i], q[i]);
-    off_pos.resize(net.interior_faces());
-    for (int f = 0; f < net.interior_faces(); ++f) {
-      const int a = q[net.face_a[f]], b = q[net.face_b[f]];
+    diag_pos.resize(n);
+    for (int i = 0; i < n; ++i) diag_pos[i] = find(q[i], q[i]);
+    off_pos.resize(nf);
+    for (int f = 0; f < nf; ++f) {
+      const int a = q[fa[f]], b = q[fb[f]];
       off_pos[f] = find(std::max(a, b), std::min(a, b));
     }
     have_factor = false;
@@ -100,12 +111,15 @@ struct PressureSolver::Impl {
       // Simplicial LDL^T for small systems: with Debian's reference BLAS the
       // supernodal factorization is slower there (measured, docs/benchmarks.md).
       cholmod_common& c = cholmod.cholmod();
-      c.supernodal = net.cells > kSupernodalAbove ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+      c.supernodal = n > kSupernodalAbove ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+      c.nmethods = cholmod_nmethods0;
+      c.method[0].ordering = cholmod_ordering0;
+      c.postorder = cholmod_postorder0;
       if (permuted) {
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_NATURAL;
         c.postorder = 0;
-      } else if (net.cells > kCholmodAbove) {
+      } else if (n > kCholmodAbove) {
         // Large 3D meshes: METIS always beats AMD here (1.16e9 vs 5.4e9
         // flops on the large packing's coarse mesh), so skip CHOLMOD's AMD trial.
         c.nmethods = 1;
@@ -140,7 +154,25 @@ struct PressureSolver::Impl {
     }
   }
 
-  // Solves A x = rhs (x: warm start in, solution out).
+  // Numeric factorization of the current A (the incomplete Cholesky
+  // preconditioner for the CG backend).
+  void factorize() {
+    if (backend == LinearBackend::Cholmod) {
+      cholmod.factorize(A);
+      if (cholmod.info() != Eigen::Success) throw std::runtime_error("pressure solve: CHOLMOD factorization failed (matrix not SPD?)");
+    } else if (backend == LinearBackend::EigenLDLT) {
+      if (permuted) ldlt_nat.factorize(A); else ldlt_amd.factorize(A);
+      if ((permuted ? ldlt_nat.info() : ldlt_amd.info()) != Eigen::Success) {
+        throw std::runtime_error("pressure solve: LDLT factorization failed");
+      }
+    } else {
+      cg.setTolerance(tolerance);
+      cg.setMaxIterations(std::max(1000, 4 * static_cast<int>(A.rows())));
+      cg.compute(A);
+    }
+    have_factor = true;
+  }
+
   bool direct() const { return backend == LinearBackend::Cholmod || backend == LinearBackend::EigenLDLT; }
 
   Vector factor_solve(const Vector& b) {
@@ -203,20 +235,7 @@ struct PressureSolver::Impl {
     if (changed) {
       refactor_next = false;
       factored.assign(v, v + A.nonZeros());
-      if (backend == LinearBackend::Cholmod) {
-        cholmod.factorize(A);
-        if (cholmod.info() != Eigen::Success) throw std::runtime_error("pressure solve: CHOLMOD factorization failed (matrix not SPD?)");
-      } else if (backend == LinearBackend::EigenLDLT) {
-        if (permuted) ldlt_nat.factorize(A); else ldlt_amd.factorize(A);
-        if ((permuted ? ldlt_nat.info() : ldlt_amd.info()) != Eigen::Success) {
-          throw std::runtime_error("pressure solve: LDLT factorization failed");
-        }
-      } else {
-        cg.setTolerance(tolerance);
-        cg.setMaxIterations(std::max(1000, 4 * static_cast<int>(A.rows())));
-        cg.compute(A);
-      }
-      have_factor = true;
+      factorize();
       ++factorizations;
       r.refactorized = true;
     }
@@ -249,6 +268,61 @@ LinearBackend PressureSolver::backend() const { return impl_->backend; }
 int PressureSolver::analyses() const { return impl_->analyses; }
 int PressureSolver::factorizations() const { return impl_->factorizations; }
 const PressureSolver::PhaseTimes& PressureSolver::last_times() const { return impl_->times; }
+
+SolverState PressureSolver::export_state() const {
+  const Impl& m = *impl_;
+  SolverState s;
+  s.requested = m.requested;
+  s.backend = m.backend;
+  s.cg_tolerance = cg_tolerance;
+  s.stale_factor_iterations = stale_factor_iterations;
+  s.cells = m.cells;
+  s.face_a = m.face_a;
+  s.face_b = m.face_b;
+  s.have_factor = m.have_factor;
+  if (m.have_factor) s.factored = m.factored;
+  s.refactor_next = m.refactor_next;
+  s.analyses = m.analyses;
+  s.factorizations = m.factorizations;
+  return s;
+}
+
+void PressureSolver::restore(const SolverState& s) {
+  const auto fail = [](const std::string& what) { throw std::runtime_error("PressureSolver::restore: " + what); };
+  if (s.requested != impl_->requested)
+    fail("the state is of a solver with another linear backend (" + std::to_string(static_cast<int>(s.requested)) +
+         ", this one " + std::to_string(static_cast<int>(impl_->requested)) + ")");
+  if (s.face_a.size() != s.face_b.size()) fail("face arrays of unequal length");
+  if (s.cells < -1 || (s.cells < 0 && (!s.face_a.empty() || s.have_factor))) fail("invalid pattern");
+  for (std::size_t f = 0; f < s.face_a.size(); ++f) {
+    const int a = s.face_a[f], b = s.face_b[f];
+    if (a < 0 || b < 0 || a >= s.cells || b >= s.cells || a == b) fail("face " + std::to_string(f) + " out of range");
+  }
+  auto fresh = std::make_unique<Impl>();  // no history but the state's
+  fresh->requested = fresh->backend = impl_->requested;
+  Impl& m = *fresh;
+  m.tolerance = s.cg_tolerance;
+  m.stale_iterations = s.stale_factor_iterations;
+  if (s.cells >= 0) {
+    m.build_pattern(s.cells, s.face_a, s.face_b);
+    if (m.backend != s.backend) fail("the pattern resolves to another backend than the state's");
+    if (s.have_factor) {
+      if (s.factored.size() != static_cast<std::size_t>(m.A.nonZeros()))
+        fail(std::to_string(s.factored.size()) + " factorized values for a pattern of " +
+             std::to_string(m.A.nonZeros()) + " nonzeros");
+      std::copy(s.factored.begin(), s.factored.end(), m.A.valuePtr());
+      m.factored = s.factored;
+      m.factorize();
+    }
+    m.refactor_next = s.refactor_next;
+  }
+  m.analyses = s.analyses;
+  m.factorizations = s.factorizations;
+  m.times = {};
+  impl_ = std::move(fresh);
+  cg_tolerance = s.cg_tolerance;
+  stale_factor_iterations = s.stale_factor_iterations;
+}
 
 namespace {
 

@@ -28,6 +28,25 @@ struct StepResult {
   bool refactorized = false; // a numeric factorization was computed in this call
 };
 
+// What a checkpoint keeps of a PressureSolver: everything that steers its
+// later solves. The direct backends keep the factor of an earlier matrix of
+// the same pattern as the preconditioner of the stale-factor CG, so a solver
+// restored from this state redoes the symbolic analysis of the pattern and
+// the numeric factorization of exactly the values `factored` (both
+// deterministic) and then answers every later call as the original does.
+struct SolverState {
+  LinearBackend requested = LinearBackend::Auto;  // the constructor's (checked on restore)
+  LinearBackend backend = LinearBackend::Auto;    // resolved at the last pattern build
+  double cg_tolerance = 1e-12;                    // the public settings
+  int stale_factor_iterations = 20;
+  int cells = -1;                    // unknowns of the pattern (-1: no pattern yet)
+  std::vector<int> face_a, face_b;   // interior faces of the pattern
+  std::vector<double> factored;      // values of the factorized matrix (pattern's CSC lower triangle)
+  bool have_factor = false;
+  bool refactor_next = false;        // the stale-factor CG drifted: the next changed matrix is factorized
+  int analyses = 0, factorizations = 0;  // counters
+};
+
 class PressureSolver {
  public:
   explicit PressureSolver(LinearBackend backend = LinearBackend::Auto);
@@ -55,6 +74,12 @@ class PressureSolver {
   // Wall seconds of the last call's phases (0 when skipped).
   struct PhaseTimes { double analyze = 0, factorize = 0, solve = 0; };
   const PhaseTimes& last_times() const;
+
+  // Checkpoints. restore() throws std::runtime_error when the state was
+  // exported by a solver constructed with another backend, or is
+  // inconsistent (indices, value count, resolved backend).
+  SolverState export_state() const;
+  void restore(const SolverState& s);
 
  private:
   struct Impl;

@@ -36,11 +36,58 @@ void check_container(BinaryReader& in, const fluid::Container& c) {
                     c.hi.y, c.hi.z));
 }
 
+// Layout of section "fluid" (a u32 first; format 1, before the solver state,
+// began with the container's u8 shape 0 or 1).
+constexpr std::uint32_t kFluidFormat = 2;
+
+void save_solver(BinaryWriter& out, const fluid::SolverState& s, bool pattern_is_network) {
+  out.begin_section("fluid.solver");
+  out.pod(static_cast<std::int32_t>(s.requested));
+  out.pod(static_cast<std::int32_t>(s.backend));
+  out.pod(s.cg_tolerance);
+  out.pod(static_cast<std::int32_t>(s.stale_factor_iterations));
+  out.pod(static_cast<std::int32_t>(s.cells));
+  out.pod(static_cast<std::uint8_t>(pattern_is_network));
+  out.vec(s.face_a);
+  out.vec(s.face_b);
+  out.pod(static_cast<std::uint8_t>(s.have_factor));
+  out.vec(s.factored);
+  out.pod(static_cast<std::uint8_t>(s.refactor_next));
+  out.pod(static_cast<std::int32_t>(s.analyses));
+  out.pod(static_cast<std::int32_t>(s.factorizations));
+  out.end_section();
+}
+
+void load_solver(BinaryReader& in, fluid::SolverState& s, bool& pattern_is_network) {
+  in.begin_section("fluid.solver");
+  const auto backend = [&in]() {
+    const std::int32_t b = in.get<std::int32_t>();
+    if (b < 0 || b > static_cast<std::int32_t>(fluid::LinearBackend::ConjugateGradient))
+      in.fail(fmt::format("unknown linear backend {} in the fluid solver state", b));
+    return static_cast<fluid::LinearBackend>(b);
+  };
+  s.requested = backend();
+  s.backend = backend();
+  in.pod(s.cg_tolerance);
+  s.stale_factor_iterations = in.get<std::int32_t>();
+  s.cells = in.get<std::int32_t>();
+  pattern_is_network = in.get<std::uint8_t>() != 0;
+  in.vec(s.face_a);
+  in.vec(s.face_b);
+  s.have_factor = in.get<std::uint8_t>() != 0;
+  in.vec(s.factored);
+  s.refactor_next = in.get<std::uint8_t>() != 0;
+  s.analyses = in.get<std::int32_t>();
+  s.factorizations = in.get<std::int32_t>();
+  in.end_section();
+}
+
 }  // namespace
 
 void save_fluid(BinaryWriter& out, const fluid::DfmFluid& fluid) {
   const fluid::DfmState s = fluid.export_state();
   out.begin_section("fluid");
+  out.pod(kFluidFormat);
   save_container(out, fluid.setup().container);
   out.vec(s.rebuild_vx);
   out.vec(s.rebuild_vr);
@@ -57,12 +104,23 @@ void save_fluid(BinaryWriter& out, const fluid::DfmFluid& fluid) {
   out.vec(s.vp_previous);
   out.vec(s.vc_previous);
   out.pod(s.transfer);
+  save_solver(out, s.solver, s.solver_pattern_is_network);
   out.end_section();
 }
 
 void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
   fluid::DfmState s;
   in.begin_section("fluid");
+  const auto format = in.get<std::uint32_t>();
+  if (format != kFluidFormat) {
+    if ((format & 0xffu) <= 1u)
+      in.fail(fmt::format(
+          "fluid section of format 1 (written by dfmdem {}, without the pressure solver's state): "
+          "this dfmdem reads fluid format {} only; restart that run from its start or with the dfmdem "
+          "that wrote it",
+          in.written_by(), kFluidFormat));
+    in.fail(fmt::format("unsupported fluid section format {} (this dfmdem reads format {})", format, kFluidFormat));
+  }
   check_container(in, fluid.setup().container);
   in.vec(s.rebuild_vx);
   in.vec(s.rebuild_vr);
@@ -79,6 +137,7 @@ void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
   in.vec(s.vp_previous);
   in.vec(s.vc_previous);
   in.pod(s.transfer);
+  load_solver(in, s.solver, s.solver_pattern_is_network);
   in.end_section();
   try {
     fluid.restore(s);

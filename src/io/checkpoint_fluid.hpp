@@ -1,20 +1,23 @@
 #pragma once
 // DfmFluid state in a checkpoint (io/checkpoint.hpp): the inputs that rebuild
-// the same mesh, and the pressure and pore volumes on it (fluid::DfmState).
+// the same mesh, the pressure and pore volumes on it, and the pressure
+// solver's pattern and factorized values (fluid::DfmState).
 #include "fluid/dfm.hpp"
 #include "io/checkpoint.hpp"
 
 namespace dfmdem {
 
-// Writes section "fluid". For a bitwise restart call fluid.reset_solver() at
-// the checkpoint moment in the running model too (the restored one starts
-// with a fresh solver).
+// Writes section "fluid" (fluid format 2). Changes nothing in `fluid`: the
+// restored model continues bitwise like the running one (same thread count),
+// whenever the checkpoint is taken.
 void save_fluid(BinaryWriter& out, const fluid::DfmFluid& fluid);
 
 // Reads section "fluid" and restores it into `fluid`, constructed with the
 // saver's DfmSetup (the container is checked). Replays the last rebuild
-// (+ move): costs one triangulation. Throws std::runtime_error naming the
-// file on a container mismatch or when the replayed mesh differs.
+// (+ move) and the solver's analysis + factorization: costs one
+// triangulation and one factorization. Throws std::runtime_error naming the
+// file on a container mismatch, a file of fluid format 1 (written before the
+// solver state was kept), or when the replayed mesh or solver state differs.
 void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid);
 
 }  // namespace dfmdem
