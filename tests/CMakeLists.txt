@@ -48,6 +48,18 @@ else()
       --series contacts:normal_force_N,force_N,type,strong,overlap_m
       --series walls)
   set_tests_properties(vtk_readback.check PROPERTIES LABELS unit FIXTURES_REQUIRED vtk_readback_run)
+  # A coupled run: its fluid cells too (3 ms of the embedded default).
+  set(SUFFUSION_VTK_DIR ${CMAKE_CURRENT_BINARY_DIR}/suffusion_readback_run)
+  add_test(NAME suffusion_readback.run
+    COMMAND $<TARGET_FILE:dfmdem_cli> run --set "run.duration=\"3 ms\"" --set run.plots=false --out ${SUFFUSION_VTK_DIR})
+  set_tests_properties(suffusion_readback.run PROPERTIES LABELS unit FIXTURES_SETUP suffusion_readback_run)
+  add_test(NAME suffusion_readback.check
+    COMMAND ${DFMDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_vtk.py ${SUFFUSION_VTK_DIR}
+      --series particles:radius,velocity,kind,id,displacement_m/3,fluid_force_N/3
+      --series contacts:normal_force_N,force_N,type,strong,overlap_m
+      --series fluid:pressure_Pa,porosity,permeability_m2,velocity_m_s/3,darcy_velocity_m_s/3,volume_m3,fines
+      --series walls)
+  set_tests_properties(suffusion_readback.check PROPERTIES LABELS unit FIXTURES_REQUIRED suffusion_readback_run)
   # The checker itself: a missing array must fail it.
   add_test(NAME vtk_readback.check_rejects_missing_array
     COMMAND ${DFMDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_vtk.py ${VTK_RUN_DIR}

@@ -45,7 +45,7 @@ std::string scenario_text(const std::string& path) {
 }
 
 int run_command(const std::string& scenario, const std::string& out, const std::string& restart,
-                std::uint64_t stop_after) {
+                std::uint64_t stop_after, const std::vector<std::string>& overrides) {
   try {
     SuffusionRunOptions so;
     so.plot_script = plot_script();
@@ -57,12 +57,13 @@ int run_command(const std::string& scenario, const std::string& out, const std::
       return kExitOk;
     }
     const std::string kind = scenario_kind(scenario);
-    if (kind == "seepage") return run_seepage_scenario(scenario, out);
+    const std::string source = scenario.empty() ? "<embedded default scenario>" : scenario;
     if (kind == "suffusion") {
-      run_suffusion_scenario(scenario_text(scenario), scenario.empty() ? "<embedded default scenario>" : scenario,
-                             out, so);
+      run_suffusion_scenario(apply_overrides(scenario_text(scenario), source, overrides), source, out, so);
       return kExitOk;
     }
+    if (!overrides.empty()) throw ScenarioError("--set is implemented for kind = \"suffusion\" runs only");
+    if (kind == "seepage") return run_seepage_scenario(scenario, out);
     ScenarioReader r = open_scenario(scenario);
     run_dem_scenario(r, out, plot_script());
     return kExitOk;
@@ -85,6 +86,7 @@ void register_run(CLI::App& app, int* exit_code) {
   auto* sub = app.add_subcommand("run", "run a scenario (no file: the embedded default)");
   static std::string scenario, out = "runs/default", restart;
   static std::uint64_t stop_after = 0;
+  static std::vector<std::string> overrides;
   sub->add_option("scenario", scenario, "scenario file (TOML); omitted: the embedded default");
   sub->add_option("--out", out, "run directory (created; files in it are replaced)");
   sub->add_option("--restart", restart,
@@ -93,7 +95,14 @@ void register_run(CLI::App& app, int* exit_code) {
   sub->add_option("--stop-after-steps", stop_after,
                   "testing aid: stop after N steps without the final outputs, as an interrupted run")
       ->group("");  // hidden
-  sub->callback([exit_code] { *exit_code = run_command(scenario, out, restart, stop_after); });
+  sub->add_option("--set", overrides,
+                  "override a scenario key, KEY=VALUE in TOML syntax (repeatable), e.g. --set run.duration='\"5 ms\"' "
+                  "--set flow.gradient=2");
+  sub->add_flag_callback("--print-default", [] {
+    fmt::print("{}", default_scenario_toml());
+    std::exit(kExitOk);
+  }, "print the embedded default scenario (a starting point for your own) and exit");
+  sub->callback([exit_code] { *exit_code = run_command(scenario, out, restart, stop_after, overrides); });
 
   auto* plot = app.add_subcommand("plot", "(re)draw the PNG plots of a run directory");
   static std::string dir;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace dfmdem {
@@ -300,6 +301,67 @@ ScenarioReader ScenarioReader::from_file(const std::string& path) {
     throw ScenarioError(os.str());
   }
   return r;
+}
+
+std::string apply_overrides(const std::string& text, const std::string& name,
+                            const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return text;
+  toml::table doc;
+  try {
+    doc = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << name << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    throw ScenarioError(os.str());
+  }
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ScenarioError("override '" + o + "': expected KEY=VALUE, e.g. run.duration=\"5 ms\"");
+    const std::string path = o.substr(0, eq), value = o.substr(eq + 1);
+    toml::table parsed;
+    try {
+      parsed = toml::parse("v = " + value);
+    } catch (const toml::parse_error& e) {
+      // A bare word (5ms, downward) is taken as a string.
+      parsed = toml::table{{"v", value}};
+    }
+    // Walk the dotted path, creating tables as needed.
+    toml::table* t = &doc;
+    std::size_t start = 0;
+    while (true) {
+      const auto dot = path.find('.', start);
+      std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      if (part.empty()) throw ScenarioError("override '" + o + "': empty key in '" + path + "'");
+      std::optional<std::size_t> index;
+      if (const auto br = part.find('['); br != std::string::npos && part.back() == ']') {
+        index = std::stoul(part.substr(br + 1, part.size() - br - 2));
+        part = part.substr(0, br);
+      }
+      if (dot == std::string::npos) {
+        if (index) throw ScenarioError("override '" + o + "': the last key cannot be indexed");
+        t->insert_or_assign(part, *parsed.get("v"));
+        break;
+      }
+      toml::node* n = t->get(part);
+      if (index) {
+        toml::array* arr = n ? n->as_array() : nullptr;
+        if (!arr || *index >= arr->size() || !(*arr)[*index].as_table())
+          throw ScenarioError("override '" + o + "': '" + part + "' has no table entry " + std::to_string(*index));
+        t = (*arr)[*index].as_table();
+      } else {
+        if (!n) n = &t->insert_or_assign(part, toml::table{}).first->second;
+        if (!n->as_table()) throw ScenarioError("override '" + o + "': '" + part + "' is not a table");
+        t = n->as_table();
+      }
+      start = dot + 1;
+    }
+  }
+  std::ostringstream os;
+  os << "# " << name << " with overrides:";
+  for (const auto& o : overrides) os << " " << o;
+  os << "\n" << doc << "\n";
+  return os.str();
 }
 
 ScenarioReader ScenarioReader::from_string(const std::string& text, const std::string& name) {

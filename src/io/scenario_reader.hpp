@@ -89,6 +89,14 @@ class Section {
   mutable std::shared_ptr<std::vector<std::string>> used_;
 };
 
+// Applies command-line overrides "dotted.key=VALUE" (VALUE in TOML syntax,
+// e.g. run.duration="5 ms", flow.gradient=2.0) to a scenario text and returns
+// the result (comments are not kept). Array-of-table entries are addressed
+// as name[index] (e.g. grading.class[1].fraction=0.1). Throws ScenarioError
+// naming the override when the path or value does not parse.
+std::string apply_overrides(const std::string& text, const std::string& name,
+                            const std::vector<std::string>& overrides);
+
 class ScenarioReader {
  public:
   static ScenarioReader from_file(const std::string& path);

@@ -3,6 +3,8 @@
 // and a message naming the file and the key.
 #include <gtest/gtest.h>
 
+#include "cli_util.hpp"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -11,35 +13,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run(const std::string& cmd) {
-  std::array<char, 4096> buf{};
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return {-1, ""};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("dfmdem_cli_" + name);
-  fs::remove_all(d);
-  return d;
-}
+using namespace dfmdem::testing;
 
 TEST(Cli, VersionAndHelp) {
   const Result v = run(std::string(DFMDEM_CLI) + " --version");

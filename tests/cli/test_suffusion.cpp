@@ -1,0 +1,165 @@
+// The embedded default suffusion case (a reduced S2 box on an outlet plate),
+// shortened with --set, end to end through the CLI: fines leave through the
+// plate and the erosion bookkeeping is consistent (issue 5), V9 (still water),
+// and a run interrupted and restarted from a checkpoint ends in the state of
+// the uninterrupted run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "cli_util.hpp"
+
+namespace {
+
+using namespace dfmdem::testing;
+
+const std::string kCli = DFMDEM_CLI;
+// 6 ms of the default: 2 ms of settling, 4 ms of flow at i = 5.
+const std::string kShort = " run --set 'run.duration=\"6 ms\"' --set run.plots=false";
+
+TEST(SuffusionRun, DefaultCaseErodesFinesAndTheBooksAgree) {
+  const fs::path out = fresh_dir("suffusion_default");
+  const Result r = run(kCli + kShort + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"summary.json", "timeseries.csv", "eroded.csv", "layers.csv", "scenario.toml", "view.py",
+                        "specimen/specimen.txt", "specimen/summary.json", "vtk/particles.pvd", "vtk/fluid.pvd",
+                        "vtk/contacts.pvd", "vtk/walls.pvd"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_TRUE(fs::is_directory(out / "checkpoints"));
+
+  const std::string summary = slurp(out / "summary.json");
+  for (const char* k : {"porosity", "porosity_initial", "fines_content", "count_coarse", "count_fine", "m_e_fines",
+                        "m_e_total", "eroded_mass", "steps", "sim_time", "wall_time", "threads", "seed",
+                        "dfmdem_version"})
+    EXPECT_NE(summary.find(std::string("\"") + k + "\":"), std::string::npos) << k;
+  const double m0_all = json_number(summary, "mass_initial_total");
+  const double m0_fines = json_number(summary, "mass_initial_fines");
+  const double n_fine = json_number(summary, "count_fine");
+  ASSERT_GT(m0_fines, 0);
+
+  Columns ts = read_csv(out / "timeseries.csv");
+  for (const char* c :
+       {"time_s", "step", "gradient", "dp_Pa", "outlet_flux_m3_s", "darcy_velocity_m_s", "permeability_m2",
+        "eroded_mass_kg", "m_e_fines", "m_e_total", "fines_left", "porosity_mean_cell", "porosity_volume",
+        "mean_fine_displacement_m", "contacts", "contacts_strong", "strong_cc", "strong_cf", "strong_ff", "weak_cc",
+        "weak_cf", "weak_ff", "fines_in_strong_share", "coordination", "anisotropy", "strain_energy_n_J",
+        "strain_energy_t_J", "kinetic_energy_J", "unbalanced_force_ratio", "volumetric_strain", "height_m",
+        "fluid_velocity_mean_m_s", "re_max", "mesh_cells", "mesh_rebuilds", "wall_s"})
+    EXPECT_EQ(ts[c].size(), ts["time_s"].size()) << "column " << c;
+  const auto& em = ts["eroded_mass_kg"];
+  ASSERT_GT(em.size(), 10u);
+  for (std::size_t k = 1; k < em.size(); ++k) EXPECT_GE(em[k], em[k - 1]) << "eroded mass decreased at row " << k;
+  for (std::size_t k = 0; k < em.size(); ++k) {
+    EXPECT_NEAR(ts["m_e_fines"][k], em[k] / m0_fines, 1e-12) << k;  // M_e / (M_e + M_u), M_e + M_u = M_0 fines
+    EXPECT_NEAR(ts["m_e_total"][k], em[k] / m0_all, 1e-12) << k;    // M_e / M_0
+    EXPECT_EQ(ts["fines_left"][k] + ts["eroded_count"][k], n_fine) << k;
+    EXPECT_LT(ts["mass_balance_error"][k], 1e-9) << "fluid mass balance, row " << k;
+  }
+
+  // The eroded-particle log: every eroded fine, once, with the masses of the time series.
+  Columns log = read_csv(out / "eroded.csv");
+  double logged = 0;
+  std::size_t fines = 0;
+  for (std::size_t k = 0; k < log["id"].size(); ++k)
+    if (log["kind"][k] == 1) {
+      logged += log["mass_kg"][k];
+      ++fines;
+    }
+  std::printf("default, 6 ms: %zu fines eroded, m_e = %.4g (fines), %.4g (total)\n", fines, em.back() / m0_fines,
+              em.back() / m0_all);
+  EXPECT_GT(fines, 0u) << "no fine left through the plate";
+  EXPECT_NEAR(logged, em.back(), 1e-9 * em.back());  // CSV values carry 10 digits
+  EXPECT_EQ(static_cast<double>(fines), ts["eroded_count"].back());
+  EXPECT_NEAR(json_number(summary, "m_e_fines"), logged / m0_fines, 1e-12);
+  EXPECT_NEAR(json_number(summary, "m_e_total"), logged / m0_all, 1e-12);
+  std::vector<double> ids = log["id"];
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "a particle logged twice";
+
+  // Layer shares sum to 1 at every output time.
+  Columns layers = read_csv(out / "layers.csv");
+  ASSERT_EQ(layers["time_s"].size(), 5 * ts["time_s"].size());
+  for (std::size_t k = 0; k < layers["time_s"].size(); k += 5) {
+    double sum = 0;
+    for (std::size_t l = 0; l < 5; ++l) {
+      EXPECT_EQ(layers["layer"][k + l], static_cast<double>(l + 1));
+      sum += layers["fines_share"][k + l];
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-9) << "t = " << layers["time_s"][k];
+  }
+}
+
+// V9: with dp = 0 the water stays still and fines leave only as gravity
+// drains them through the holes: no more than with the flow on.
+TEST(SuffusionRun, V9StillWaterErodesNoMoreThanGravityDrains) {
+  const fs::path still = fresh_dir("suffusion_v9_still"), flow = fresh_dir("suffusion_v9_flow");
+  const Result a = run(kCli + kShort + " --set flow.gradient=0 --out " + still.string());
+  ASSERT_EQ(a.code, 0) << a.output;
+  const Result b = run(kCli + kShort + " --out " + flow.string());
+  ASSERT_EQ(b.code, 0) << b.output;
+  Columns ts = read_csv(still / "timeseries.csv");
+  double vmax = 0;
+  for (double v : ts["fluid_velocity_mean_m_s"]) vmax = std::max(vmax, v);
+  // Still water: no pressure difference, pore volume changes only.
+  EXPECT_LT(vmax, 1e-6) << "mean fluid speed with dp = 0";
+  for (double dp : ts["dp_Pa"]) EXPECT_EQ(dp, 0.0);
+  const double n_still = ts["eroded_count"].back();
+  const double n_flow = read_csv(flow / "timeseries.csv")["eroded_count"].back();
+  std::printf("V9: %g fines drained by gravity alone with dp = 0 (6 ms), %g with i = 5\n", n_still, n_flow);
+  EXPECT_LE(n_still, n_flow);
+}
+
+TEST(SuffusionRun, RestartFromACheckpointEndsInTheUninterruptedState) {
+  const fs::path whole = fresh_dir("suffusion_whole"), cut = fresh_dir("suffusion_cut");
+  const std::string ck = " --set run.checkpoint_steps=20000";
+  const Result a = run(kCli + kShort + ck + " --out " + whole.string());
+  ASSERT_EQ(a.code, 0) << a.output;
+  const Result b = run(kCli + kShort + ck + " --stop-after-steps 45000 --out " + cut.string());
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_FALSE(fs::exists(cut / "summary.json"));  // interrupted: no final outputs
+  std::vector<std::string> ckpts;
+  for (const auto& e : fs::directory_iterator(cut / "checkpoints")) ckpts.push_back(e.path().string());
+  std::sort(ckpts.begin(), ckpts.end());
+  ASSERT_FALSE(ckpts.empty());
+  EXPECT_NE(ckpts.back().find("step-000000040000.ckpt"), std::string::npos) << ckpts.back();
+  const Result c = run(kCli + " run --restart " + ckpts.back() + " --out " + cut.string());
+  ASSERT_EQ(c.code, 0) << c.output;
+
+  // Everything but the wall-clock columns is identical.
+  Columns x = read_csv(whole / "timeseries.csv"), y = read_csv(cut / "timeseries.csv");
+  ASSERT_EQ(x["time_s"].size(), y["time_s"].size());
+  for (const auto& [name, col] : x) {
+    if (name == "wall_s") continue;
+    for (std::size_t k = 0; k < col.size(); ++k)
+      if (!(std::isnan(col[k]) && std::isnan(y[name][k]))) ASSERT_EQ(col[k], y[name][k]) << name << " row " << k;
+  }
+  for (const char* f : {"eroded.csv", "layers.csv", "vtk/particles.pvd", "vtk/fluid.pvd"})
+    EXPECT_EQ(slurp(whole / f), slurp(cut / f)) << f;
+  // The last snapshot: every particle array, bit for bit (as printed).
+  std::string last;
+  for (const auto& e : fs::directory_iterator(whole / "vtk"))
+    if (e.path().filename().string().rfind("particles_", 0) == 0) last = std::max(last, e.path().filename().string());
+  EXPECT_EQ(slurp(whole / "vtk" / last), slurp(cut / "vtk" / last)) << last;
+}
+
+TEST(SuffusionRun, BadOverridesAndRestartsAreNamed) {
+  const fs::path out = fresh_dir("suffusion_bad");
+  Result r = run(kCli + " run --set flow.gradient --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("KEY=VALUE"), std::string::npos) << r.output;
+  r = run(kCli + " run --set flow.schedule=sometimes --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("flow.schedule"), std::string::npos) << r.output;
+  const fs::path junk = out / "junk.ckpt";
+  fs::create_directories(out);
+  std::FILE* f = std::fopen(junk.c_str(), "w");
+  std::fputs("not a checkpoint", f);
+  std::fclose(f);
+  r = run(kCli + " run --restart " + junk.string() + " --out " + out.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find(junk.string()), std::string::npos) << r.output;
+}
+
+}  // namespace
