@@ -39,6 +39,18 @@ std::vector<KeyDoc> collect_key_docs() {
     read_suffusion_scenario(r);
     take(r);
   }
+  // Keys only read for some values of others: the other schedules and a region.
+  for (const std::vector<std::string>& o :
+       {std::vector<std::string>{"flow.schedule=\"ramp\"", "flow.ramp_to=2.0", "flow.ramp_duration=\"0.1 s\""},
+        std::vector<std::string>{"flow.schedule=\"cyclic\"", "flow.period=\"0.02 s\""},
+        std::vector<std::string>{"flow.schedule=\"steps\"", "flow.step_times=[\"0.05 s\"]", "flow.step_values=[2.0]"}}) {
+    const std::string text = apply_overrides(default_scenario_toml(), "<embedded default>", o) +
+                             "\n[[run.region]]\nname = \"middle\"\nlo = [\"0 mm\", \"0 mm\", \"4 mm\"]\n"
+                             "hi = [\"6 mm\", \"6 mm\", \"8 mm\"]\n";
+    ScenarioReader r = ScenarioReader::from_string(text, "<embedded default, variants>");
+    read_suffusion_scenario(r);
+    take(r);
+  }
   const std::string dir = std::string(DFMDEM_SOURCE_DIR) + "/scenarios/";
   for (const char* f : {"s1-seepage-1d.toml", "s1-seepage-3d.toml"})
     if (std::filesystem::exists(dir + f)) {
