@@ -142,12 +142,14 @@ void CoupledModel::apply_fluid_forces() {
   drag_forces(n, {F.wx.data(), F.wy.data(), F.wz.data(), F.k.data(), F.c0.data(), F.coef.data(), F.ln_phi.data(),
                   F.phi_37.data()},
               F.fx.data(), F.fy.data(), F.fz.data(), F.re.data());
-  double re_max = 0;
+  double re_max = 0, re_sum = 0;
   for (std::size_t j = 0; j < n; ++j) {
     P.f_ext[F.slot[j]] += Vec3{F.fx[j], F.fy[j], F.fz[j]};
     re_max = std::max(re_max, F.re[j]);
+    re_sum += F.re[j];
   }
   stats_.re_max = re_max;
+  stats_.re_mean = n ? re_sum / n : 0.0;
   stats_.drag_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -33,6 +33,7 @@ struct FluidStepStats {
   std::uint64_t fluid_steps = 0, rebuilds = 0;
   fluid::StepResult last_solve;  // fluxes and mass balance of the last fluid step
   double re_max = 0;          // largest fine Reynolds number at the last DEM step [-]
+  double re_mean = 0;         // mean fine Reynolds number at the last DEM step [-]
   double last_update_s = 0;   // wall time of the last fluid update [s]
   double fluid_wall_s = 0;    // total wall time in fluid updates [s]
   double drag_wall_s = 0;     // total wall time in the per-step fluid forces (drag, buoyancy) [s]

@@ -44,7 +44,7 @@ const std::vector<std::string> kColumns = {
     "contacts", "wall_contacts", "contacts_strong", "strong_cc", "strong_cf", "strong_ff", "weak_cc", "weak_cf",
     "weak_ff", "fines_in_strong_share", "coordination", "coordination_coarse", "anisotropy", "anisotropy_strong",
     "strain_energy_n_J", "strain_energy_t_J", "strain_energy_rate_W", "kinetic_energy_J", "unbalanced_force_ratio",
-    "volumetric_strain", "height_m", "fluid_velocity_mean_m_s", "re_max", "mesh_cells", "mesh_rebuilds",
+    "volumetric_strain", "height_m", "fluid_velocity_mean_m_s", "re_max", "re_mean", "mesh_cells", "mesh_rebuilds",
     "mesh_clipped_cells", "mesh_floored_cells", "transfer_mass_change_kg", "mass_balance_error", "wall_s"};
 
 struct ErodedRecord {
@@ -299,6 +299,7 @@ void SuffusionRun::monitor() {
             height,
             vp_sum > 0 ? speed / vp_sum : 0.0,
             fs.re_max,
+            fs.re_mean,
             static_cast<double>(nc),
             static_cast<double>(fs.rebuilds),
             static_cast<double>(f.cells().clipped_count),
