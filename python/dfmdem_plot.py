@@ -72,7 +72,10 @@ def main(run_dir):
         for k in sorted(set(int(v) for v in ly["layer"])):
             tt = [a for a, b in zip(ly["time_s"], ly["layer"]) if int(b) == k]
             ss = [a for a, b in zip(ly["fines_share"], ly["layer"]) if int(b) == k]
-            ax.plot(tt, ss, label=f"layer {k}")
+            z0 = next((a for a, b in zip(ly.get("z_min_m", []), ly["layer"]) if int(b) == k), None)
+            z1 = next((a for a, b in zip(ly.get("z_max_m", []), ly["layer"]) if int(b) == k), None)
+            where = f" (z {1e3 * z0:.3g}-{1e3 * z1:.3g} mm)" if z0 is not None and z1 is not None else ""
+            ax.plot(tt, ss, label=f"layer {k}{where}")
         ax.set_xlabel("time [s]")
         ax.set_ylabel("fines share [-]")
         ax.legend(fontsize=8)
