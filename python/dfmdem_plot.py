@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Plots of a dfmdem run directory: reads timeseries.csv (and layers.csv when
+"""Plots of a dfmdem run directory: reads timeseries.csv (and layers.csv, and the
+contacts snapshots for rose diagrams, when
 present) and writes PNGs into plots/. Usage: /usr/bin/python3 dfmdem_plot.py RUN_DIR"""
 import csv
 import os
@@ -83,7 +84,56 @@ def main(run_dir):
         fig.tight_layout()
         fig.savefig(os.path.join(out, "layers.png"), dpi=110)
         plt.close(fig)
+    rose(run_dir, out)
     print(f"plots in {out}")
+
+
+def rose(run_dir, out):
+    """Contact-normal rose diagrams (all and strong contacts) of the first and
+    last contacts snapshot: the angle of each particle-particle normal from
+    the vertical, in the x-z plane. Needs python3-vtk9; skipped without it."""
+    import glob
+    files = sorted(glob.glob(os.path.join(run_dir, "vtk", "contacts_*.vtu")))
+    if not files:
+        return
+    try:
+        import math
+        from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+        from vtkmodules.util.numpy_support import vtk_to_numpy
+    except ImportError:
+        return
+    import numpy as np
+    fig, axes = plt.subplots(1, 2, subplot_kw={"projection": "polar"}, figsize=(8, 4))
+    for ax, f, title in zip(axes, (files[0], files[-1]), ("first snapshot", "last snapshot")):
+        r = vtkXMLUnstructuredGridReader()
+        r.SetFileName(f)
+        r.Update()
+        g = r.GetOutput()
+        if g.GetNumberOfCells() == 0:
+            ax.set_title(f"{title}: no contacts")
+            continue
+        pts = vtk_to_numpy(g.GetPoints().GetData())
+        conn = vtk_to_numpy(g.GetCells().GetConnectivityArray()).reshape(-1, 2)
+        kind = vtk_to_numpy(g.GetCellData().GetArray("type"))
+        strong = vtk_to_numpy(g.GetCellData().GetArray("strong"))
+        d = pts[conn[:, 1]] - pts[conn[:, 0]]
+        keep = kind < 3  # particle pairs only
+        theta = np.arctan2(d[keep, 0], d[keep, 2]) % math.pi  # from +z, in the x-z plane, folded
+        theta = np.concatenate([theta, theta + math.pi])
+        bins = np.linspace(0, 2 * math.pi, 37)
+        h_all, _ = np.histogram(theta, bins)
+        s_theta = np.arctan2(d[keep & (strong > 0), 0], d[keep & (strong > 0), 2]) % math.pi
+        h_str, _ = np.histogram(np.concatenate([s_theta, s_theta + math.pi]), bins)
+        width = bins[1] - bins[0]
+        ax.bar(bins[:-1], h_all / max(1, h_all.sum()), width=width, align="edge", alpha=0.5, label="all")
+        ax.bar(bins[:-1], h_str / max(1, h_str.sum()), width=width, align="edge", alpha=0.6, label="strong")
+        ax.set_theta_zero_location("N")
+        ax.set_title(f"{title}: {int(keep.sum())} contacts", fontsize=9)
+    axes[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(-0.25, 1.12))
+    fig.suptitle("contact-normal orientation (x-z plane, 0 = vertical)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "rose.png"), dpi=110)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
