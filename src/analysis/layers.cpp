@@ -21,7 +21,7 @@ std::vector<LayerShare> fines_by_layer(const std::vector<Vec3>& x, const std::ve
   }
   double total = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (kind[i] != Kind::Fine || x[i].z < z_lo || x[i].z > z_hi) continue;
+    if (kind[i] != Kind::Fine || !(x[i].z >= z_lo && x[i].z <= z_hi)) continue;  // NaN: not counted
     const int k = std::min(layers - 1, static_cast<int>(std::floor((x[i].z - z_lo) / h)));
     out[k].fines_mass += mass[i];
     total += mass[i];

@@ -84,6 +84,7 @@ void CoupledModel::refresh_particle_terms() {
       F.coef.push_back(c.coef);
       F.ln_phi.push_back(c.ln_phi);
       F.phi_37.push_back(c.phi_37);
+      F.s_max.push_back(P.m[i] / dem_.dt());  // stability cap of the explicit drag (drag.hpp)
       F.ux.push_back(u_by_id_[id].x);
       F.uy.push_back(u_by_id_[id].y);
       F.uz.push_back(u_by_id_[id].z);
@@ -106,12 +107,12 @@ void CoupledModel::map_slots() {
   for (std::size_t j = 0; j < F.id.size(); ++j) {
     const std::int64_t i = P.index_of(F.id[j]);
     if (i < 0) continue;
-    for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.ux, &F.uy, &F.uz}) (*v)[kept] = (*v)[j];
+    for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.s_max, &F.ux, &F.uy, &F.uz}) (*v)[kept] = (*v)[j];
     F.id[kept] = F.id[j];
     F.slot[kept] = static_cast<std::uint32_t>(i);
     ++kept;
   }
-  for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.ux, &F.uy, &F.uz, &F.wx, &F.wy, &F.wz, &F.fx, &F.fy,
+  for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.s_max, &F.ux, &F.uy, &F.uz, &F.wx, &F.wy, &F.wz, &F.fx, &F.fy,
                   &F.fz, &F.re})
     v->resize(kept);
   F.id.resize(kept);
@@ -140,7 +141,7 @@ void CoupledModel::apply_fluid_forces() {
     F.wz[j] = F.uz[j] - v.z;
   }
   drag_forces(n, {F.wx.data(), F.wy.data(), F.wz.data(), F.k.data(), F.c0.data(), F.coef.data(), F.ln_phi.data(),
-                  F.phi_37.data()},
+                  F.phi_37.data(), F.s_max.data()},
               F.fx.data(), F.fy.data(), F.fz.data(), F.re.data());
   double re_max = 0, re_sum = 0;
   for (std::size_t j = 0; j < n; ++j) {

@@ -103,7 +103,7 @@ class CoupledModel {
   struct FineArrays {
     std::vector<std::int64_t> id;
     std::vector<std::uint32_t> slot;
-    std::vector<double> k, c0, coef, ln_phi, phi_37, ux, uy, uz;
+    std::vector<double> k, c0, coef, ln_phi, phi_37, s_max, ux, uy, uz;
     std::vector<double> wx, wy, wz, fx, fy, fz, re;
   } fines_;
   std::vector<Vec3> f_base_slot_;  // f_base_by_id_ in slot order

@@ -59,9 +59,18 @@ DragCoefficients drag_coefficients(DragModel model, const FluidProperties& f, do
 // as separate arrays of length n. Writes the force components [N] and Re.
 // The same law as DragCoefficients::force (phi = 1 needs ln_phi = 0,
 // phi_37 = 1, as drag_coefficients sets them), vectorised.
+//
+// Stability: the explicit step integrates the drag F = s w (s [kg/s] the
+// law's coefficient) stably only while s dt / m <= 1 (beyond it the particle
+// overshoots the fluid velocity and the oscillation grows). Where `s_max` is
+// given (s_max = m / dt per fine), s is capped at it: the particle then
+// relaxes to the fluid velocity within one step, which is what the law says
+// at such coefficients (a fine in a cell at the porosity floor, or in fast
+// flow). Below the cap the law is unchanged. null: no cap.
 struct DragBatch {
   const double *wx, *wy, *wz;
   const double *k, *c0, *coef, *ln_phi, *phi_37;
+  const double* s_max = nullptr;
 };
 void drag_forces(std::size_t n, const DragBatch& in, double* fx, double* fy, double* fz, double* re);
 

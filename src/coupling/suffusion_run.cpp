@@ -182,6 +182,11 @@ void SuffusionRun::erosion_check() {
   for (std::size_t i = P.size(); i-- > 0;) {
     const Vec3& x = P.x[i];
     const double r = P.r[i];
+    if (!(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z)))
+      throw std::runtime_error(fmt::format(
+          "t = {:.6g} s: {} particle id {} has a non-finite position: the run became unstable (reduce [dem] dt, "
+          "or check the fluid forces); the last checkpoint in {}/checkpoints is before this",
+          run_time(), kind_name(P.kind[i]), P.id[i], out_));
     // Fully through the outlet plate, or (a numerical escape) outside the container.
     const bool through = x.z + r < lo.z;
     const bool outside = x.z - r > hi.z ||

@@ -133,3 +133,46 @@ TEST(DragKernel, MatchesTheScalarLaw) {
 
 }  // namespace
 }  // namespace dfmdem
+
+namespace dfmdem {
+namespace {
+
+// A 2.5 mm fine (S3) in a cell at the porosity floor (phi = 0.02) in fast
+// flow: the law's drag coefficient s exceeds m / dt, and the explicit step
+// v += dt s (u - v) / m overshoots and grows without the cap; with it the
+// fine relaxes to the fluid velocity. Below the cap the law is untouched.
+TEST(DragKernel, StabilityCapKeepsTheExplicitStepBounded) {
+  const FluidProperties water{999.75, 1.0e-3};
+  const double d = 2.5e-3, phi = 0.02, dt = 1e-6;
+  const double m = 2650 * std::numbers::pi * d * d * d / 6;
+  const DragCoefficients c = drag_coefficients(DragModel::DiFelice, water, d, phi);
+  const double u = 200.0;  // fluid speed [m/s] (the S3 edge channels before the fix reached such speeds)
+  auto integrate = [&](bool cap) {
+    double v = 0;
+    const double s_max = m / dt;
+    for (int step = 0; step < 200; ++step) {
+      const double w = u - v, zero = 0.0;
+      double fx, fy, fz, re;
+      drag_forces(1, {&zero, &zero, &w, &c.k, &c.c0, &c.coef, &c.ln_phi, &c.phi_37, cap ? &s_max : nullptr}, &fx,
+                  &fy, &fz, &re);
+      v += dt * fz / m;
+      if (!std::isfinite(v) || std::abs(v) > 1e6) return v;
+    }
+    return v;
+  };
+  // The law's coefficient at w = u is far beyond the explicit limit here.
+  const double s_law = norm(c.force({0, 0, u}).force) / u;
+  ASSERT_GT(s_law * dt / m, 2.0);
+  const double free = integrate(false), capped = integrate(true);
+  EXPECT_FALSE(std::abs(free - u) < 1.0) << "without the cap the step should go unstable (v = " << free << ")";
+  EXPECT_NEAR(capped, u, 1e-9 * u);
+  // Below the cap: identical to the law.
+  const double w = 0.01, zero = 0.0, big = 1e300;
+  double f1[4], f2[4];
+  drag_forces(1, {&zero, &zero, &w, &c.k, &c.c0, &c.coef, &c.ln_phi, &c.phi_37, nullptr}, f1, f1 + 1, f1 + 2, f1 + 3);
+  drag_forces(1, {&zero, &zero, &w, &c.k, &c.c0, &c.coef, &c.ln_phi, &c.phi_37, &big}, f2, f2 + 1, f2 + 2, f2 + 3);
+  EXPECT_EQ(f1[2], f2[2]);
+}
+
+}  // namespace
+}  // namespace dfmdem
