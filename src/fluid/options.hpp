@@ -30,8 +30,9 @@ struct FluidOptions {
   // cell keeps storage and a (small) Kozeny–Carman permeability.
   double porosity_min = 0.02;
   // Kozeny–Carman diverges at phi -> 1 (cells between virtual vertices hold
-  // no solid): K is evaluated at min(phi, porosity_max_kc).
-  double porosity_max_kc = 0.9;
+  // no solid): K is evaluated at min(phi, porosity_max_kc) (0.6: the
+  // loose-packing porosity; docs/theory/fluid.md §3 for the cylinder skin).
+  double porosity_max_kc = 0.6;
   GrainDiameter grain_diameter = GrainDiameter::Sauter;
   double fines_diameter = 0.0;               // mean fines diameter [m] (FinesMean; also the Sauter fallback)
   FaceArea face_area = FaceArea::Full;

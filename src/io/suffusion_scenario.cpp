@@ -42,6 +42,11 @@ void read_fluid(Section f, const SpecimenScenario& sc, FluidRunSpec& out) {
             : force == "gradient" ? fluid::ForceModel::Gradient
                                   : fluid::ForceModel::Linear;
   o.porosity_min = f.number("porosity_min", o.porosity_min, "-", 1e-4, 0.5, "porosity floor of a cell");
+  o.porosity_max_kc = f.number("porosity_max_kc", o.porosity_max_kc, "-", 0.3, 0.99,
+                               "Kozeny-Carman is evaluated at min(phi, this) (it diverges at phi -> 1)");
+  o.virtual_radius_factor =
+      f.number("virtual_radius", o.virtual_radius_factor, "-", 0, 3,
+               "solid radius of the virtual boundary vertices / mean coarse radius (0: none; thesis preset 1.1)");
   o.transfer = f.choice("transfer", o.transfer == fluid::TransferRule::Containing ? "containing" : "nearest",
                         {"containing", "nearest"},
                         "remesh state transfer: from the old cell containing the new centroid, or the nearest old centroid") ==
