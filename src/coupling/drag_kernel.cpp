@@ -1,14 +1,18 @@
 // Drag forces of many fines at once (SoA), the hot loop of a coupled step.
 // Compiled with -ffast-math so that exp/log10 vectorise (src/CMakeLists.txt);
 // the zero-velocity limit is reached without a branch (w2 + 1e-300).
-#include "coupling/drag.hpp"
-
 #include <algorithm>
+#include <limits>
+
+#include "coupling/drag.hpp"
 
 namespace dfmdem {
 
-void drag_forces(std::size_t n, const DragBatch& in, double* __restrict fx, double* __restrict fy,
-                 double* __restrict fz, double* __restrict re) {
+namespace {
+
+template <bool kCap>
+void drag_loop(std::size_t n, const DragBatch& in, double* __restrict fx, double* __restrict fy,
+               double* __restrict fz, double* __restrict re) {
   const double* __restrict wx = in.wx;
   const double* __restrict wy = in.wy;
   const double* __restrict wz = in.wz;
@@ -18,23 +22,6 @@ void drag_forces(std::size_t n, const DragBatch& in, double* __restrict fx, doub
   const double* __restrict ln_phi = in.ln_phi;
   const double* __restrict phi_37 = in.phi_37;
   const double* __restrict s_max = in.s_max;
-  if (s_max) {
-#pragma omp simd
-    for (std::size_t j = 0; j < n; ++j) {
-      const double w2 = wx[j] * wx[j] + wy[j] * wy[j] + wz[j] * wz[j] + 1e-300;
-      const double speed = std::sqrt(w2);
-      const double root = 0.63 * std::sqrt(speed) + c0[j];
-      const double r = k[j] * speed;
-      const double lg = 1.5 - std::log10(r);
-      const double phi_factor = phi_37[j] * std::exp(0.65 * std::exp(-0.5 * lg * lg) * ln_phi[j]);
-      const double s = std::min(coef[j] * root * root * phi_factor, s_max[j]);
-      fx[j] = s * wx[j];
-      fy[j] = s * wy[j];
-      fz[j] = s * wz[j];
-      re[j] = r;
-    }
-    return;
-  }
 #pragma omp simd
   for (std::size_t j = 0; j < n; ++j) {
     const double w2 = wx[j] * wx[j] + wy[j] * wy[j] + wz[j] * wz[j] + 1e-300;
@@ -43,12 +30,22 @@ void drag_forces(std::size_t n, const DragBatch& in, double* __restrict fx, doub
     const double r = k[j] * speed;
     const double lg = 1.5 - std::log10(r);
     const double phi_factor = phi_37[j] * std::exp(0.65 * std::exp(-0.5 * lg * lg) * ln_phi[j]);
-    const double s = coef[j] * root * root * phi_factor;
+    double s = coef[j] * root * root * phi_factor;
+    if constexpr (kCap) s = std::min(s, s_max[j]);
     fx[j] = s * wx[j];
     fy[j] = s * wy[j];
     fz[j] = s * wz[j];
     re[j] = r;
   }
+}
+
+}  // namespace
+
+void drag_forces(std::size_t n, const DragBatch& in, double* fx, double* fy, double* fz, double* re) {
+  if (in.s_max)
+    drag_loop<true>(n, in, fx, fy, fz, re);
+  else
+    drag_loop<false>(n, in, fx, fy, fz, re);
 }
 
 }  // namespace dfmdem

@@ -54,7 +54,6 @@ struct ErodedRecord {
   Kind kind;
 };
 
-double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 // The engine of a run: scenario materials per grading class + walls (+ the
 // plate's), [dem] settings, the container walls with the base replaced by the

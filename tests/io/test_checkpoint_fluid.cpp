@@ -110,7 +110,9 @@ class CheckpointFluidBackend : public ::testing::TestWithParam<LinearBackend> {
       b.move(xm, f, pk.fine_r);
       stale_after += stale(solve_both(a, b, "tiny move"));
     }
-    if (direct) EXPECT_GT(stale_after, 0) << "the stale-factor CG was not exercised after the restore";
+    if (direct) {
+      EXPECT_GT(stale_after, 0) << "the stale-factor CG was not exercised after the restore";
+    }
     expect_same_forces(a, b);
 
     // Rebuild at the coarse positions of the last rebuild (CGAL's cell order
