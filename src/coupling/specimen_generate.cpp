@@ -74,7 +74,11 @@ class Generator {
   double grow(int kind, double rate);  // returns the radius scale reached (1: done)
   double porosity_now(int kind) const;
   void grow_attempt(double n0);
-  void relax(const std::string& phase, std::uint64_t min_steps);
+  void relax(const std::string& phase, std::uint64_t min_steps, bool free_fall = false);
+  std::size_t set_damping_touching(double zeta);  // returns the free particles without contact
+  void quench();
+  static constexpr std::uint64_t kQuench = 20;
+  std::string balance_breakdown() const;
   void to_true_masses();
   void finish_engine();
   Specimen grow_method();
@@ -159,6 +163,43 @@ void Generator::set_damping(double zeta) {
     P.eta[i] = 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn);
 }
 
+// Global damping zeta on the particles that touch something; none on those
+// without any contact, which fall freely (the contact dashpot damps their
+// landing). A viscous drag on a free particle only sets a terminal velocity:
+// for a 0.8 mm fine at 0.5 % of its contact's critical damping that is
+// g sqrt(m/kn) / (2 zeta) ~ 0.4 mm/s, so a fine floating in a pore after the
+// growth would need ~1 s (5e6 steps) to sink 0.4 mm onto the coarse.
+std::size_t Generator::set_damping_touching(double zeta) {
+  auto& P = e_.particles;
+  std::vector<std::uint8_t> touching(P.size(), 0);
+  e_.for_each_contact([&](const ContactView& c) {
+    touching[c.i] = 1;
+    if (c.j >= 0) touching[static_cast<std::size_t>(c.j)] = 1;
+  });
+  std::size_t loose = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    P.eta[i] = touching[i] ? 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn) : 0.0;
+    if (!touching[i] && P.inv_m[i] != 0) ++loose;
+  }
+  return loose;
+}
+
+// Per-particle quench: a particle moving against its net force (contact
+// forces plus weight) has passed the bottom of its potential well; its
+// velocity (spin: against its torque) is set to zero. Oscillations about the
+// rest position lose their energy at each turning point, while particles
+// moving with their net force (sinking, sliding down) keep going.
+void Generator::quench() {
+  auto& P = e_.particles;
+  const Vec3 g = e_.settings.gravity;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (P.inv_m[i] == 0) continue;
+    const Vec3 F = P.f[i] + P.f_ext[i] + P.m[i] * g;
+    if (dot(F, P.v[i]) < 0) P.v[i] = Vec3{};
+    if (dot(P.t[i], P.w[i]) < 0) P.w[i] = Vec3{};
+  }
+}
+
 void Generator::prepare_generation(double zeta) {
   e_.settings.dt = 0;
   // Damping on (the engine skips the damping terms at 0); the per-particle
@@ -228,17 +269,49 @@ double Generator::grow(int kind, double rate) {
 
 // Relaxation to equilibrium: checks the unbalanced force ratio every 200 steps
 // and stops after three checks in a row below the limit.
-void Generator::relax(const std::string& phase, std::uint64_t min_steps) {
+void Generator::relax(const std::string& phase, std::uint64_t min_steps, bool free_fall) {
   const std::uint64_t kCheck = 200;
   const std::uint64_t start = steps_;
   int quiet = 0;
   while (quiet < 3 || steps_ - start < min_steps) {
-    step(kCheck);
+    double loose_share = 0;
+    if (free_fall) {
+      loose_share = static_cast<double>(set_damping_touching(sp_.damping)) / static_cast<double>(e_.particles.size());
+      for (std::uint64_t k = 0; k < kCheck; k += kQuench) {
+        step(kQuench);
+        quench();
+      }
+    } else {
+      step(kCheck);
+    }
     st_.steps_relax += kCheck;
     const double ufr = e_.unbalanced_force_ratio();
     quiet = ufr < sp_.ufr_limit ? quiet + 1 : 0;
-    maybe_progress(phase, fmt::format("unbalanced force ratio {:.3e}, kinetic energy {:.3e} J", ufr, e_.kinetic_energy()));
+    maybe_progress(phase, fmt::format("unbalanced force ratio {:.3e}, without contact {:.4f}, kinetic energy {:.3e} J; {}", ufr, loose_share, e_.kinetic_energy(),
+                                      balance_breakdown()));
   }
+}
+
+// Progress detail: where the unbalanced force sits (share of the summed net
+// force by kind and contact count, and the number of fines without contact).
+std::string Generator::balance_breakdown() const {
+  const auto& P = e_.particles;
+  std::vector<int> nc(P.size(), 0);
+  e_.for_each_contact([&](const ContactView& c) {
+    ++nc[c.i];
+    if (c.j >= 0) ++nc[static_cast<std::size_t>(c.j)];
+  });
+  double net[3] = {0, 0, 0};  // fines without contact, fines with contact, coarse
+  std::size_t cnt[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (P.inv_m[i] == 0) continue;
+    const int b = P.kind[i] == Kind::Coarse ? 2 : (nc[i] == 0 ? 0 : 1);
+    net[b] += norm(P.f[i] + P.f_ext[i] + P.m[i] * e_.settings.gravity);
+    ++cnt[b];
+  }
+  const double tot = std::max(1e-300, net[0] + net[1] + net[2]);
+  return fmt::format("net force shares: fines free {:.2f} ({}), fines touching {:.2f} ({}), coarse {:.2f} ({})",
+                     net[0] / tot, cnt[0], net[1] / tot, cnt[1], net[2] / tot, cnt[2]);
 }
 
 void Generator::to_true_masses() {
@@ -369,7 +442,7 @@ Specimen Generator::grow_method() {
   e_.settings.gravity = sp_.gravity ? sc_.dem.gravity : Vec3{0, 0, 0};
   prepare_generation(sp_.damping);
   st_.dt_relax = e_.settings.dt;
-  relax("relaxation", 2000);
+  relax("relaxation", 2000, true);
   finish_engine();
   return result();
 }
