@@ -62,7 +62,7 @@ class SpecimenS4 : public ::testing::TestWithParam<std::tuple<const char*, doubl
 TEST_P(SpecimenS4, CylinderCountsMatchTheThesis) {
   const auto [file, fc, thesis_count] = GetParam();
   SpecimenScenario sc = read_specimen_scenario(scenario(file));
-  sc.specimen.max_steps = 600000;  // FC 15-25 % need 1e5-2e5 steps; fail clearly rather than run for an hour
+  sc.specimen.max_steps = 600000;  // FC 15-30 % need < 1e5 steps; fail clearly rather than run for an hour
   const Outcome o = build(sc);
   expect_specimen_checks(o, 0.40, fc);
   EXPECT_NEAR((o.c.coarse + o.c.fine) / thesis_count, 1.0, 0.03);
@@ -97,9 +97,10 @@ TEST(SpecimenS2, BoxDensestPorosityIsReported) {
   }
 }
 
-// Disabled: with 30 % fines the relaxation does not bring the unbalanced
-// force ratio below 0.01 in reasonable time (0.5 after 300 s; docs/specimen.md,
-// known limitations). Run with --gtest_also_run_disabled_tests.
+// Disabled: with 30 % soft fines the coarse (resting on fines) keep sinking;
+// even with the quench relaxation the unbalanced force ratio is 0.12-0.19
+// after 250,000 relaxation steps (docs/specimen.md, known limitations).
+// Run with --gtest_also_run_disabled_tests.
 TEST(SpecimenS2, DISABLED_BoxFines30AtPorosity040) {
   const SpecimenScenario sc = read_specimen_scenario(scenario("s2-box-fc30.toml"));
   const Outcome o = build(sc);
