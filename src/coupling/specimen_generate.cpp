@@ -78,6 +78,7 @@ class Generator {
   std::size_t set_damping_touching(double zeta);  // returns the free particles without contact
   void quench();
   static constexpr std::uint64_t kQuench = 20;
+  static constexpr bool kFreeFall = false;  // no global damping on particles without contact
   std::string balance_breakdown() const;
   void to_true_masses();
   void finish_engine();
@@ -178,7 +179,7 @@ std::size_t Generator::set_damping_touching(double zeta) {
   });
   std::size_t loose = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
-    P.eta[i] = touching[i] ? 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn) : 0.0;
+    P.eta[i] = (touching[i] || !kFreeFall) ? 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn) : 0.0;
     if (!touching[i] && P.inv_m[i] != 0) ++loose;
   }
   return loose;
