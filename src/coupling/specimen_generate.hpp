@@ -8,7 +8,8 @@
 // between the coarse from the start, everywhere in the height); the radii then
 // grow back to their true values with low friction and no gravity; finally the
 // real friction and gravity act and the packing relaxes until the unbalanced
-// force ratio is below the limit. While the radii grow (no gravity) the
+// force ratio is below the limit (velocities that point against the net force
+// are zeroed every 20 steps: a per-particle quench). While the radii grow (no gravity) the
 // lighter particles get a larger inertial mass (density scaling: every class's
 // m/k is raised to the slowest class's, which allows a larger step); the
 // relaxation under gravity runs with the true masses. With grow_order =
