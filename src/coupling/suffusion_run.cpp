@@ -583,7 +583,6 @@ SuffusionOutcome SuffusionRun::run(BinaryReader* restart) {
   while (model_->dem_steps() < steps_total) {
     if (model_->fluid_due()) {
       if (ckpt_.due(model_->dem_steps(), wall_now())) write_checkpoint();
-      erosion_check();
       model_->set_boundary(boundary_at(run_time()));
     }
     const auto ts0 = Clock::now();
@@ -591,6 +590,9 @@ SuffusionOutcome SuffusionRun::run(BinaryReader* restart) {
     prof_step_ += seconds_since(ts0);
     const std::uint64_t k = model_->dem_steps();
     ++run_steps_;
+    // Erosion before a fluid step (the mesh then leaves the removed out) and
+    // before this step's monitor row (which then counts them).
+    if (model_->fluid_due()) erosion_check();
     if (k % every_monitor == 0) {
       monitor();
       progress.update(run_time(), k,
@@ -609,8 +611,9 @@ SuffusionOutcome SuffusionRun::run(BinaryReader* restart) {
     }
   }
   const bool complete = model_->dem_steps() >= steps_total;
+  const std::size_t logged = eroded_.size();
   erosion_check();
-  if (model_->dem_steps() % every_monitor != 0) monitor();
+  if (model_->dem_steps() % every_monitor != 0 || eroded_.size() != logged) monitor();
   if (!every_vtk || model_->dem_steps() % every_vtk != 0) snapshot();
   progress.update(run_time(), model_->dem_steps(), "done", true);
 

@@ -52,8 +52,9 @@ TEST(SuffusionRun, DefaultCaseErodesFinesAndTheBooksAgree) {
   ASSERT_GT(em.size(), 10u);
   for (std::size_t k = 1; k < em.size(); ++k) EXPECT_GE(em[k], em[k - 1]) << "eroded mass decreased at row " << k;
   for (std::size_t k = 0; k < em.size(); ++k) {
-    EXPECT_NEAR(ts["m_e_fines"][k], em[k] / m0_fines, 1e-12) << k;  // M_e / (M_e + M_u), M_e + M_u = M_0 fines
-    EXPECT_NEAR(ts["m_e_total"][k], em[k] / m0_all, 1e-12) << k;    // M_e / M_0
+    // CSV values carry 10 significant digits: relative 1e-9.
+    EXPECT_NEAR(ts["m_e_fines"][k], em[k] / m0_fines, 1e-9 * em[k] / m0_fines) << k;  // M_e / (M_e + M_u) = M_e / M_0 fines
+    EXPECT_NEAR(ts["m_e_total"][k], em[k] / m0_all, 1e-9 * em[k] / m0_all) << k;      // M_e / M_0
     EXPECT_EQ(ts["fines_left"][k] + ts["eroded_count"][k], n_fine) << k;
     EXPECT_LT(ts["mass_balance_error"][k], 1e-9) << "fluid mass balance, row " << k;
   }
@@ -72,8 +73,8 @@ TEST(SuffusionRun, DefaultCaseErodesFinesAndTheBooksAgree) {
   EXPECT_GT(fines, 0u) << "no fine left through the plate";
   EXPECT_NEAR(logged, em.back(), 1e-9 * em.back());  // CSV values carry 10 digits
   EXPECT_EQ(static_cast<double>(fines), ts["eroded_count"].back());
-  EXPECT_NEAR(json_number(summary, "m_e_fines"), logged / m0_fines, 1e-12);
-  EXPECT_NEAR(json_number(summary, "m_e_total"), logged / m0_all, 1e-12);
+  EXPECT_NEAR(json_number(summary, "m_e_fines"), logged / m0_fines, 1e-9 * logged / m0_fines);
+  EXPECT_NEAR(json_number(summary, "m_e_total"), logged / m0_all, 1e-9 * logged / m0_all);
   std::vector<double> ids = log["id"];
   std::sort(ids.begin(), ids.end());
   EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end()) << "a particle logged twice";
