@@ -450,7 +450,6 @@ void SuffusionRun::write_checkpoint() {
   w.pod(static_cast<std::uint64_t>(files.size()));
   for (const auto& f : files) w.pod(static_cast<std::uint64_t>(std::filesystem::file_size(f)));
   for (const auto& series : pvd_) {
-    std::vector<double> times;
     w.pod(static_cast<std::uint64_t>(series->entries().size()));
     for (const auto& [t, name] : series->entries()) {
       w.pod(t);

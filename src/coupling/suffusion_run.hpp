@@ -25,7 +25,6 @@ struct SuffusionOutcome {
 struct SuffusionRunOptions {
   std::string plot_script;   // "": no plots
   std::string restart;       // checkpoint to continue from ("": a fresh run)
-  double stop_after_wall = 0;  // testing aid: stop (as if killed) after this many wall seconds, 0: never
   std::uint64_t stop_after_steps = 0;  // testing aid: stop (as if killed) after this many run steps, 0: never
 };
 

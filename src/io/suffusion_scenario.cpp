@@ -124,7 +124,7 @@ void read_flow(Section s, const SpecimenScenario& sc, const FluidRunSpec& fluid,
   s.finish();
 }
 
-void read_coupled_run(Section s, const SpecimenScenario& sc, CoupledRunSpec& out) {
+void read_coupled_run(Section s, CoupledRunSpec& out) {
   out.run = read_run_keys(s);
   out.layers_top_down = s.choice("layer_numbering", "top-down", {"top-down", "bottom-up"},
                                  "layer 1 at the top (top-down) or at the bottom (bottom-up)") == "top-down";
@@ -150,7 +150,6 @@ void read_coupled_run(Section s, const SpecimenScenario& sc, CoupledRunSpec& out
     r.finish();
     out.regions.push_back(reg);
   }
-  (void)sc;
   s.finish();
 }
 
@@ -162,7 +161,7 @@ SuffusionScenario read_suffusion_scenario(ScenarioReader& reader) {
   s.specimen = read_specimen_sections(root);
   read_fluid(root.sub("fluid"), s.specimen, s.fluid);
   read_flow(root.sub("flow"), s.specimen, s.fluid, s.flow);
-  read_coupled_run(root.sub("run"), s.specimen, s.run);
+  read_coupled_run(root.sub("run"), s.run);
   root.finish();
   // The mean fines diameter (Kozeny-Carman's fines d_m and the Sauter fallback).
   // Number-weighted: a class of mass share f holds ~ f / d^3 particles.
