@@ -118,6 +118,19 @@ layer_numbering = "top-down"
 """
 
 
+def specimen_n0(n0):
+    if n0 != 0.30:
+        return f"porosity = {n0}\n"
+    return ('# The thesis\' n0 = 0.30 is out of this generator\'s reach with overlaps below\n'
+            '# 1 % (docs/specimen.md: the coarse skeleton jams at a solid fraction of\n'
+            '# 0.585-0.592 in this cylinder; 0.30 needs 0.595). It builds the densest\n'
+            '# specimen it can (about 0.31) and reports its porosity: the coarse grow\n'
+            '# alone, at up to 1 % overlap, and the fines are then placed in their pores.\n'
+            'porosity = "densest"\n'
+            'grow_order = "skeleton-first"\n'
+            'grow_overlap = 0.01\n')
+
+
 def s3(n0, fc, name, gradient, flow=None, title=None):
     flow = flow or f"gradient = {gradient}\n"
     write(name, (f"# {title}\n" if title else "") + f"""
@@ -158,8 +171,7 @@ fraction = {fc / 100:.2f}
 
 [specimen]
 method = "grow"
-porosity = {n0}
-
+{specimen_n0(n0)}
 # Outlet plate: square openings 10 x 10 mm; pitch not given in the thesis:
 # 12 mm assumed (2 mm bars, like the lab column's perforated plates).
 [plate]

@@ -1,13 +1,43 @@
 // dfmdem command-line front end: parses arguments and hands over to the library.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 #include "commands.hpp"
 #include "dfmdem/version.hpp"
 
+namespace {
+
+// Transparent huge pages for malloc's heap. On a virtual machine a first
+// touch of fresh memory can be very dear (this project's 2-core VMs: about
+// 14 us per 4 KiB page, i.e. 0.25 GB/s, against 0.3 us per 4 KiB with 2 MiB
+// pages; docs/benchmarks.md), and a mesh rebuild or a specimen touches tens
+// of MB. glibc (2.35+) asks the kernel for huge pages when the tunable
+// glibc.malloc.hugetlb=1 is set, which it reads at start-up only: so the
+// process re-executes itself once with it. DFMDEM_NO_HUGE_PAGES=1 opts out;
+// nothing happens when the kernel has huge pages off or the tunable is set.
+void reexec_with_huge_pages(char** argv) {
+  if (const char* no = std::getenv("DFMDEM_NO_HUGE_PAGES"); no && *no && std::string(no) != "0") return;
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  std::string t = tunables ? tunables : "";
+  if (t.find("glibc.malloc.hugetlb") != std::string::npos) return;
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string mode((std::istreambuf_iterator<char>(thp)), std::istreambuf_iterator<char>());
+  if (mode.find("[always]") == std::string::npos && mode.find("[madvise]") == std::string::npos) return;
+  t += t.empty() ? "glibc.malloc.hugetlb=1" : ":glibc.malloc.hugetlb=1";
+  if (setenv("GLIBC_TUNABLES", t.c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);  // returns only on failure: go on without
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace dfmdem::cli;
+  reexec_with_huge_pages(argv);
   CLI::App app{
       "dfmdem: coupled DEM + Dynamic Fluid Mesh simulator of suffusion (internal erosion)"};
   app.set_version_flag("--version", std::string("dfmdem ") + dfmdem::kVersion);

@@ -37,6 +37,8 @@ namespace {
 
 constexpr double kVolumeFactor = 4.0 / 3.0 * std::numbers::pi;
 constexpr double kDtFactor = 0.25;  // generation step: this share of the stability limit
+constexpr double kFullSize = 0.999;  // a growth jammed above this radius scale completes
+constexpr double kFinesPlacedScale = 0.8;  // skeleton-first: fines placed at this share of their radius
 
 class Generator {
  public:
@@ -71,9 +73,11 @@ class Generator {
   void set_materials(double friction_override, bool generation_dashpot);
   void prepare_generation(double zeta);
   void set_damping(double zeta);
-  double grow(int kind, double rate);  // returns the radius scale reached (1: done)
+  double grow(int kind, double rate, std::uint64_t window = 20000);  // returns the radius scale reached (1: done)
   double porosity_now(int kind) const;
   void grow_attempt(double n0);
+  double settle_overlaps();
+  void insert_fines(std::vector<PackingRecord> fines);
   void relax(const std::string& phase, std::uint64_t min_steps, bool free_fall = false);
   std::size_t set_damping_touching(double zeta);  // returns the free particles without contact
   void quench();
@@ -226,22 +230,23 @@ double Generator::porosity_now(int kind) const {
 
 // Radius growth of the spheres of `kind` (-1: all): grow while every overlap
 // is below grow_overlap; stop at the true radii or when the packing jams (the
-// porosity falls by less than 5e-4 over 20,000 steps). Returns the scale reached.
-double Generator::grow(int kind, double rate) {
+// porosity falls by less than 5e-4 over `window` steps; a jam above kFullSize
+// counts as done). Returns the scale reached.
+double Generator::grow(int kind, double rate, std::uint64_t window) {
   auto& P = e_.particles;
   std::size_t first = 0;
   while (first < P.size() && kind >= 0 && static_cast<int>(P.kind[first]) != kind) ++first;
   if (first == P.size()) return 1.0;
   double s = P.r[first] / r_true_[P.id[first]];
   const int kCheck = 10;
-  const std::uint64_t window = 20000;
   std::uint64_t mark_step = steps_;
   double mark_n = porosity_now(kind);
   std::uint64_t since_dt = 0;
   while (s < 1.0) {
     step(kCheck);
     st_.steps_grow += kCheck;
-    const OverlapStats ov = overlap_stats(e_);
+    // skeleton-first: the fines grow in a settled skeleton; only their own contacts pause them.
+    const OverlapStats ov = overlap_stats(e_, sp_.grow_order == SpecimenSpec::GrowOrder::SkeletonFirst ? kind : -1);
     if (ov.max_rel < sp_.grow_overlap) {
       const double s_new = std::min(1.0, s * (1.0 + rate * kCheck));
       e_.scale_radii(s_new / s, kind);
@@ -254,7 +259,10 @@ double Generator::grow(int kind, double rate) {
     }
     if (steps_ - mark_step >= window) {
       const double n = porosity_now(kind);
-      if (mark_n - n < 5e-4) return s;  // jammed
+      if (mark_n - n < 5e-4) {  // jammed
+        if (s < kFullSize) return s;
+        break;  // within 0.1 % of full size: the settling and the overlap check decide
+      }
       mark_step = steps_;
       mark_n = n;
     }
@@ -355,7 +363,19 @@ void Generator::grow_attempt(double n0) {
   double vs = 0;
   for (const auto& r : recs) vs += kVolumeFactor * r.r * r.r * r.r;
   const double phi = vs / V;
-  double s0 = std::min(1.0, std::cbrt(sp_.place_solid_fraction / phi));
+  // skeleton-first: the fines wait outside the engine until the skeleton has grown.
+  const bool skeleton = sp_.grow_order == SpecimenSpec::GrowOrder::SkeletonFirst;
+  std::vector<PackingRecord> fines;
+  if (skeleton) {
+    std::vector<PackingRecord> coarse;
+    for (auto& r : recs) (r.kind == Kind::Fine ? fines : coarse).push_back(r);
+    if (coarse.empty()) throw std::runtime_error("grow_order = \"skeleton-first\" needs coarse particles");
+    recs = std::move(coarse);
+  }
+  double vs_engine = 0;
+  for (const auto& r : recs) vs_engine += kVolumeFactor * r.r * r.r * r.r;
+  const double v_waiting = vs - vs_engine;  // the fines outside the engine, at full size
+  double s0 = std::min(1.0, std::cbrt(sp_.place_solid_fraction / (vs_engine / V)));
   PlacementOptions po;
   po.max_tries_per_sphere = 5000;
   for (;;) {  // small containers (strong wall exclusion) may need a smaller start
@@ -370,38 +390,42 @@ void Generator::grow_attempt(double n0) {
     }
   }
   st_.radius_scale_start = s0;
-  st_.porosity_placed = 1.0 - phi * s0 * s0 * s0;
+  st_.porosity_placed = 1.0 - vs_engine / V * s0 * s0 * s0;
   st_.porosity_target = 1.0 - phi;
-  (void)phi;
-  say(fmt::format("specimen: {} spheres sampled for porosity {:.4f}, placed at radius scale {:.3f}", recs.size(),
-                  1.0 - phi, s0));
+  say(fmt::format("specimen: {} spheres sampled for porosity {:.4f}, {}placed at radius scale {:.3f}", recs.size() + fines.size(),
+                  1.0 - phi, skeleton ? fmt::format("the {} coarse ", recs.size()) : "", s0));
   build_engine(recs, s0, true);
   set_materials(sp_.grow_friction, true);
   prepare_generation(sp_.grow_damping);
   st_.dt_generation = e_.settings.dt;
+  const int coarse_kind = static_cast<int>(Kind::Coarse), fine_kind = static_cast<int>(Kind::Fine);
   double s = 1.0;
   int jam_kind = -1;
-  if (sp_.coarse_first) {
-    e_.scale_radii(0.5, static_cast<int>(Kind::Fine));  // fines at half their placed size while the skeleton forms
-    s = grow(static_cast<int>(Kind::Coarse), sp_.grow_rate);
+  if (sp_.grow_order == SpecimenSpec::GrowOrder::CoarseFirst) {
+    e_.scale_radii(0.5, fine_kind);  // fines at half their placed size while the skeleton forms
+    s = grow(coarse_kind, sp_.grow_rate);
     // Fines grow in the skeleton's pores: most have room, so a faster cap
     // (the overlap pause still holds them back where they touch).
-    if (s >= 1.0) s = grow(static_cast<int>(Kind::Fine), 5 * sp_.grow_rate);
-    else jam_kind = static_cast<int>(Kind::Coarse);
-    if (s < 1.0 && jam_kind < 0) jam_kind = static_cast<int>(Kind::Fine);
+    if (s >= 1.0) s = grow(fine_kind, 5 * sp_.grow_rate);
+    else jam_kind = coarse_kind;
+    if (s < 1.0 && jam_kind < 0) jam_kind = fine_kind;
+  } else if (skeleton) {
+    // The coarse alone are cheap to step: wait 3x longer before calling it a jam.
+    s = grow(coarse_kind, sp_.grow_rate, 60000);
+    if (s < 1.0) {
+      jam_kind = coarse_kind;
+    } else if (!fines.empty()) {
+      settle_overlaps();
+      insert_fines(std::move(fines));
+      s = grow(fine_kind, 5 * sp_.grow_rate);
+      if (s < 1.0) jam_kind = fine_kind;
+    }
   } else {
     s = grow(-1, sp_.grow_rate);
   }
-  double densest = porosity_now(jam_kind);
+  double densest = porosity_now(jam_kind) - (jam_kind == coarse_kind ? v_waiting / V : 0.0);
   if (s >= 1.0) {
-    // At full size: let the growth overlaps settle (still no gravity, low friction).
-    const std::uint64_t start = steps_;
-    double ov = overlap_stats(e_).max_rel;
-    while (ov > sp_.grow_overlap && steps_ - start < 20000) {
-      step(100);
-      st_.steps_grow += 100;
-      ov = overlap_stats(e_).max_rel;
-    }
+    const double ov = settle_overlaps();
     if (ov <= sp_.overlap_limit) return;
     s = 1.0 / (1.0 + 0.5 * ov);  // jammed at full size: credit the overlap as missing room
     densest = 1.0 - (1.0 - n0) * s * s * s;
@@ -413,7 +437,54 @@ void Generator::grow_attempt(double n0) {
                   "grow_rate (now {:.2g}) packs slightly denser.",
                   sc_.file, n0, s, jam_kind < 0 ? "all spheres" : kind_name(static_cast<Kind>(jam_kind)), densest,
                   densest + 0.005, sp_.grow_friction, sp_.grow_rate),
-      densest);
+      densest, jam_kind == fine_kind);
+}
+
+// At full size: lets the growth overlaps settle (no gravity, growth friction)
+// until the largest is below min(grow_overlap, overlap_limit), for at most
+// 20,000 steps. Returns the largest overlap left (share of the smaller radius).
+double Generator::settle_overlaps() {
+  const std::uint64_t start = steps_;
+  const double target = std::min(sp_.grow_overlap, sp_.overlap_limit);
+  double ov = overlap_stats(e_).max_rel;
+  while (ov > target && steps_ - start < 20000) {
+    step(100);
+    st_.steps_grow += 100;
+    ov = overlap_stats(e_).max_rel;
+  }
+  return ov;
+}
+
+// skeleton-first: places the fines at random in the pore space of the grown
+// skeleton at kFinesPlacedScale of their size, but only where they fit at full
+// size (clear of the skeleton and the walls at full radius, of each other at
+// the reduced one; their number per pore then follows the pore volume), and
+// rebuilds the engine with both. At half size two fines could share a pocket
+// that holds one, and jam there: their growth needs the coarse to give way.
+void Generator::insert_fines(std::vector<PackingRecord> fines) {
+  const auto& P = e_.particles;
+  std::vector<PackingRecord> all(P.size());
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    PackingRecord& r = all[i];
+    r.x = P.x[i];
+    r.r = r_true_[P.id[i]];
+    r.kind = P.kind[i];
+    r.has_kind = true;
+    r.material = P.mat[i];
+  }
+  PlacementOptions po;
+  po.radius_scale = kFinesPlacedScale;
+  po.max_tries_per_sphere = 20000;
+  po.obstacles = &all;
+  po.obstacles_at_full_radius = true;  // only where a fine fits at full size
+  fines = place_spheres(sc_.container, std::move(fines), sc_.simulation.seed + 2, po);
+  say(fmt::format("specimen: skeleton grown after {} steps ({:.0f} s); {} fines placed in its pores at {} of their size",
+                  st_.steps_grow, elapsed(), fines.size(), kFinesPlacedScale));
+  all.insert(all.end(), fines.begin(), fines.end());
+  build_engine(all, 1.0, true);
+  e_.scale_radii(kFinesPlacedScale, static_cast<int>(Kind::Fine));
+  set_materials(sp_.grow_friction, true);
+  prepare_generation(sp_.grow_damping);
 }
 
 Specimen Generator::grow_method() {
@@ -429,7 +500,9 @@ Specimen Generator::grow_method() {
         break;
       } catch (const UnreachablePorosity& u) {
         if (attempt >= 6) throw;
-        n0 = std::max(u.densest, n0) + 0.005;
+        // A jam of the fines in a complete skeleton says little about the
+        // porosity within reach (fines half grown count as missing): step on from n0.
+        n0 = (u.fines_jammed ? n0 : std::max(u.densest, n0)) + 0.005;
         ++st_.attempts;
         say(fmt::format("specimen: jammed at porosity {:.4f}; densest mode retries at {:.4f}", u.densest, n0));
       }

@@ -42,9 +42,10 @@ SpecimenMaterials specimen_materials(const SpecimenScenario& sc);
 // n0 cannot be reached: the growth jammed (or the deposit/compaction stopped)
 // at `densest` porosity.
 struct UnreachablePorosity : std::runtime_error {
-  UnreachablePorosity(const std::string& what, double densest_porosity)
-      : std::runtime_error(what), densest(densest_porosity) {}
-  double densest;  // densest porosity reached [-]
+  UnreachablePorosity(const std::string& what, double densest_porosity, bool fines_jammed = false)
+      : std::runtime_error(what), densest(densest_porosity), fines_jammed(fines_jammed) {}
+  double densest;     // densest porosity reached [-]
+  bool fines_jammed;  // the skeleton was complete and the fines jammed in its pores
 };
 
 struct GenerationStats {

@@ -6,11 +6,14 @@
 
 namespace dfmdem {
 
-OverlapStats overlap_stats(const DemEngine& e) {
+OverlapStats overlap_stats(const DemEngine& e, int kind) {
   OverlapStats s;
   double sum = 0;
   const auto& P = e.particles;
   e.for_each_contact([&](const ContactView& c) {
+    if (kind >= 0 && static_cast<int>(P.kind[c.i]) != kind &&
+        (c.j < 0 || static_cast<int>(P.kind[static_cast<std::size_t>(c.j)]) != kind))
+      return;
     const double rs = c.j >= 0 ? std::min(P.r[c.i], P.r[static_cast<std::size_t>(c.j)]) : P.r[c.i];
     const double rel = std::max(c.delta, 0.0) / rs;
     s.max_rel = std::max(s.max_rel, rel);

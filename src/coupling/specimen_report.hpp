@@ -16,7 +16,8 @@ struct OverlapStats {
   double mean_rel = 0;       // [-]
   std::size_t contacts = 0;  // touching pairs + wall contacts
 };
-OverlapStats overlap_stats(const DemEngine& e);
+// kind >= 0: only the contacts that involve a particle of that kind.
+OverlapStats overlap_stats(const DemEngine& e, int kind = -1);
 
 struct SpecimenReport {
   double porosity = 0;        // 1 - sum of sphere volumes / container volume [-]

@@ -105,9 +105,16 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
       "grow: solid fraction of the random placement at reduced radius");
   p.grow_friction = s.number("grow_friction", p.grow_friction, "-", 0, 10, "grow: friction while the radii grow");
   p.grow_rate = s.number("grow_rate", p.grow_rate, "-", 1e-8, 1e-2, "grow: largest relative radius increase per step (the fines stage of coarse-first: 5 x)");
-  p.coarse_first = s.choice("grow_order", "coarse-first", {"coarse-first", "together"},
-      "grow: \"coarse-first\" grows the coarse skeleton with the fines at half size in its pores, then the fines; "
-      "\"together\" grows all radii alike") == "coarse-first";
+  {
+    const std::string order = s.choice("grow_order", "coarse-first", {"coarse-first", "skeleton-first", "together"},
+        "grow: \"coarse-first\" grows the coarse skeleton with the fines at half size in its pores, then the fines; "
+        "\"skeleton-first\" grows the coarse alone, then places the fines at random in the skeleton's pore space "
+        "(at 0.8 of their size, where they fit at full size) and grows them there (denser skeletons, faster); "
+        "\"together\" grows all radii alike");
+    p.grow_order = order == "together"         ? SpecimenSpec::GrowOrder::Together
+                   : order == "skeleton-first" ? SpecimenSpec::GrowOrder::SkeletonFirst
+                                               : SpecimenSpec::GrowOrder::CoarseFirst;
+  }
   p.grow_overlap = s.number("grow_overlap", p.grow_overlap, "-", 1e-5, 0.1,
       "grow: growth pauses while an overlap exceeds this share of the smaller radius");
   p.cloud_solid_fraction = s.number("cloud_solid_fraction", p.cloud_solid_fraction, "-", 0.01, 0.45,

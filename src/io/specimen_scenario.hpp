@@ -43,7 +43,12 @@ struct SpecimenSpec {
   double place_solid_fraction = 0.30;  // solid fraction of the reduced-radius random placement [-]
   double grow_friction = 0.0;   // friction coefficient while the radii grow [-]
   double grow_rate = 2e-5;      // largest relative radius increase per step [-]
-  bool coarse_first = true;     // grow the coarse skeleton first (fines small in its pores), then the fines
+  // coarse-first: the coarse skeleton grows with the fines at half size in its
+  // pores, then the fines grow; skeleton-first: the coarse alone grow, the fines
+  // are then placed at random in the skeleton's pore space and grow there;
+  // together: all radii grow alike.
+  enum class GrowOrder { CoarseFirst, SkeletonFirst, Together };
+  GrowOrder grow_order = GrowOrder::CoarseFirst;
   double grow_overlap = 0.005;  // growth pauses while an overlap exceeds this share of the smaller radius [-]
   // Method "deposit" (b).
   double cloud_solid_fraction = 0.25;  // solid fraction of the loose cloud above the base [-]

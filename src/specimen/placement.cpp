@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <unordered_map>
@@ -78,12 +79,21 @@ std::vector<PackingRecord> place_spheres(const ContainerSpec& box, std::vector<P
   // Cells of about one large radius: few cells per query for large and small spheres alike.
   Occupancy occ(std::max({2 * spheres.back().r * opt.radius_scale, spheres.front().r * opt.radius_scale, 1e-9}));
   double rmax_placed = 0;
+  // The obstacles in a grid of their own (cells of their largest radius).
+  std::optional<Occupancy> fixed;
+  double rmax_fixed = 0;
+  if (opt.obstacles && !opt.obstacles->empty()) {
+    for (const auto& o : *opt.obstacles) rmax_fixed = std::max(rmax_fixed, o.r);
+    fixed.emplace(std::max(rmax_fixed, 1e-9));
+    for (std::size_t q = 0; q < opt.obstacles->size(); ++q) fixed->insert((*opt.obstacles)[q].x, (*opt.obstacles)[q].r, q);
+  }
   for (std::size_t k = 0; k < spheres.size(); ++k) {
     const double r = spheres[k].r * opt.radius_scale;
     bool placed = false;
     for (std::size_t t = 0; t < opt.max_tries_per_sphere && !placed; ++t) {
-      const Vec3 x = random_centre(box, r, rng, U);
+      const Vec3 x = random_centre(box, opt.obstacles_at_full_radius ? spheres[k].r : r, rng, U);
       if (!occ.free(x, r, opt.gap, rmax_placed)) continue;
+      if (fixed && !fixed->free(x, opt.obstacles_at_full_radius ? spheres[k].r : r, opt.gap, rmax_fixed)) continue;
       occ.insert(x, r, k);
       rmax_placed = std::max(rmax_placed, r);
       spheres[k].x = x;

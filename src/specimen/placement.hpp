@@ -21,6 +21,14 @@ struct PlacementOptions {
   double radius_scale = 1.0;  // place at r * scale (< 1: room to grow later)
   double gap = 0.0;           // minimum clearance between surfaces [m]
   std::size_t max_tries_per_sphere = 2000;
+  // Fixed spheres (at their radius r, not scaled) the placed ones keep `gap`
+  // clear of, e.g. a grown coarse skeleton whose pores receive the fines.
+  const std::vector<PackingRecord>* obstacles = nullptr;
+  // Keep clear of the obstacles and the walls at the full radius r (not
+  // r * radius_scale): only where a sphere will fit at full size (not in
+  // pockets of a skeleton too small for it, which it could not leave through
+  // their narrow throats).
+  bool obstacles_at_full_radius = false;
 };
 
 // Places every sphere of every class (largest first) at uniformly random
@@ -33,7 +41,8 @@ std::vector<PackingRecord> place_random(const ContainerSpec& box, const std::vec
 
 // Places the given spheres (their radii r, kinds and materials as set; the
 // positions are overwritten) largest first at uniformly random positions,
-// clear of the walls and of each other at radius r * opt.radius_scale.
+// clear of the walls, of each other and of opt.obstacles at radius
+// r * opt.radius_scale.
 // Returns them in placement order (largest first) with their true radii.
 // Deterministic for a given seed; throws std::runtime_error naming how many
 // spheres could be placed when the container is too full.

@@ -6,6 +6,7 @@
 #include "io/packing.hpp"
 #include "spec_helpers.hpp"
 #include "specimen/grading.hpp"
+#include "specimen/placement.hpp"
 #include "coupling/specimen_report.hpp"
 
 namespace dfmdem {
@@ -77,6 +78,69 @@ TEST(Generate, GrowMethodMeetsPorosityFinesEquilibriumAndOverlap) {
   const double z = 2.0 * static_cast<double>(c.touching_pairs) / static_cast<double>(c.coarse + c.fine);
   EXPECT_GT(z, 0.0);
   EXPECT_NEAR(r.coordination / z, 1.0, 0.02);
+}
+
+// grow_order = "skeleton-first": the coarse grow alone, the fines are placed
+// in the skeleton's pore space and grow there; same checks as above.
+TEST(Generate, SkeletonFirstMeetsTheSameChecks) {
+  const SpecimenScenario sc =
+      test::scenario_from(replaced(kSmallCylinder, "porosity = 0.42", "porosity = 0.42\ngrow_order = \"skeleton-first\""));
+  ASSERT_EQ(sc.specimen.grow_order, SpecimenSpec::GrowOrder::SkeletonFirst);
+  const Specimen s = generate_specimen(sc);
+  const test::Checked c = test::check_specimen(s, sc);
+  EXPECT_NEAR(c.porosity, 0.42, 0.005);
+  EXPECT_NEAR(c.fines_content, 0.15, 0.003);
+  EXPECT_LT(c.max_overlap_rel, 0.01);
+  EXPECT_LT(s.engine.unbalanced_force_ratio(), 0.01);
+  for (std::size_t k = 0; k < c.layer_share.size(); ++k) EXPECT_NEAR(c.layer_share[k], 0.2, 0.05) << "layer " << k;
+}
+
+// Placement around fixed obstacles (the fines into a grown skeleton): every
+// placed sphere keeps clear of the obstacles, of the walls and of each other,
+// checked by brute force.
+TEST(Placement, KeepsClearOfObstacles) {
+  ContainerSpec box;
+  box.shape = ContainerSpec::Shape::Box;
+  box.size = {0.01, 0.01, 0.01};
+  const Vec3 lo = box.lo(), hi = box.hi();
+  std::vector<PackingRecord> obstacles;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) {
+        PackingRecord o;
+        o.x = lo + Vec3{0.0025 + 0.005 * i, 0.0025 + 0.005 * j, 0.0025 + 0.005 * k};
+        o.r = 0.0022;
+        obstacles.push_back(o);
+      }
+  std::vector<PackingRecord> small(400);
+  for (auto& r : small) r.r = 0.0003;
+  PlacementOptions po;
+  po.obstacles = &obstacles;
+  po.radius_scale = 0.8;
+  const auto placed = place_spheres(box, small, 7, po);
+  ASSERT_EQ(placed.size(), small.size());
+  for (std::size_t a = 0; a < placed.size(); ++a) {
+    const double ra = placed[a].r * po.radius_scale;
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_GE(placed[a].x[d] - ra, lo[d] - 1e-15);
+      EXPECT_LE(placed[a].x[d] + ra, hi[d] + 1e-15);
+    }
+    for (const auto& o : obstacles) EXPECT_GE(norm(placed[a].x - o.x), o.r + ra) << "sphere " << a;
+    for (std::size_t b = a + 1; b < placed.size(); ++b) EXPECT_GE(norm(placed[a].x - placed[b].x), 2 * ra);
+  }
+  // Only where each fits at full size: clear of obstacles and walls at r, of each other at r * scale.
+  po.obstacles_at_full_radius = true;
+  const auto roomy = place_spheres(box, small, 8, po);
+  ASSERT_EQ(roomy.size(), small.size());
+  for (std::size_t a = 0; a < roomy.size(); ++a) {
+    const double r = roomy[a].r;
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_GE(roomy[a].x[d] - r, lo[d] - 1e-15);
+      EXPECT_LE(roomy[a].x[d] + r, hi[d] + 1e-15);
+    }
+    for (const auto& o : obstacles) EXPECT_GE(norm(roomy[a].x - o.x), o.r + r) << "sphere " << a;
+    for (std::size_t b = a + 1; b < roomy.size(); ++b) EXPECT_GE(norm(roomy[a].x - roomy[b].x), 2 * r * po.radius_scale);
+  }
 }
 
 TEST(Generate, SameSeedSameSpecimenBitForBit) {
