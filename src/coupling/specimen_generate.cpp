@@ -78,7 +78,7 @@ class Generator {
   void grow_attempt(double n0);
   double settle_overlaps();
   void insert_fines(std::vector<PackingRecord> fines);
-  void relax(const std::string& phase, std::uint64_t min_steps, bool free_fall = false);
+  void relax(const std::string& phase, std::uint64_t min_steps, bool quenched = false);
   std::size_t set_damping_touching(double zeta);  // returns the free particles without contact
   void quench();
   static constexpr std::uint64_t kQuench = 20;
@@ -278,13 +278,13 @@ double Generator::grow(int kind, double rate, std::uint64_t window) {
 
 // Relaxation to equilibrium: checks the unbalanced force ratio every 200 steps
 // and stops after three checks in a row below the limit.
-void Generator::relax(const std::string& phase, std::uint64_t min_steps, bool free_fall) {
+void Generator::relax(const std::string& phase, std::uint64_t min_steps, bool quenched) {
   const std::uint64_t kCheck = 200;
   const std::uint64_t start = steps_;
   int quiet = 0;
   while (quiet < 3 || steps_ - start < min_steps) {
     double loose_share = 0;
-    if (free_fall) {
+    if (quenched) {
       loose_share = static_cast<double>(set_damping_touching(sp_.damping)) / static_cast<double>(e_.particles.size());
       for (std::uint64_t k = 0; k < kCheck; k += kQuench) {
         step(kQuench);
