@@ -123,6 +123,7 @@ RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir,
   e.walls = box.walls(wall_mat);
   dem.model_volume = box.volume();
   e.settings = dem;
+  set_process_threads(dem.threads);
   e.prepare();  // checks the time step
 
   // --- outputs

@@ -631,6 +631,7 @@ Specimen Generator::file_method() {
 }
 
 Specimen Generator::run() {
+  set_process_threads(sc_.simulation.threads);
   switch (sp_.method) {
     case SpecimenSpec::Method::Grow: return grow_method();
     case SpecimenSpec::Method::Deposit: return deposit_method();

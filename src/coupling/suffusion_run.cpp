@@ -64,6 +64,7 @@ void configure_engine(DemEngine& e, const SpecimenScenario& sc) {
   const double skin = e.settings.skin;
   e.settings = sc.dem;
   e.settings.threads = sc.simulation.threads;
+  set_process_threads(e.settings.threads);
   if (e.settings.skin <= 0) e.settings.skin = skin;
   e.settings.model_volume = sc.container.volume();
   e.walls = sc.container.walls(sm.wall);

@@ -16,6 +16,8 @@ namespace dfmdem {
 
 // ---------------------------------------------------------------- set-up
 
+void set_process_threads(int threads) { omp_set_num_threads(std::max(1, threads)); }
+
 void DemEngine::prepare() {
   if (materials.empty()) throw std::invalid_argument("DemEngine: no materials defined");
   for (std::size_t i = 0; i < particles.size(); ++i)

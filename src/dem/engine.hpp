@@ -82,6 +82,12 @@ struct DemRestartState {
   double list_extra = 0;                // pair-list reach beyond contact [m]
 };
 
+// Makes `threads` the default team size of every OpenMP region of the process
+// without one of its own (Eigen's sparse-dense products, an OpenMP BLAS), so
+// that a run asked for N threads uses N throughout, not the machine's core
+// count. The engine's own regions name their team size.
+void set_process_threads(int threads);
+
 class DemEngine {
  public:
   ParticleStore particles;
