@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <exception>
+#include <memory>
 #include <string>
 
 #include "commands.hpp"
@@ -66,7 +67,8 @@ int bench_fluid(const BenchFluidArgs& a) {
                           : a.backend == "ldlt" ? LinearBackend::EigenLDLT
                           : a.backend == "cg" ? LinearBackend::ConjugateGradient
                                               : LinearBackend::Cholmod;
-  DfmFluid fluid(setup);
+  auto fluid_owner = std::make_unique<DfmFluid>(setup);
+  DfmFluid& fluid = *fluid_owner;
   const BoundaryPressure bc = BoundaryPressure::top_bottom(a.dp, 0.0);
   // First update: triangulation + geometry + fines + permeability + factorization + solve.
   const double t0 = now_s();
@@ -115,8 +117,21 @@ int bench_fluid(const BenchFluidArgs& a) {
              "(factorize {:.4f}, solve {:.4f}, {} stale-factor CG iterations{}); balance {:.1e}\n",
              move_s, mt.geometry, mt.fines, mt.network, mt.solve, mph.factorize, mph.solve, r3.iterations,
              r3.refactorized ? ", refactorized" : "", r3.balance_error);
-  fmt::print("RESULT tool=dfmdem kind=fluid vertices={} cells={} first_s={:.6f} resolve_s={:.6f}\n", a.vertices,
-             fluid.mesh().cell_count(), first_s, resolve_s);
+  const int cells = fluid.mesh().cell_count();
+  // The same full update once more in this process, after the first fluid is
+  // gone (its memory reused, as at a remesh in a running simulation).
+  fluid_owner.reset();
+  double warm_s = 0;
+  {
+    DfmFluid again(setup);
+    const double t3 = now_s();
+    again.rebuild(vx, vr, fx, fr);
+    again.solve(bc, 0.0);
+    warm_s = now_s() - t3;
+  }
+  fmt::print("full update again, warm process {:.4f} s (the cost of a remesh in a running simulation)\n", warm_s);
+  fmt::print("RESULT tool=dfmdem kind=fluid vertices={} cells={} first_s={:.6f} resolve_s={:.6f} warm_update_s={:.6f}\n",
+             a.vertices, cells, first_s, resolve_s, warm_s);
   return kExitOk;
 }
 

@@ -14,21 +14,27 @@ namespace {
 
 // Transparent huge pages for malloc's heap. On a virtual machine a first
 // touch of fresh memory can be very dear (this project's 2-core VMs: about
-// 14 us per 4 KiB page, i.e. 0.25 GB/s, against 0.3 us per 4 KiB with 2 MiB
-// pages; docs/benchmarks.md), and a mesh rebuild or a specimen touches tens
-// of MB. glibc (2.35+) asks the kernel for huge pages when the tunable
-// glibc.malloc.hugetlb=1 is set, which it reads at start-up only: so the
-// process re-executes itself once with it. DFMDEM_NO_HUGE_PAGES=1 opts out;
-// nothing happens when the kernel has huge pages off or the tunable is set.
+// 14 us per 4 KiB page fault, 0.3 us per 4 KiB in 2 MiB pages;
+// docs/benchmarks.md), and a mesh rebuild or a specimen touches tens of MB.
+// glibc (2.35+) reads its malloc tunables at start-up only, so the process
+// re-executes itself once with: huge pages for the heap (hugetlb), the heap
+// grown 64 MiB at a time so that its growth can be backed by huge pages
+// (top_pad), blocks up to 32 MiB from the heap rather than from their own
+// mappings (mmap_threshold), and freed memory kept up to 256 MiB instead of
+// returned and faulted in again (trim_threshold). DFMDEM_NO_HUGE_PAGES=1 opts
+// out; nothing happens when the kernel has huge pages off or GLIBC_TUNABLES
+// already sets a malloc tunable.
 void reexec_with_huge_pages(char** argv) {
   if (const char* no = std::getenv("DFMDEM_NO_HUGE_PAGES"); no && *no && std::string(no) != "0") return;
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   std::string t = tunables ? tunables : "";
-  if (t.find("glibc.malloc.hugetlb") != std::string::npos) return;
+  if (t.find("glibc.malloc.") != std::string::npos) return;
   std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string mode((std::istreambuf_iterator<char>(thp)), std::istreambuf_iterator<char>());
   if (mode.find("[always]") == std::string::npos && mode.find("[madvise]") == std::string::npos) return;
-  t += t.empty() ? "glibc.malloc.hugetlb=1" : ":glibc.malloc.hugetlb=1";
+  if (!t.empty()) t += ':';
+  t += "glibc.malloc.hugetlb=1:glibc.malloc.top_pad=67108864:glibc.malloc.mmap_threshold=33554432:"
+       "glibc.malloc.trim_threshold=268435456";
   if (setenv("GLIBC_TUNABLES", t.c_str(), 1) != 0) return;
   execv("/proc/self/exe", argv);  // returns only on failure: go on without
 }

@@ -2,7 +2,7 @@
 # one first solve (triangulation + factorization + solve) and one re-solve on
 # the same mesh, 10 kPa top / 0 bottom, mu = 1e-3 Pa s, Cholesky solver, 1 thread.
 #   OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 yade -j1 -n -x benchmarks/fluid/yade_flow_bench.py PACKING [all|coarse]
-# Prints: RESULT tool=yade kind=fluid vertices=... cells=... first_s=... resolve_s=... permeability_m2=...
+# Prints: RESULT tool=yade kind=fluid vertices=... cells=... first_s=... resolve_s=... warm_update_s=... permeability_m2=...
 import sys
 import time
 
@@ -47,9 +47,14 @@ first = time.time() - t0
 t1 = time.time()
 O.step()
 resolve = time.time() - t1
+# A full update again in this (warm) process: a remesh in a running simulation.
+flow.updateTriangulation = True
+t2 = time.time()
+O.step()
+warm = time.time() - t2
 area = (hi[0] - lo[0]) * (hi[1] - lo[1])
 length = hi[2] - lo[2]
 q = abs(flow.getBoundaryFlux(wall_ids[5]))
 k = 1e-3 * q * length / (area * 1e4)
-print("RESULT tool=yade kind=fluid vertices=%s spheres=%d cells=%d first_s=%.6f resolve_s=%.6f permeability_m2=%.4e"
-      % (mode, len(data), flow.nCells(), first, resolve, k))
+print("RESULT tool=yade kind=fluid vertices=%s spheres=%d cells=%d first_s=%.6f resolve_s=%.6f warm_update_s=%.6f permeability_m2=%.4e"
+      % (mode, len(data), flow.nCells(), first, resolve, warm, k))

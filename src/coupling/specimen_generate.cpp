@@ -424,6 +424,7 @@ void Generator::grow_attempt(double n0) {
     s = grow(-1, sp_.grow_rate);
   }
   double densest = porosity_now(jam_kind) - (jam_kind == coarse_kind ? v_waiting / V : 0.0);
+  const bool near_miss = s >= 1.0 || jam_kind == fine_kind;
   if (s >= 1.0) {
     const double ov = settle_overlaps();
     if (ov <= sp_.overlap_limit) return;
@@ -437,7 +438,7 @@ void Generator::grow_attempt(double n0) {
                   "grow_rate (now {:.2g}) packs slightly denser.",
                   sc_.file, n0, s, jam_kind < 0 ? "all spheres" : kind_name(static_cast<Kind>(jam_kind)), densest,
                   densest + 0.005, sp_.grow_friction, sp_.grow_rate),
-      densest, jam_kind == fine_kind);
+      densest, near_miss);
 }
 
 // At full size: lets the growth overlaps settle (no gravity, growth friction)
@@ -500,9 +501,9 @@ Specimen Generator::grow_method() {
         break;
       } catch (const UnreachablePorosity& u) {
         if (attempt >= 6) throw;
-        // A jam of the fines in a complete skeleton says little about the
-        // porosity within reach (fines half grown count as missing): step on from n0.
-        n0 = (u.fines_jammed ? n0 : std::max(u.densest, n0)) + 0.005;
+        // A near miss (complete skeleton) says little about the porosity
+        // within reach (half-grown fines or an overlap estimate): step on from n0.
+        n0 = (u.near_miss ? n0 : std::max(u.densest, n0)) + 0.005;
         ++st_.attempts;
         say(fmt::format("specimen: jammed at porosity {:.4f}; densest mode retries at {:.4f}", u.densest, n0));
       }

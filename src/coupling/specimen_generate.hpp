@@ -42,10 +42,12 @@ SpecimenMaterials specimen_materials(const SpecimenScenario& sc);
 // n0 cannot be reached: the growth jammed (or the deposit/compaction stopped)
 // at `densest` porosity.
 struct UnreachablePorosity : std::runtime_error {
-  UnreachablePorosity(const std::string& what, double densest_porosity, bool fines_jammed = false)
-      : std::runtime_error(what), densest(densest_porosity), fines_jammed(fines_jammed) {}
-  double densest;     // densest porosity reached [-]
-  bool fines_jammed;  // the skeleton was complete and the fines jammed in its pores
+  UnreachablePorosity(const std::string& what, double densest_porosity, bool near_miss = false)
+      : std::runtime_error(what), densest(densest_porosity), near_miss(near_miss) {}
+  double densest;  // densest porosity reached [-] (an estimate when near_miss)
+  // The skeleton was complete: the fines jammed in its pores, or every radius
+  // reached full size with overlaps above the limit.
+  bool near_miss;
 };
 
 struct GenerationStats {
