@@ -682,6 +682,8 @@ SuffusionOutcome SuffusionRun::run(BinaryReader* restart) {
       {"mesh_cells", static_cast<I>(model_->fluid().mesh().cell_count())},
       {"mesh_rebuilds", static_cast<I>(fs.rebuilds)},
       {"fluid_steps", static_cast<I>(fs.fluid_steps)},
+      {"fluid_analyses", static_cast<I>(model_->fluid().solver().analyses())},
+      {"fluid_factorizations", static_cast<I>(model_->fluid().solver().factorizations())},
       {"re_max_final", fs.re_max},
       {"coordination", last_stats_.coordination},
       {"unbalanced_force_ratio", e.unbalanced_force_ratio()},
