@@ -53,9 +53,9 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
   return s.replace(p, from.size(), to);
 }
 
-TEST(Generate, GrowMethodMeetsPorosityFinesEquilibriumAndOverlap) {
-  const SpecimenScenario sc = test::scenario_from(kSmallCylinder);
-  const Specimen s = generate_specimen(sc);
+// The issue-3 checks of a specimen of kSmallCylinder (n0 0.42, FC 15 %),
+// computed from positions and radii.
+test::Checked expect_small_cylinder_checks(const Specimen& s, const SpecimenScenario& sc) {
   const test::Checked c = test::check_specimen(s, sc);
   EXPECT_NEAR(c.porosity, 0.42, 0.005);
   EXPECT_NEAR(c.fines_content, 0.15, 0.003);
@@ -67,6 +67,13 @@ TEST(Generate, GrowMethodMeetsPorosityFinesEquilibriumAndOverlap) {
   EXPECT_NEAR(c.coarse / n[0], 1.0, 0.03);
   EXPECT_NEAR(c.fine / n[1], 1.0, 0.03);
   for (std::size_t k = 0; k < c.layer_share.size(); ++k) EXPECT_NEAR(c.layer_share[k], 0.2, 0.05) << "layer " << k;
+  return c;
+}
+
+TEST(Generate, GrowMethodMeetsPorosityFinesEquilibriumAndOverlap) {
+  const SpecimenScenario sc = test::scenario_from(kSmallCylinder);
+  const Specimen s = generate_specimen(sc);
+  const test::Checked c = expect_small_cylinder_checks(s, sc);
   // The report agrees with the independent computation.
   const SpecimenReport r = measure_specimen(s.engine, sc.container, 5);
   EXPECT_NEAR(r.porosity, c.porosity, 1e-12);
@@ -86,13 +93,7 @@ TEST(Generate, SkeletonFirstMeetsTheSameChecks) {
   const SpecimenScenario sc =
       test::scenario_from(replaced(kSmallCylinder, "porosity = 0.42", "porosity = 0.42\ngrow_order = \"skeleton-first\""));
   ASSERT_EQ(sc.specimen.grow_order, SpecimenSpec::GrowOrder::SkeletonFirst);
-  const Specimen s = generate_specimen(sc);
-  const test::Checked c = test::check_specimen(s, sc);
-  EXPECT_NEAR(c.porosity, 0.42, 0.005);
-  EXPECT_NEAR(c.fines_content, 0.15, 0.003);
-  EXPECT_LT(c.max_overlap_rel, 0.01);
-  EXPECT_LT(s.engine.unbalanced_force_ratio(), 0.01);
-  for (std::size_t k = 0; k < c.layer_share.size(); ++k) EXPECT_NEAR(c.layer_share[k], 0.2, 0.05) << "layer " << k;
+  expect_small_cylinder_checks(generate_specimen(sc), sc);
 }
 
 // Placement around fixed obstacles (the fines into a grown skeleton): every
