@@ -32,7 +32,20 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
   in.virtual_radius = setup_.options.virtual_radius_factor * mean_r;
   TetMesh fresh = triangulate(in);
   timings_.triangulate = seconds_since(t0);
-  if (mesh_.cell_count() > 0 && !p_.empty()) {
+  if (mesh_.cell_count() > 0 && !p_.empty() && same_topology(fresh)) {
+    // The Delaunay topology is unchanged (the vertices moved too little to
+    // flip a cell): keep the cell order, so that the pressure solver sees the
+    // same pattern (its analysis and factor stay usable) and no pressure has
+    // to be transferred. The result equals the fresh mesh's up to cell order.
+    t0 = std::chrono::steady_clock::now();
+    keep_topology(std::move(fresh));
+    timings_.geometry = seconds_since(t0);
+    refresh_medium(fx, fr, true);
+    // Nothing transferred: the report is of the mass at the new geometry, unchanged.
+    transfer_ = transfer_report(medium_.pore_volume, p_, medium_.pore_volume, p_, setup_.options.compressibility);
+    order_kept_ = true;
+    ++rebuilds_kept_;
+  } else if (mesh_.cell_count() > 0 && !p_.empty()) {
     // Transfer the state of the old mesh to the new cells. With the same
     // vertex set the old mesh is first moved to the current positions; when
     // particles were removed or added it is taken as it was last moved.
@@ -52,11 +65,13 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     }
     p_ = transfer_pressure(mesh_, cells_, p_old, new_centroids, setup_.options.transfer);
     mesh_ = std::move(fresh);
+    order_kept_ = false;
     timings_.geometry = seconds_since(t0);
     refresh_medium(fx, fr, true);
     transfer_ = transfer_report(vp_old, p_old, medium_.pore_volume, p_, setup_.options.compressibility);
   } else {
     mesh_ = std::move(fresh);
+    order_kept_ = false;
     refresh_medium(fx, fr, true);
     p_.assign(mesh_.cell_count(), 0.0);
     transfer_ = {};
@@ -68,6 +83,31 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
   inputs_.rebuild_vr = vr;
   inputs_.rebuild_fx = fx;
   inputs_.rebuild_fr = fr;
+}
+
+namespace {
+// The cells of a mesh as sorted vertex quadruples, sorted.
+std::vector<std::array<int, 4>> cell_set(const std::vector<std::array<int, 4>>& cells) {
+  std::vector<std::array<int, 4>> k = cells;
+  for (auto& c : k) std::sort(c.begin(), c.end());
+  std::sort(k.begin(), k.end());
+  return k;
+}
+}  // namespace
+
+bool DfmFluid::same_topology(const TetMesh& fresh) const {
+  if (fresh.vertex_count() != mesh_.vertex_count() || fresh.cell_count() != mesh_.cell_count() ||
+      fresh.particle_vertices != mesh_.particle_vertices || fresh.particle != mesh_.particle)
+    return false;
+  for (const auto& c : mesh_.cells)
+    if (!(signed_volume(fresh.x[c[0]], fresh.x[c[1]], fresh.x[c[2]], fresh.x[c[3]]) > 0)) return false;
+  return cell_set(fresh.cells) == cell_set(mesh_.cells);
+}
+
+void DfmFluid::keep_topology(TetMesh&& fresh) {
+  mesh_.x = std::move(fresh.x);
+  mesh_.radius = std::move(fresh.radius);
+  build_faces(mesh_, setup_.container);
 }
 
 std::vector<double> DfmFluid::coarse_pore_volume() const {
@@ -94,6 +134,11 @@ DfmState DfmFluid::export_state() const {
   DfmState s = inputs_;
   s.fine_cells = fine_hint_;
   s.cells = mesh_.cell_count();
+  if (order_kept_) {
+    s.kept_cells = mesh_.cells;
+    s.kept_neighbour = mesh_.neighbour;
+  }
+  s.rebuilds_kept = rebuilds_kept_;
   s.p = p_;
   s.vp_previous = vp_previous_;
   s.vc_previous = vc_previous_;
@@ -115,6 +160,15 @@ void DfmFluid::restore(const DfmState& s) {
   p_.clear();
   reset_solver();
   rebuild(s.rebuild_vx, s.rebuild_vr, s.rebuild_fx, s.rebuild_fr);
+  if (!s.kept_cells.empty()) {
+    if (s.kept_neighbour.size() != s.kept_cells.size() || cell_set(s.kept_cells) != cell_set(mesh_.cells))
+      throw std::runtime_error("DfmFluid::restore: the checkpoint's cell order is not of the replayed mesh");
+    mesh_.cells = s.kept_cells;
+    mesh_.neighbour = s.kept_neighbour;
+    build_faces(mesh_, setup_.container);
+    refresh_medium(s.rebuild_fx, s.rebuild_fr, true);
+    order_kept_ = true;
+  }
   if (s.moved) {
     fine_hint_ = s.move_hints;
     move(s.move_vx, s.move_fx, s.move_fr);
@@ -128,6 +182,7 @@ void DfmFluid::restore(const DfmState& s) {
   if (s.p.size() != nc || s.vp_previous.size() != nc || s.vc_previous.size() != nc)
     throw std::runtime_error("DfmFluid::restore: pressure or pore-volume arrays do not match the mesh");
   p_ = s.p;
+  rebuilds_kept_ = s.rebuilds_kept;
   vp_previous_ = s.vp_previous;
   vc_previous_ = s.vc_previous;
   transfer_ = s.transfer;

@@ -41,6 +41,11 @@ struct DfmState {
   std::vector<int> move_hints;   // fine cells the last move's walks started from
   std::vector<int> fine_cells;   // fine cells after it (checked on restore)
   int cells = 0;                 // cell count (checked on restore)
+  // The cell order of the mesh when it is not the fresh triangulation's of
+  // the rebuild inputs (a rebuild that found the topology unchanged kept the
+  // older order): cells and neighbours, installed on restore. Empty: fresh.
+  std::vector<std::array<int, 4>> kept_cells, kept_neighbour;
+  int rebuilds_kept = 0;  // the counter rebuilds_kept()
   std::vector<double> p;                         // cell pressures [Pa]
   std::vector<double> vp_previous, vc_previous;  // pore volumes at the last solve [m^3]
   TransferReport transfer;
@@ -72,6 +77,9 @@ class DfmFluid {
   std::vector<Vec3> coarse_forces(const BoundaryPressure& bc) const;  // per mesh vertex [N]
 
   const TetMesh& mesh() const { return mesh_; }
+  // Rebuilds so far that found the Delaunay topology unchanged and kept the
+  // cell order (the pressure solver then keeps its analysis and factor).
+  int rebuilds_kept() const { return rebuilds_kept_; }
   const CellGeometry& cells() const { return cells_; }
   const FaceGeometry& faces() const { return faces_; }
   const Medium& medium() const { return medium_; }
@@ -101,6 +109,13 @@ class DfmFluid {
 
  private:
   void refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology);
+  // True when `fresh` has the vertices of mesh_ (same particles, in order) and
+  // the same cells, each positively oriented in mesh_'s vertex order at
+  // fresh's positions.
+  bool same_topology(const TetMesh& fresh) const;
+  // Takes fresh's vertex positions and radii into mesh_, keeping its cells,
+  // neighbours and their order; rebuilds the faces.
+  void keep_topology(TetMesh&& fresh);
 
   DfmSetup setup_;
   TetMesh mesh_;
@@ -119,6 +134,8 @@ class DfmFluid {
   UpdateTimings timings_;
   // Inputs of the last rebuild and move (for checkpoints).
   DfmState inputs_;
+  bool order_kept_ = false;  // mesh_'s cell order is not the last rebuild's fresh one
+  int rebuilds_kept_ = 0;
 };
 
 }  // namespace dfmdem::fluid

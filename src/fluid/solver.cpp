@@ -30,8 +30,11 @@ bool blas_is_openblas() {
   static const bool yes = dlsym(RTLD_DEFAULT, "openblas_get_config") != nullptr;
   return yes;
 }
-// Largest mass-balance error accepted from the stale-factor CG.
+// Largest mass-balance error accepted from the stale-factor CG, or this many
+// times the balance of the last direct solve when that was worse (on
+// ill-conditioned networks a factorization itself stops above 1e-11).
 constexpr double kStaleBalance = 1e-11;
+constexpr double kStaleBalanceOverDirect = 10.0;
 // Explicit scheme: refuse steps that need more sub-steps than this.
 constexpr double kMaxExplicitSubsteps = 1e7;
 // Auto: Eigen's simplicial LDL^T with AMD below, CHOLMOD above.
@@ -238,7 +241,7 @@ struct PressureSolver::Impl {
       if (stale_factor_pcg(rhs, y, stale_iterations, stale_tolerance, its)) {
         x = y;
         r.iterations = its;
-        refactor_next = its > stale_iterations / 2;  // drifting: refresh the factor next time
+        refactor_next = 4 * its > 3 * stale_iterations;  // drifting: refresh the factor next time
         used_stale = true;
         times.solve = now() - t0;
         return;
@@ -264,9 +267,12 @@ struct PressureSolver::Impl {
     times.solve = now() - t1;
   }
   int stale_iterations = 20;
-  double stale_tolerance = 1e-13;
+  // Relative residual of the stale-factor CG: at 1e-13 its mass balance on
+  // ill-conditioned networks (S4) was often 10-100x a direct solve's.
+  double stale_tolerance = 1e-14;
   bool refactor_next = false;
   bool used_stale = false;
+  double direct_balance = 0;  // mass-balance error of the last direct solve (0: none yet)
   double tolerance = 1e-12;
 };
 
@@ -294,6 +300,7 @@ SolverState PressureSolver::export_state() const {
   s.have_factor = m.have_factor;
   if (m.have_factor) s.factored = m.factored;
   s.refactor_next = m.refactor_next;
+  s.direct_balance = m.direct_balance;
   s.analyses = m.analyses;
   s.factorizations = m.factorizations;
   return s;
@@ -328,6 +335,7 @@ void PressureSolver::restore(const SolverState& s) {
     }
     m.refactor_next = s.refactor_next;
   }
+  m.direct_balance = s.direct_balance;
   m.analyses = s.analyses;
   m.factorizations = s.factorizations;
   m.times = {};
@@ -390,7 +398,11 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
     boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
     r.storage_rate = st;
     r.balance_error = balance(r.inflow, r.outflow, st);
-    if (!s.used_stale || r.balance_error <= kStaleBalance) break;
+    if (!s.used_stale) {
+      s.direct_balance = r.balance_error;
+      break;
+    }
+    if (r.balance_error <= std::max(kStaleBalance, kStaleBalanceOverDirect * s.direct_balance)) break;
   }
   return r;
 }
@@ -425,7 +437,11 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
     for (int i = 0; i < net.cells; ++i) p[i] = x[q[i]];
     boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
     r.balance_error = balance(r.inflow, r.outflow, 0.0);
-    if (!s.used_stale || r.balance_error <= kStaleBalance) break;
+    if (!s.used_stale) {
+      s.direct_balance = r.balance_error;
+      break;
+    }
+    if (r.balance_error <= std::max(kStaleBalance, kStaleBalanceOverDirect * s.direct_balance)) break;
   }
   return r;
 }

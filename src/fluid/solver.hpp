@@ -44,6 +44,7 @@ struct SolverState {
   std::vector<double> factored;      // values of the factorized matrix (pattern's CSC lower triangle)
   bool have_factor = false;
   bool refactor_next = false;        // the stale-factor CG drifted: the next changed matrix is factorized
+  double direct_balance = 0;         // mass-balance error of the last direct solve (the stale CG's bar)
   int analyses = 0, factorizations = 0;  // counters
 };
 
@@ -65,11 +66,12 @@ class PressureSolver {
   int analyses() const;        // symbolic analyses so far
   int factorizations() const;  // numeric factorizations so far
   double cg_tolerance = 1e-12; // relative residual for the CG backend
-  // Direct backends, same pattern, new values (moving mesh): first try CG
-  // preconditioned by the previous factor, warm-started from p, to a relative
-  // residual of 1e-13 in at most this many iterations; refactorize if it
-  // does not converge (or needed more than half of them last time). 0: always
-  // refactorize.
+  // Direct backends, same pattern, new values (moving mesh, or a rebuild that
+  // kept the topology): first try CG preconditioned by the previous factor,
+  // warm-started from p, to a relative residual of 1e-14 in at most this many
+  // iterations; its result stands when its mass balance is below 1e-11 or 10x
+  // the last direct solve's; otherwise, or when it does not converge (or
+  // needed more than 3/4 of them last time), refactorize. 0: always refactorize.
   int stale_factor_iterations = 20;
   // Wall seconds of the last call's phases (0 when skipped).
   struct PhaseTimes { double analyze = 0, factorize = 0, solve = 0; };

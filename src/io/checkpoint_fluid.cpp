@@ -37,8 +37,10 @@ void check_container(BinaryReader& in, const fluid::Container& c) {
 }
 
 // Layout of section "fluid" (a u32 first; format 1, before the solver state,
-// began with the container's u8 shape 0 or 1).
-constexpr std::uint32_t kFluidFormat = 2;
+// began with the container's u8 shape 0 or 1). Format 3 adds the kept cell
+// order, its counter and the solver's last direct balance; format 2 is read
+// as "fresh order, no direct solve yet", which is what it meant.
+constexpr std::uint32_t kFluidFormat = 3;
 
 void save_solver(BinaryWriter& out, const fluid::SolverState& s, bool pattern_is_network) {
   out.begin_section("fluid.solver");
@@ -55,10 +57,11 @@ void save_solver(BinaryWriter& out, const fluid::SolverState& s, bool pattern_is
   out.pod(static_cast<std::uint8_t>(s.refactor_next));
   out.pod(static_cast<std::int32_t>(s.analyses));
   out.pod(static_cast<std::int32_t>(s.factorizations));
+  out.pod(s.direct_balance);
   out.end_section();
 }
 
-void load_solver(BinaryReader& in, fluid::SolverState& s, bool& pattern_is_network) {
+void load_solver(BinaryReader& in, fluid::SolverState& s, bool& pattern_is_network, std::uint32_t format) {
   in.begin_section("fluid.solver");
   const auto backend = [&in]() {
     const std::int32_t b = in.get<std::int32_t>();
@@ -79,6 +82,7 @@ void load_solver(BinaryReader& in, fluid::SolverState& s, bool& pattern_is_netwo
   s.refactor_next = in.get<std::uint8_t>() != 0;
   s.analyses = in.get<std::int32_t>();
   s.factorizations = in.get<std::int32_t>();
+  if (format >= 3) in.pod(s.direct_balance);
   in.end_section();
 }
 
@@ -104,6 +108,9 @@ void save_fluid(BinaryWriter& out, const fluid::DfmFluid& fluid) {
   out.vec(s.vp_previous);
   out.vec(s.vc_previous);
   out.pod(s.transfer);
+  out.vec(s.kept_cells);
+  out.vec(s.kept_neighbour);
+  out.pod(static_cast<std::int32_t>(s.rebuilds_kept));
   save_solver(out, s.solver, s.solver_pattern_is_network);
   out.end_section();
 }
@@ -112,14 +119,14 @@ void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
   fluid::DfmState s;
   in.begin_section("fluid");
   const auto format = in.get<std::uint32_t>();
-  if (format != kFluidFormat) {
+  if (format != kFluidFormat && format != 2) {
     if ((format & 0xffu) <= 1u)
       in.fail(fmt::format(
           "fluid section of format 1 (written by dfmdem {}, without the pressure solver's state): "
-          "this dfmdem reads fluid format {} only; restart that run from its start or with the dfmdem "
+          "this dfmdem reads fluid formats 2 and {} only; restart that run from its start or with the dfmdem "
           "that wrote it",
           in.written_by(), kFluidFormat));
-    in.fail(fmt::format("unsupported fluid section format {} (this dfmdem reads format {})", format, kFluidFormat));
+    in.fail(fmt::format("unsupported fluid section format {} (this dfmdem reads formats 2 and {})", format, kFluidFormat));
   }
   check_container(in, fluid.setup().container);
   in.vec(s.rebuild_vx);
@@ -137,7 +144,12 @@ void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
   in.vec(s.vp_previous);
   in.vec(s.vc_previous);
   in.pod(s.transfer);
-  load_solver(in, s.solver, s.solver_pattern_is_network);
+  if (format >= 3) {
+    in.vec(s.kept_cells);
+    in.vec(s.kept_neighbour);
+    s.rebuilds_kept = in.get<std::int32_t>();
+  }
+  load_solver(in, s.solver, s.solver_pattern_is_network, format);
   in.end_section();
   try {
     fluid.restore(s);

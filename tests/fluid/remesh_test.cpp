@@ -2,7 +2,10 @@
 // bounded transfer error on a perturbed one; gradient schedules (§5.4).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "fixtures.hpp"
@@ -40,6 +43,60 @@ TEST(FluidRemesh, RebuildOnUnchangedPackingKeepsPressureIdentical) {
   ASSERT_EQ(fluid.pressure().size(), before.size());
   for (std::size_t i = 0; i < before.size(); ++i) ASSERT_EQ(fluid.pressure()[i], before[i]) << "cell " << i;
   EXPECT_EQ(fluid.last_transfer().mass_change(), 0.0);
+}
+
+// A rebuild whose Delaunay topology is unchanged keeps the cell order: the
+// solver keeps its analysis, the pressure needs no transfer, and a step then
+// equals the same step on a fresh mesh of the moved packing (cells matched by
+// their vertices) to round-off; a checkpoint of it restores bitwise.
+TEST(FluidRemesh, RebuildWithUnchangedTopologyKeepsOrderAndAnalysis) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmFluid fluid = loaded_fluid(TransferRule::Containing);
+  std::vector<Vec3> x = pk.coarse_x;
+  for (std::size_t i = 0; i < x.size(); ++i) x[i].z += 1e-9 * pk.coarse_r[i] * static_cast<double>(i % 3);
+  const int analyses = fluid.solver().analyses();
+  const std::vector<std::array<int, 4>> order = fluid.mesh().cells;
+  fluid.rebuild(x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  ASSERT_EQ(fluid.rebuilds_kept(), 1);
+  EXPECT_EQ(fluid.mesh().cells, order);
+  EXPECT_EQ(fluid.last_transfer().mass_change(), 0.0);
+  const BoundaryPressure bc = BoundaryPressure::top_bottom(1e4, 0.0);
+  const DfmState saved = fluid.export_state();
+  const StepResult r = fluid.solve(bc, 2e-9);
+  EXPECT_EQ(fluid.solver().analyses(), analyses);
+  EXPECT_LT(r.balance_error, 1e-10);
+
+  // The same step on a fresh mesh of the moved packing, from the same pressures.
+  DfmSetup setup = fluid.setup();
+  DfmFluid fresh(setup);
+  fresh.rebuild(x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  ASSERT_EQ(fresh.mesh().cell_count(), fluid.mesh().cell_count());
+  const auto key = [](std::array<int, 4> c) {
+    std::sort(c.begin(), c.end());
+    return c;
+  };
+  std::map<std::array<int, 4>, int> kept_cell;
+  for (int c = 0; c < fluid.mesh().cell_count(); ++c) kept_cell[key(fluid.mesh().cells[c])] = c;
+  DfmState fs = fresh.export_state();
+  for (int c = 0; c < fresh.mesh().cell_count(); ++c) fs.p[c] = saved.p[kept_cell.at(key(fresh.mesh().cells[c]))];
+  fresh.restore(fs);
+  fresh.solve(bc, 2e-9);
+  double pmax = 0, dmax = 0;
+  for (int c = 0; c < fresh.mesh().cell_count(); ++c) {
+    const double pk_c = fluid.pressure()[kept_cell.at(key(fresh.mesh().cells[c]))];
+    pmax = std::max(pmax, std::abs(pk_c));
+    dmax = std::max(dmax, std::abs(pk_c - fresh.pressure()[c]));
+  }
+  EXPECT_LT(dmax, 1e-9 * pmax) << "largest difference " << dmax << " Pa of " << pmax;
+
+  // Restored from the checkpoint state: the kept order, then the same step bitwise.
+  DfmFluid back(setup);
+  back.restore(saved);
+  EXPECT_EQ(back.mesh().cells, order);
+  EXPECT_EQ(back.rebuilds_kept(), 1);
+  back.solve(bc, 2e-9);
+  ASSERT_EQ(back.pressure().size(), fluid.pressure().size());
+  for (std::size_t i = 0; i < back.pressure().size(); ++i) ASSERT_EQ(back.pressure()[i], fluid.pressure()[i]) << "cell " << i;
 }
 
 TEST(FluidRemesh, PerturbedPackingTransferErrorIsBounded) {
