@@ -32,6 +32,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
   in.virtual_radius = setup_.options.virtual_radius_factor * mean_r;
   TetMesh fresh = triangulate(in);
   timings_.triangulate = seconds_since(t0);
+  std::vector<int> kept_hints;
   if (mesh_.cell_count() > 0 && !p_.empty() && same_topology(fresh)) {
     // The Delaunay topology is unchanged (the vertices moved too little to
     // flip a cell): keep the cell order, so that the pressure solver sees the
@@ -40,7 +41,8 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     t0 = std::chrono::steady_clock::now();
     keep_topology(std::move(fresh));
     timings_.geometry = seconds_since(t0);
-    refresh_medium(fx, fr, true);
+    kept_hints = fine_hint_;  // the fines walk from their cells of the last step
+    refresh_medium(fx, fr, true, true);
     // Nothing transferred: the report is of the mass at the new geometry, unchanged.
     transfer_ = transfer_report(medium_.pore_volume, p_, medium_.pore_volume, p_, setup_.options.compressibility);
     order_kept_ = true;
@@ -79,6 +81,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
   vp_previous_ = medium_.pore_volume;
   vc_previous_ = coarse_pore_volume();
   inputs_ = {};
+  if (order_kept_) inputs_.kept_hints = std::move(kept_hints);
   inputs_.rebuild_vx = vx;
   inputs_.rebuild_vr = vr;
   inputs_.rebuild_fx = fx;
@@ -166,8 +169,10 @@ void DfmFluid::restore(const DfmState& s) {
     mesh_.cells = s.kept_cells;
     mesh_.neighbour = s.kept_neighbour;
     build_faces(mesh_, setup_.container);
-    refresh_medium(s.rebuild_fx, s.rebuild_fr, true);
+    fine_hint_ = s.kept_hints;
+    refresh_medium(s.rebuild_fx, s.rebuild_fr, true, true);
     order_kept_ = true;
+    inputs_.kept_hints = s.kept_hints;
   }
   if (s.moved) {
     fine_hint_ = s.move_hints;
@@ -208,14 +213,15 @@ void DfmFluid::reset_solver() {
   solver_ = std::move(fresh);
 }
 
-void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology) {
+void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology,
+                              bool keep_hints) {
   const FluidOptions& o = setup_.options;
   auto t0 = std::chrono::steady_clock::now();
   cells_ = cell_geometry(mesh_, o.porosity_min);
   faces_ = face_geometry(mesh_, o.open_area_min_fraction);
   timings_.geometry += seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
-  if (new_topology) fine_hint_.assign(fx.size(), -1);
+  if (new_topology && !keep_hints) fine_hint_.assign(fx.size(), -1);
   if (!fx.empty()) {
     fines_ = book_fines(mesh_, fx, fr, fine_hint_);
   } else {

@@ -45,6 +45,7 @@ struct DfmState {
   // the rebuild inputs (a rebuild that found the topology unchanged kept the
   // older order): cells and neighbours, installed on restore. Empty: fresh.
   std::vector<std::array<int, 4>> kept_cells, kept_neighbour;
+  std::vector<int> kept_hints;  // the fine cells its booking walked from
   int rebuilds_kept = 0;  // the counter rebuilds_kept()
   std::vector<double> p;                         // cell pressures [Pa]
   std::vector<double> vp_previous, vc_previous;  // pore volumes at the last solve [m^3]
@@ -108,7 +109,11 @@ class DfmFluid {
   void reset_solver();
 
  private:
-  void refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology);
+  // new_topology: cell arrays changed (network built anew; the fines are
+  // located from scratch unless keep_hints: walks from fine_hint_, valid for
+  // a kept cell order).
+  void refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology,
+                      bool keep_hints = false);
   // True when `fresh` has the vertices of mesh_ (same particles, in order) and
   // the same cells, each positively oriented in mesh_'s vertex order at
   // fresh's positions.

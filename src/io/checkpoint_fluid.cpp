@@ -110,6 +110,7 @@ void save_fluid(BinaryWriter& out, const fluid::DfmFluid& fluid) {
   out.pod(s.transfer);
   out.vec(s.kept_cells);
   out.vec(s.kept_neighbour);
+  out.vec(s.kept_hints);
   out.pod(static_cast<std::int32_t>(s.rebuilds_kept));
   save_solver(out, s.solver, s.solver_pattern_is_network);
   out.end_section();
@@ -147,6 +148,7 @@ void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
   if (format >= 3) {
     in.vec(s.kept_cells);
     in.vec(s.kept_neighbour);
+    in.vec(s.kept_hints);
     s.rebuilds_kept = in.get<std::int32_t>();
   }
   load_solver(in, s.solver, s.solver_pattern_is_network, format);
