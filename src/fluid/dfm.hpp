@@ -66,6 +66,9 @@ class DfmFluid {
   // pressure is transferred to the new cells (last_transfer() reports the
   // mass change). Mesh vertex i < mesh().particle_vertices is vx[i]; fine
   // hints are reset (pass the fines in the same order in later move calls).
+  // When the new triangulation has the current cells (same vertices, same
+  // vertex sets), the current cell order, pressures and fine hints are kept
+  // instead (rebuilds_kept()), which the pressure solver sees as a moved mesh.
   void rebuild(const std::vector<Vec3>& vx, const std::vector<double>& vr, const std::vector<Vec3>& fx,
                const std::vector<double>& fr);
   // Moves the particle vertices (same topology) and re-books the fines.
