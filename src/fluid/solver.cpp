@@ -266,6 +266,16 @@ struct PressureSolver::Impl {
     }
     times.solve = now() - t1;
   }
+  // True when the last solve's result r stands: a direct solve (its balance
+  // becomes the stale CG's bar), or a stale-factor CG whose mass balance is
+  // below kStaleBalance or kStaleBalanceOverDirect x the last direct one's.
+  bool result_stands(const StepResult& r) {
+    if (!used_stale) {
+      direct_balance = r.balance_error;
+      return true;
+    }
+    return r.balance_error <= std::max(kStaleBalance, kStaleBalanceOverDirect * direct_balance);
+  }
   int stale_iterations = 20;
   // Relative residual of the stale-factor CG: at 1e-13 its mass balance on
   // ill-conditioned networks (S4) was often 10-100x a direct solve's.
@@ -398,11 +408,7 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
     boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
     r.storage_rate = st;
     r.balance_error = balance(r.inflow, r.outflow, st);
-    if (!s.used_stale) {
-      s.direct_balance = r.balance_error;
-      break;
-    }
-    if (r.balance_error <= std::max(kStaleBalance, kStaleBalanceOverDirect * s.direct_balance)) break;
+    if (s.result_stands(r)) break;
   }
   return r;
 }
@@ -437,11 +443,7 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
     for (int i = 0; i < net.cells; ++i) p[i] = x[q[i]];
     boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
     r.balance_error = balance(r.inflow, r.outflow, 0.0);
-    if (!s.used_stale) {
-      s.direct_balance = r.balance_error;
-      break;
-    }
-    if (r.balance_error <= std::max(kStaleBalance, kStaleBalanceOverDirect * s.direct_balance)) break;
+    if (s.result_stands(r)) break;
   }
   return r;
 }

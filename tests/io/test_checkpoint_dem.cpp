@@ -154,6 +154,18 @@ void restart_matches(int threads, Removal removal) {
   EXPECT_EQ(a.particles.id[ia], 300);
 }
 
+// The message load_engine throws on `path`, or "" (and a failure) when it loads.
+std::string dem_load_error(const std::string& path, DemEngine& into) {
+  BinaryReader r(path);
+  try {
+    load_engine(r, into);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error";
+  return "";
+}
+
 TEST(CheckpointDem, RestartIsBitwiseOneThread) {
   restart_matches(1, Removal::None);
 }
@@ -238,29 +250,16 @@ TEST(CheckpointDem, MismatchedWallsAreNamed) {
   {
     DemEngine b = settling_box(1);
     b.walls.pop_back();
-    BinaryReader r(path);
-    try {
-      load_engine(r, b);
-      FAIL() << "no error";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("6 walls, this engine 5"), std::string::npos)
-          << e.what();
-      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-    }
+    const std::string e = dem_load_error(path, b);
+    EXPECT_NE(e.find("6 walls, this engine 5"), std::string::npos) << e;
+    EXPECT_NE(e.find(path), std::string::npos) << e;
   }
   {
     DemEngine b = settling_box(1);
     b.walls[2] = make_cylinder("ymin", {0.006, 0.006, 0}, {0, 0, 1}, 0.006, 1);
-    BinaryReader r(path);
-    try {
-      load_engine(r, b);
-      FAIL() << "no error";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("'ymin' (plane, material 1) in the checkpoint, 'ymin' "
-                                           "(cylinder, material 1)"),
-                std::string::npos)
-          << e.what();
-    }
+    const std::string e = dem_load_error(path, b);
+    EXPECT_NE(e.find("'ymin' (plane, material 1) in the checkpoint, 'ymin' (cylinder, material 1)"),
+              std::string::npos) << e;
   }
 }
 
@@ -274,28 +273,15 @@ TEST(CheckpointDem, MismatchedContactTableIsNamed) {
     ContactParams p = b.contact_table()(0, 1);
     p.kn *= 2;  // an edit the original did not make
     b.contact_table().set(0, 1, p);
-    BinaryReader r(path);
-    try {
-      load_engine(r, b);
-      FAIL() << "no error";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("materials 0 and 1 differ"), std::string::npos)
-          << e.what();
-    }
+    const std::string e = dem_load_error(path, b);
+    EXPECT_NE(e.find("materials 0 and 1 differ"), std::string::npos) << e;
   }
   {
     DemEngine b = settling_box(1);
     b.materials.push_back(b.materials[0]);
     b.prepare();
-    BinaryReader r(path);
-    try {
-      load_engine(r, b);
-      FAIL() << "no error";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("4 contact-table entries, this engine 9"),
-                std::string::npos)
-          << e.what();
-    }
+    const std::string e = dem_load_error(path, b);
+    EXPECT_NE(e.find("4 contact-table entries, this engine 9"), std::string::npos) << e;
   }
 }
 
@@ -312,15 +298,10 @@ TEST(CheckpointDem, OtherDemFormatsAreRefused) {
     w.end_section();
     w.commit();
     DemEngine b = settling_box(1);
-    BinaryReader r(path);
-    try {
-      load_engine(r, b);
-      FAIL() << "no error";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("format 1"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("reads format 2 only"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-    }
+    const std::string e = dem_load_error(path, b);
+    EXPECT_NE(e.find("format 1"), std::string::npos) << e;
+    EXPECT_NE(e.find("reads format 2 only"), std::string::npos) << e;
+    EXPECT_NE(e.find(path), std::string::npos) << e;
   }
   {
     BinaryWriter w(path);
@@ -331,13 +312,8 @@ TEST(CheckpointDem, OtherDemFormatsAreRefused) {
     w.end_section();
     w.commit();
     DemEngine b = settling_box(1);
-    BinaryReader r(path);
-    try {
-      load_engine(r, b);
-      FAIL() << "no error";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("format 3"), std::string::npos) << e.what();
-    }
+    const std::string e = dem_load_error(path, b);
+    EXPECT_NE(e.find("format 3"), std::string::npos) << e;
   }
 }
 

@@ -228,6 +228,18 @@ INSTANTIATE_TEST_SUITE_P(Backends, CheckpointFluidBackend,
                                            LinearBackend::ConjugateGradient),
                          [](const auto& info) { return std::string(name(info.param)); });
 
+// The message load_fluid throws on `path`, or "" (and a failure) when it loads.
+std::string fluid_load_error(const std::string& path, DfmFluid& into) {
+  BinaryReader r(path);
+  try {
+    load_fluid(r, into);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error";
+  return "";
+}
+
 TEST(CheckpointFluid, OtherContainerIsRejected) {
   const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
   DfmSetup setup;
@@ -241,14 +253,9 @@ TEST(CheckpointFluid, OtherContainerIsRejected) {
   DfmSetup other = setup;
   other.container.hi.z += 1e-3;
   DfmFluid b(other);
-  BinaryReader r(path);
-  try {
-    load_fluid(r, b);
-    FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("fluid container differs"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
+  const std::string e = fluid_load_error(path, b);
+  EXPECT_NE(e.find("fluid container differs"), std::string::npos) << e;
+  EXPECT_NE(e.find(path), std::string::npos) << e;
 }
 
 TEST(CheckpointFluid, OtherBackendIsRejected) {
@@ -266,14 +273,9 @@ TEST(CheckpointFluid, OtherBackendIsRejected) {
   DfmSetup other = setup;
   other.options.backend = LinearBackend::Cholmod;
   DfmFluid b(other);
-  BinaryReader r(path);
-  try {
-    load_fluid(r, b);
-    FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("another linear backend"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
+  const std::string e = fluid_load_error(path, b);
+  EXPECT_NE(e.find("another linear backend"), std::string::npos) << e;
+  EXPECT_NE(e.find(path), std::string::npos) << e;
 }
 
 // A "fluid" section of format 1 (no format number: it began with the
@@ -296,14 +298,9 @@ TEST(CheckpointFluid, FormatOneIsRejected) {
     w.commit();
   }
   DfmFluid b(setup);
-  BinaryReader r(path);
-  try {
-    load_fluid(r, b);
-    FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("fluid section of format 1"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
+  const std::string e = fluid_load_error(path, b);
+  EXPECT_NE(e.find("fluid section of format 1"), std::string::npos) << e;
+  EXPECT_NE(e.find(path), std::string::npos) << e;
 }
 
 }  // namespace
