@@ -121,13 +121,15 @@ layer_numbering = "top-down"
 def specimen_n0(n0):
     if n0 != 0.30:
         return f"porosity = {n0}\n"
-    return ('# The thesis\' n0 = 0.30 is out of this generator\'s reach with overlaps below\n'
-            '# 1 % (docs/specimen.md: the coarse skeleton jams at a solid fraction of\n'
-            '# 0.585-0.592 in this cylinder; 0.30 needs 0.595). It builds the densest\n'
-            '# specimen it can (about 0.31) and reports its porosity: the coarse grow\n'
-            '# alone, at up to 1 % overlap, and the fines are then placed in their pores.\n'
-            'porosity = "densest"\n'
-            'grow_order = "skeleton-first"\n'
+    return ('# The thesis\' n0 = 0.30 is at the edge of what random packings reach in\n'
+            '# this cylinder (docs/specimen.md: it needs a coarse solid fraction of 0.595;\n'
+            '# a DEM growth alone jams at 0.585-0.592). The force-biased algorithm packs\n'
+            '# the coarse skeleton to 0.99 of its size, the DEM growth (up to 1 % overlap)\n'
+            '# completes it, the fines are placed in its pores. Where one sample jams, the\n'
+            '# generator retries a little looser, up to 0.305, and reports what it reached.\n'
+            'porosity = 0.30\n'
+            'porosity_tolerance = 0.005\n'
+            'grow_order = "force-biased"\n'
             'grow_overlap = 0.01\n')
 
 

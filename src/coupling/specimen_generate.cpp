@@ -10,6 +10,7 @@
 
 #include "io/packing.hpp"
 #include "specimen/grading.hpp"
+#include "specimen/force_biased.hpp"
 #include "specimen/placement.hpp"
 #include "coupling/specimen_report.hpp"
 
@@ -39,6 +40,7 @@ constexpr double kVolumeFactor = 4.0 / 3.0 * std::numbers::pi;
 constexpr double kDtFactor = 0.25;  // generation step: this share of the stability limit
 constexpr double kFullSize = 0.999;  // a growth jammed above this radius scale completes
 constexpr double kFinesPlacedScale = 0.8;  // skeleton-first: fines placed at this share of their radius
+constexpr double kForceBiasedHandover = 0.99;  // force-biased: the DEM growth takes over at this radius scale
 
 class Generator {
  public:
@@ -77,6 +79,7 @@ class Generator {
   double porosity_now(int kind) const;
   void grow_attempt(double n0);
   double settle_overlaps();
+  double pack_skeleton_force_biased(std::vector<PackingRecord>& coarse);
   void insert_fines(std::vector<PackingRecord> fines);
   void relax(const std::string& phase, std::uint64_t min_steps, bool quenched = false);
   std::size_t set_damping_touching(double zeta);  // returns the free particles without contact
@@ -246,7 +249,9 @@ double Generator::grow(int kind, double rate, std::uint64_t window) {
     step(kCheck);
     st_.steps_grow += kCheck;
     // skeleton-first: the fines grow in a settled skeleton; only their own contacts pause them.
-    const OverlapStats ov = overlap_stats(e_, sp_.grow_order == SpecimenSpec::GrowOrder::SkeletonFirst ? kind : -1);
+    const bool fines_alone = sp_.grow_order == SpecimenSpec::GrowOrder::SkeletonFirst ||
+                             sp_.grow_order == SpecimenSpec::GrowOrder::ForceBiased;
+    const OverlapStats ov = overlap_stats(e_, fines_alone ? kind : -1);
     if (ov.max_rel < sp_.grow_overlap) {
       const double s_new = std::min(1.0, s * (1.0 + rate * kCheck));
       e_.scale_radii(s_new / s, kind);
@@ -363,8 +368,9 @@ void Generator::grow_attempt(double n0) {
   double vs = 0;
   for (const auto& r : recs) vs += kVolumeFactor * r.r * r.r * r.r;
   const double phi = vs / V;
-  // skeleton-first: the fines wait outside the engine until the skeleton has grown.
-  const bool skeleton = sp_.grow_order == SpecimenSpec::GrowOrder::SkeletonFirst;
+  // skeleton-first, force-biased: the fines wait outside the engine until the skeleton has formed.
+  const bool force_biased = sp_.grow_order == SpecimenSpec::GrowOrder::ForceBiased;
+  const bool skeleton = force_biased || sp_.grow_order == SpecimenSpec::GrowOrder::SkeletonFirst;
   std::vector<PackingRecord> fines;
   if (skeleton) {
     std::vector<PackingRecord> coarse;
@@ -394,7 +400,7 @@ void Generator::grow_attempt(double n0) {
   st_.porosity_target = 1.0 - phi;
   say(fmt::format("specimen: {} spheres sampled for porosity {:.4f}, {}placed at radius scale {:.3f}", recs.size() + fines.size(),
                   1.0 - phi, skeleton ? fmt::format("the {} coarse ", recs.size()) : "", s0));
-  build_engine(recs, s0, true);
+  build_engine(recs, force_biased ? pack_skeleton_force_biased(recs) : s0, true);
   set_materials(sp_.grow_friction, true);
   prepare_generation(sp_.grow_damping);
   st_.dt_generation = e_.settings.dt;
@@ -439,6 +445,27 @@ void Generator::grow_attempt(double n0) {
                   sc_.file, n0, s, jam_kind < 0 ? "all spheres" : kind_name(static_cast<Kind>(jam_kind)), densest,
                   densest + 0.005, sp_.grow_friction, sp_.grow_rate),
       densest, near_miss);
+}
+
+// grow_order = "force-biased": rearranges the coarse (placed at a reduced
+// radius) by the force-biased algorithm until they fit at kForceBiasedHandover
+// of their size or jam below it, and returns the radius scale reached. The DEM
+// growth takes over from there, as for skeleton-first: it builds the contact
+// network (a geometric packing has gaps, not contacts) and, within the overlap
+// cap, packs slightly denser than hard spheres jam.
+double Generator::pack_skeleton_force_biased(std::vector<PackingRecord>& coarse) {
+  ForceBiasedOptions fo;
+  fo.shrink_step = sp_.force_biased_step;
+  fo.target_scale = kForceBiasedHandover;
+  fo.progress_every = 20000;
+  const auto fb = pack_force_biased(sc_.container, coarse, fo, [&](const ForceBiasedResult& r) {
+    maybe_progress("force-biased skeleton", fmt::format("iteration {}, outer radius scale {:.5f}, inner {:.5f}",
+                                                        r.iterations, r.outer_scale, r.inner_scale));
+  });
+  say(fmt::format("specimen: force-biased skeleton of {} coarse after {} iterations ({:.1f} s): {} at radius scale "
+                  "{:.5f}; the DEM growth goes on from there",
+                  coarse.size(), fb.iterations, elapsed(), fb.reached ? "fits" : "jammed", fb.inner_scale));
+  return fb.inner_scale;
 }
 
 // At full size: lets the growth overlaps settle (no gravity, growth friction)
@@ -490,23 +517,28 @@ void Generator::insert_fines(std::vector<PackingRecord> fines) {
 
 Specimen Generator::grow_method() {
   st_.method = "grow";
-  if (!sp_.densest) {
-    grow_attempt(sp_.porosity);
-  } else {
-    // Densest: start dense; after each jam retry just above the porosity it jammed at.
-    double n0 = 0.30;
-    for (int attempt = 1;; ++attempt) {
-      try {
-        grow_attempt(n0);
-        break;
-      } catch (const UnreachablePorosity& u) {
-        if (attempt >= 6) throw;
-        // A near miss (complete skeleton) says little about the porosity
-        // within reach (half-grown fines or an overlap estimate): step on from n0.
-        n0 = (u.near_miss ? n0 : std::max(u.densest, n0)) + 0.005;
-        ++st_.attempts;
-        say(fmt::format("specimen: jammed at porosity {:.4f}; densest mode retries at {:.4f}", u.densest, n0));
-      }
+  // Densest: start dense, and after each jam retry just above the porosity
+  // it jammed at. A porosity_tolerance allows the same retries up to
+  // porosity + tolerance; without one the first jam is the answer.
+  const bool retry = sp_.densest || sp_.porosity_tolerance > 0;
+  const double n_max = sp_.densest ? 1.0 : sp_.porosity + sp_.porosity_tolerance;
+  double n0 = sp_.densest ? 0.30 : sp_.porosity;
+  for (int attempt = 1;; ++attempt) {
+    try {
+      grow_attempt(n0);
+      break;
+    } catch (const UnreachablePorosity& u) {
+      // A force-biased skeleton jams within seconds and close to where its
+      // DEM growth stops: retry in finer steps (0.001), and more often.
+      const bool fine_steps = sp_.grow_order == SpecimenSpec::GrowOrder::ForceBiased && !u.near_miss;
+      if (!retry || attempt >= (fine_steps ? 10 : 6) || n0 >= n_max) throw;
+      // A near miss (complete skeleton) says little about the porosity
+      // within reach (half-grown fines or an overlap estimate): step on from n0.
+      const double margin = fine_steps ? 0.001 : 0.005;
+      n0 = std::min(n_max, (u.near_miss ? n0 : std::max(u.densest, n0)) + margin);
+      ++st_.attempts;
+      say(fmt::format("specimen: jammed at porosity {:.4f}; {} retries at {:.4f}", u.densest,
+                      sp_.densest ? "densest mode" : "porosity_tolerance", n0));
     }
   }
   say(fmt::format("specimen: radii at full size after {} steps ({:.0f} s); relaxing with friction", st_.steps_grow, elapsed()));

@@ -55,7 +55,7 @@ struct GenerationStats {
   double porosity_target = 0;      // n0 asked for (densest: the final one) [-]
   double porosity_placed = 0;      // container porosity of the reduced-radius placement [-]
   double radius_scale_start = 1;   // radius scale of the placement [-]
-  int attempts = 0;                // densest mode: growth attempts that jammed before the final one
+  int attempts = 0;                // densest mode, porosity_tolerance: growth attempts that jammed before the final one
   std::uint64_t steps_grow = 0, steps_relax = 0;
   double dt_generation = 0;  // step while the radii grow (scaled masses) [s]
   double dt_relax = 0;       // step of the relaxation (true masses) [s]

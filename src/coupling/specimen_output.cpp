@@ -36,6 +36,8 @@ JsonObject specimen_summary(const SpecimenScenario& sc, const Specimen& s, const
       {"porosity", r.porosity},
       {"porosity_initial", r.porosity},
       {"porosity_target", st.porosity_target},
+      {"porosity_requested", sc.specimen.densest ? std::string("densest") : fmt::format("{}", sc.specimen.porosity)},
+      {"porosity_tolerance", sc.specimen.porosity_tolerance},
       {"porosity_below_top", r.porosity_below_top},
       {"specimen_height", r.height},
       {"container_volume", sc.container.volume()},
@@ -119,15 +121,22 @@ void write_unreachable_summary(const std::string& dir, const SpecimenScenario& s
 std::string format_report(const SpecimenScenario& sc, const Specimen& s, const SpecimenReport& r) {
   std::string layers;
   for (double f : r.fines_share_layers) layers += fmt::format(" {:.3f}", f);
+  // Where the target moved after jams: what was asked for and how often it jammed.
+  std::string requested;
+  if (sc.specimen.densest)
+    requested = fmt::format(", the densest reached; {} attempts jammed", s.stats.attempts);
+  else if (sc.specimen.porosity_tolerance > 0)
+    requested = fmt::format(", asked {:.4f} + up to {:.4f}; {} attempts jammed", sc.specimen.porosity,
+                            sc.specimen.porosity_tolerance, s.stats.attempts);
   return fmt::format(
       "specimen ({} method, seed {}, {} threads, {:.1f} s wall):\n"
-      "  porosity {:.4f} (target {:.4f}; {:.4f} below the top at {:.4g} m)\n"
+      "  porosity {:.4f} (target {:.4f}{}; {:.4f} below the top at {:.4g} m)\n"
       "  fines content {:.4f} (target {:.4f}); {} coarse + {} fines\n"
       "  fines share per layer, bottom up:{}\n"
       "  coordination {:.3f} (coarse-coarse {:.3f}); overlap max {:.3e}, mean {:.3e} of the smaller radius\n"
       "  unbalanced force ratio {:.3e}{}\n",
       s.stats.method, sc.simulation.seed, sc.simulation.threads, s.stats.wall_time, r.porosity,
-      s.stats.porosity_target, r.porosity_below_top, r.height, r.fines_content, grading_fines_content(sc.grading),
+      s.stats.porosity_target, requested, r.porosity_below_top, r.height, r.fines_content, grading_fines_content(sc.grading),
       r.count_coarse, r.count_fine, layers, r.coordination, r.coordination_coarse, r.overlap.max_rel,
       r.overlap.mean_rel, r.unbalanced_force_ratio, s.stats.equilibrium ? "" : " (NOT in equilibrium)");
 }

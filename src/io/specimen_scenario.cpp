@@ -94,6 +94,9 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
   } else {
     p.porosity = s.number_required("porosity", "-", 0.05, 0.95,
         "target porosity n0 = void / container volume, or \"densest\"");
+    p.porosity_tolerance = s.number("porosity_tolerance", 0.0, "-", 0.0, 0.05,
+        "grow: when the growth jams short of porosity, retry at the jam + 0.005 (force-biased: + 0.001) up to "
+        "porosity + porosity_tolerance, and report the porosity reached (0: the target or an error)");
   }
   if (p.method == SpecimenSpec::Method::File) {
     p.packing = resolve_path(sc.file, s.text("packing", "", "packing file to load (x y z r [kind] [material]), relative to the scenario"));
@@ -106,15 +109,20 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
   p.grow_friction = s.number("grow_friction", p.grow_friction, "-", 0, 10, "grow: friction while the radii grow");
   p.grow_rate = s.number("grow_rate", p.grow_rate, "-", 1e-8, 1e-2, "grow: largest relative radius increase per step (the fines stage of coarse-first: 5 x)");
   {
-    const std::string order = s.choice("grow_order", "coarse-first", {"coarse-first", "skeleton-first", "together"},
+    const std::string order = s.choice("grow_order", "coarse-first", {"coarse-first", "skeleton-first", "together", "force-biased"},
         "grow: \"coarse-first\" grows the coarse skeleton with the fines at half size in its pores, then the fines; "
         "\"skeleton-first\" grows the coarse alone, then places the fines at random in the skeleton's pore space "
         "(at 0.8 of their size, where they fit at full size) and grows them there (denser skeletons, faster); "
-        "\"together\" grows all radii alike");
+        "\"together\" grows all radii alike; \"force-biased\" packs the coarse skeleton by the force-biased "
+        "algorithm (a geometric rearrangement, no DEM) to 0.99 of its size, then goes on as skeleton-first "
+        "(densest skeletons; for dense targets: a loose skeleton without growth contacts relaxes slowly)");
     p.grow_order = order == "together"         ? SpecimenSpec::GrowOrder::Together
                    : order == "skeleton-first" ? SpecimenSpec::GrowOrder::SkeletonFirst
+                   : order == "force-biased"   ? SpecimenSpec::GrowOrder::ForceBiased
                                                : SpecimenSpec::GrowOrder::CoarseFirst;
   }
+  p.force_biased_step = s.number("force_biased_step", p.force_biased_step, "-", 1e-8, 1e-3,
+      "grow_order = \"force-biased\": decrease of the outer radius scale per iteration (smaller: denser, slower)");
   p.grow_overlap = s.number("grow_overlap", p.grow_overlap, "-", 1e-5, 0.1,
       "grow: growth pauses while an overlap exceeds this share of the smaller radius");
   p.cloud_solid_fraction = s.number("cloud_solid_fraction", p.cloud_solid_fraction, "-", 0.01, 0.45,

@@ -36,6 +36,7 @@ struct SpecimenSpec {
   Method method = Method::Grow;
   double porosity = 0.4;       // target n0 = void / container volume [-]
   bool densest = false;        // porosity = "densest": the densest the generator reaches
+  double porosity_tolerance = 0;  // grow: after a jam, retry up to porosity + this (0: the target exactly) [-]
   std::string packing;         // method "file": packing to load (path as given, resolved)
   bool relax_loaded = true;    // method "file": relax the loaded packing to equilibrium (false: keep it as read)
   std::uint16_t wall_material = 0;  // index into [[materials]]
@@ -46,9 +47,13 @@ struct SpecimenSpec {
   // coarse-first: the coarse skeleton grows with the fines at half size in its
   // pores, then the fines grow; skeleton-first: the coarse alone grow, the fines
   // are then placed at random in the skeleton's pore space and grow there;
-  // together: all radii grow alike.
-  enum class GrowOrder { CoarseFirst, SkeletonFirst, Together };
+  // together: all radii grow alike; force-biased: as skeleton-first, but the
+  // skeleton is first packed by the force-biased algorithm
+  // (specimen/force_biased.hpp) to 0.99 of its size, the DEM growth going on
+  // from there.
+  enum class GrowOrder { CoarseFirst, SkeletonFirst, Together, ForceBiased };
   GrowOrder grow_order = GrowOrder::CoarseFirst;
+  double force_biased_step = 5e-7;  // force-biased: outer radius scale decrease per iteration [-]
   double grow_overlap = 0.005;  // growth pauses while an overlap exceeds this share of the smaller radius [-]
   // Method "deposit" (b).
   double cloud_solid_fraction = 0.25;  // solid fraction of the loose cloud above the base [-]

@@ -56,19 +56,15 @@ TEST_P(SpecimenS3, CylinderAtTargetPorosity) {
 INSTANTIATE_TEST_SUITE_P(Porosity, SpecimenS3,
                          ::testing::Values(std::make_pair("s3-n040-i2.0.toml", 0.40), std::make_pair("s3-n035-i2.0.toml", 0.35)));
 
-// S3 at the thesis' n0 = 0.30: out of reach (the coarse skeleton jams first,
-// docs/specimen.md); the scenario builds the densest specimen instead, which
-// must meet every other check and come within 0.02 of 0.30.
-TEST(SpecimenS3Densest, CylinderNearestTo030) {
+// S3 at the thesis' n0 = 0.30, at the edge of what random packings reach in
+// this cylinder (docs/specimen.md): force-biased skeleton, retries up to 0.305
+// (porosity_tolerance). The checks, the porosity within 0.005 of 0.30.
+TEST(SpecimenS3Dense, CylinderAt030) {
   const SpecimenScenario sc = read_specimen_scenario(scenario("s3-n030-i2.0.toml"));
-  ASSERT_TRUE(sc.specimen.densest);
-  const Outcome o = build(sc);
-  EXPECT_GT(o.c.porosity, 0.30);
-  EXPECT_LT(o.c.porosity, 0.32);
-  EXPECT_NEAR(o.c.fines_content, 0.15, 0.003);
-  EXPECT_LT(o.r.unbalanced_force_ratio, 0.01);
-  EXPECT_LT(o.c.max_overlap_rel, 0.01);
-  for (std::size_t k = 0; k < o.c.layer_share.size(); ++k) EXPECT_NEAR(o.c.layer_share[k], 0.2, 0.05) << "layer " << k + 1;
+  ASSERT_EQ(sc.specimen.grow_order, SpecimenSpec::GrowOrder::ForceBiased);
+  ASSERT_NEAR(sc.specimen.porosity, 0.30, 1e-12);
+  ASSERT_LE(sc.specimen.porosity_tolerance, 0.005);
+  expect_specimen_checks(build(sc), 0.30, 0.15);
 }
 
 class SpecimenS4 : public ::testing::TestWithParam<std::tuple<const char*, double, double>> {};

@@ -96,6 +96,52 @@ TEST(Generate, SkeletonFirstMeetsTheSameChecks) {
   expect_small_cylinder_checks(generate_specimen(sc), sc);
 }
 
+// grow_order = "force-biased" (for dense targets: the skeleton is packed
+// geometrically to 0.99 of its size, the DEM growth completes it) with a
+// porosity_tolerance: the first sample jams short of 0.33 (its skeleton jams
+// at about 0.336 in this narrow cylinder), the retries land within 0.33-0.36,
+// the reported porosity is the one recomputed from positions, and the
+// issue's checks hold at it.
+TEST(Generate, ForceBiasedRetriesWithinTheTolerance) {
+  const SpecimenScenario sc = test::scenario_from(replaced(
+      kSmallCylinder, "porosity = 0.42", "porosity = 0.33\nporosity_tolerance = 0.03\ngrow_order = \"force-biased\""));
+  ASSERT_EQ(sc.specimen.grow_order, SpecimenSpec::GrowOrder::ForceBiased);
+  const Specimen s = generate_specimen(sc);
+  const test::Checked c = test::check_specimen(s, sc);
+  EXPECT_GE(s.stats.attempts, 1);
+  EXPECT_NEAR(s.stats.porosity_target, c.porosity, 1e-9);
+  EXPECT_GT(c.porosity, 0.33);
+  EXPECT_LE(c.porosity, 0.36 + 1e-3);  // sampled counts land within 1e-3 of the asked porosity
+  EXPECT_NEAR(c.fines_content, 0.15, 0.003);
+  EXPECT_LT(c.max_overlap_rel, 0.01);
+  EXPECT_LT(s.engine.unbalanced_force_ratio(), 0.01);
+  EXPECT_TRUE(s.stats.equilibrium);
+  for (std::size_t k = 0; k < c.layer_share.size(); ++k) EXPECT_NEAR(c.layer_share[k], 0.2, 0.05) << "layer " << k;
+}
+
+// Without a tolerance the first jam is the answer: an error with the file,
+// the target, the densest porosity reached and a hint; a tolerance too small
+// to get past the jam ends the same way, at the loosest porosity it allows.
+TEST(Generate, ForceBiasedJamWithoutToleranceReportsTheDensest) {
+  for (const char* tol : {"", "\nporosity_tolerance = 0.004"}) {
+    const SpecimenScenario sc = test::scenario_from(replaced(
+        kSmallCylinder, "porosity = 0.42", std::string("porosity = 0.30") + tol + "\ngrow_order = \"force-biased\""));
+    try {
+      generate_specimen(sc);
+      FAIL() << "n0 = 0.30 was reached" << tol;
+    } catch (const UnreachablePorosity& u) {
+      EXPECT_GT(u.densest, 0.30);
+      EXPECT_LT(u.densest, 0.40);
+      const std::string m = u.what();
+      EXPECT_NE(m.find("test.toml"), std::string::npos) << m;
+      EXPECT_NE(m.find(*tol ? "porosity = 0.3040 is not reachable" : "porosity = 0.3000 is not reachable"),
+                std::string::npos) << m;
+      EXPECT_NE(m.find("densest"), std::string::npos) << m;
+      EXPECT_NE(m.find("Hint"), std::string::npos) << m;
+    }
+  }
+}
+
 // Placement around fixed obstacles (the fines into a grown skeleton): every
 // placed sphere keeps clear of the obstacles, of the walls and of each other,
 // checked by brute force.

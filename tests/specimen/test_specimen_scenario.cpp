@@ -96,6 +96,12 @@ TEST(SpecimenScenario, RangesAndUnknownKeysNameTheKey) {
   std::string m = error_of(replaced(kBase, "porosity = 0.4", "porosity = 0.99"));
   EXPECT_NE(m.find("'specimen.porosity'"), std::string::npos) << m;
   EXPECT_NE(m.find("[0.05, 0.95]"), std::string::npos) << m;
+  m = error_of(replaced(kBase, "porosity = 0.4", "porosity = 0.4\nporosity_tolerance = 0.1"));
+  EXPECT_NE(m.find("'specimen.porosity_tolerance'"), std::string::npos) << m;
+  EXPECT_NE(m.find("[0, 0.05]"), std::string::npos) << m;
+  m = error_of(replaced(kBase, "porosity = 0.4", "porosity = 0.4\ngrow_order = \"force-biased\"\nforce_biased_step = 0.01"));
+  EXPECT_NE(m.find("'specimen.force_biased_step'"), std::string::npos) << m;
+  EXPECT_NE(m.find("[1e-08, 0.001]"), std::string::npos) << m;
   m = error_of(replaced(kBase, "porosity = 0.4", "porosity = 0.4\nporosty = 0.3"));
   EXPECT_NE(m.find("'specimen.porosty'"), std::string::npos) << m;
   EXPECT_NE(m.find("unknown key"), std::string::npos) << m;
