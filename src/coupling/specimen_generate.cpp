@@ -462,7 +462,7 @@ double Generator::pack_skeleton_force_biased(std::vector<PackingRecord>& coarse)
     maybe_progress("force-biased skeleton", fmt::format("iteration {}, outer radius scale {:.5f}, inner {:.5f}",
                                                         r.iterations, r.outer_scale, r.inner_scale));
   });
-  say(fmt::format("specimen: force-biased skeleton of {} coarse after {} iterations ({:.1f} s): {} at radius scale "
+  say(fmt::format("specimen: force-biased skeleton of {} coarse after {} iterations (at {:.1f} s): {} at radius scale "
                   "{:.5f}; the DEM growth goes on from there",
                   coarse.size(), fb.iterations, elapsed(), fb.reached ? "fits" : "jammed", fb.inner_scale));
   return fb.inner_scale;
