@@ -11,6 +11,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "dem/engine.hpp"
 #include "dfmdem/version.hpp"
 #include "fluid/dfm.hpp"
 #include "fluid/seepage.hpp"
@@ -30,6 +31,7 @@ struct BenchFluidArgs {
   std::string container = "box";
   double rcut = 0.0;
   double dp = 1e4;
+  int threads = 1;
 };
 
 double now_s() {
@@ -38,6 +40,10 @@ double now_s() {
 
 int bench_fluid(const BenchFluidArgs& a) {
   using namespace dfmdem::fluid;
+  // OpenMP threads, which the OpenMP build of OpenBLAS (CHOLMOD's supernodal
+  // BLAS) follows too; left at the runtime's default it would take every core
+  // and, on a busy machine, spin against the other jobs.
+  set_process_threads(a.threads);
   const Packing pk = read_packing(a.packing);
   const double cut = a.rcut > 0 ? a.rcut : bimodal_radius_cut(pk.spheres);
   std::vector<Vec3> vx, fx;
@@ -218,6 +224,7 @@ void register_bench_fluid(CLI::App& bench, int* exit_code) {
   sub->add_option("--container", args->container, "box (default) or cylinder (vertical, inscribed in the box)")
       ->check(CLI::IsMember({"box", "cylinder"}));
   sub->add_option("--dp", args->dp, "pressure difference top - bottom [Pa]")->check(CLI::PositiveNumber);
+  sub->add_option("--threads", args->threads, "OpenMP threads (also those of the OpenMP BLAS)")->check(CLI::Range(1, 256));
   sub->callback([args, exit_code] {
     try {
       *exit_code = bench_fluid(*args);

@@ -683,6 +683,7 @@ SuffusionOutcome SuffusionRun::run(BinaryReader* restart) {
       {"mesh_rebuilds", static_cast<I>(fs.rebuilds)},
       {"fluid_steps", static_cast<I>(fs.fluid_steps)},
       {"mesh_rebuilds_kept", static_cast<I>(model_->fluid().rebuilds_kept())},
+      {"mesh_rebuilds_untriangulated", static_cast<I>(model_->fluid().rebuilds_untriangulated())},
       {"fluid_analyses", static_cast<I>(model_->fluid().solver().analyses())},
       {"fluid_factorizations", static_cast<I>(model_->fluid().solver().factorizations())},
       {"re_max_final", fs.re_max},

@@ -30,10 +30,16 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
   in.container = setup_.container;
   in.virtuals = setup_.virtuals;
   in.virtual_radius = setup_.options.virtual_radius_factor * mean_r;
-  TetMesh fresh = triangulate(in);
+  // The vertices moved since the last triangulation: when they leave it
+  // Delaunay (the usual case between rebuilds), CGAL need not run again.
+  TetMesh fresh;
+  const bool moved = mesh_.cell_count() > 0 && !p_.empty() && delaunay_.try_moved(in, fresh);
+  const bool kept = moved && same_topology(fresh);
+  // Anything else takes CGAL's fresh triangulation and its cell order.
+  if (!kept) fresh = delaunay_.triangulate(in);
   timings_.triangulate = seconds_since(t0);
   std::vector<int> kept_hints;
-  if (mesh_.cell_count() > 0 && !p_.empty() && same_topology(fresh)) {
+  if (kept || (mesh_.cell_count() > 0 && !p_.empty() && same_topology(fresh))) {
     // The Delaunay topology is unchanged (the vertices moved too little to
     // flip a cell): keep the cell order, so that the pressure solver sees the
     // same pattern (its analysis and factor stay usable) and no pressure has
@@ -47,6 +53,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     transfer_ = transfer_report(medium_.pore_volume, p_, medium_.pore_volume, p_, setup_.options.compressibility);
     order_kept_ = true;
     ++rebuilds_kept_;
+    if (kept) ++rebuilds_untriangulated_;
   } else if (mesh_.cell_count() > 0 && !p_.empty()) {
     // Transfer the state of the old mesh to the new cells. With the same
     // vertex set the old mesh is first moved to the current positions; when

@@ -84,6 +84,9 @@ class DfmFluid {
   // Rebuilds so far that found the Delaunay topology unchanged and kept the
   // cell order (the pressure solver then keeps its analysis and factor).
   int rebuilds_kept() const { return rebuilds_kept_; }
+  // Kept rebuilds found by moving the last triangulation's vertices (no new
+  // triangulation) in this object's life.
+  int rebuilds_untriangulated() const { return rebuilds_untriangulated_; }
   const CellGeometry& cells() const { return cells_; }
   const FaceGeometry& faces() const { return faces_; }
   const Medium& medium() const { return medium_; }
@@ -144,6 +147,8 @@ class DfmFluid {
   DfmState inputs_;
   bool order_kept_ = false;  // mesh_'s cell order is not the last rebuild's fresh one
   int rebuilds_kept_ = 0;
+  int rebuilds_untriangulated_ = 0;  // kept rebuilds decided without CGAL (not checkpointed)
+  DelaunayCache delaunay_;  // the last triangulation, for the moved-vertices test
 };
 
 }  // namespace dfmdem::fluid

@@ -9,6 +9,7 @@
 // else of the fluid code sees CGAL.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "dem/vec3.hpp"
@@ -100,6 +101,33 @@ struct MeshInput {
 // Delaunay tetrahedralization (CGAL adapter). Throws std::runtime_error when
 // fewer than 4 non-coplanar points are given.
 TetMesh triangulate(const MeshInput& in);
+
+// The last triangulation, kept to test whether moved vertices leave it
+// Delaunay (CGAL adapter; the CGAL types stay in triangulate_cgal.cpp).
+class DelaunayCache {
+ public:
+  DelaunayCache();
+  ~DelaunayCache();
+  DelaunayCache(DelaunayCache&&) noexcept;
+  DelaunayCache& operator=(DelaunayCache&&) noexcept;
+  // As triangulate(in), and keeps the triangulation.
+  TetMesh triangulate(const MeshInput& in);
+  // The vertices of `in` (virtual ones included) moved into the kept
+  // triangulation: when they are as many as before, every finite cell stays
+  // positively oriented and every face passes CGAL's in-sphere test with its
+  // symbolic perturbation (the hull faces included: the hull stays convex),
+  // the kept triangulation is the Delaunay triangulation of the new points,
+  // the one triangulate(in) would build (cell order aside); then `out` is
+  // that mesh and the result true. Otherwise false, `out` untouched, and the
+  // cache empty until the next triangulate.
+  bool try_moved(const MeshInput& in, TetMesh& out);
+  void clear();
+  bool empty() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Rebuilds faces/cell_face/interior_faces from cells + neighbour and tags hull
 // faces with the container. Used by the adapter; pure array code.

@@ -22,8 +22,9 @@ using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
 using Point = K::Point_3;
 }  // namespace
 
-TetMesh triangulate(const MeshInput& in) {
-  TetMesh m;
+namespace {
+// The vertex arrays of the mesh of `in`: particles, then virtual vertices.
+void mesh_vertices(const MeshInput& in, TetMesh& m) {
   const auto& centres = *in.centres;
   const std::size_t n = centres.size();
   m.x = centres;
@@ -55,16 +56,25 @@ TetMesh triangulate(const MeshInput& in) {
     m.radius.insert(m.radius.end(), virt.size(), in.virtual_radius);
     m.particle.insert(m.particle.end(), virt.size(), -1);
   }
+}
+
+// Inserts the vertices of m into the empty dt (spatially sorted, as CGAL's
+// range constructor does).
+void insert_vertices(Delaunay& dt, const TetMesh& m) {
   const int nv = m.vertex_count();
   std::vector<std::pair<Point, int>> pts;
   pts.reserve(nv);
   for (int i = 0; i < nv; ++i) pts.emplace_back(Point(m.x[i].x, m.x[i].y, m.x[i].z), i);
-  Delaunay dt(pts.begin(), pts.end());
+  dt.insert(pts.begin(), pts.end());
   if (dt.dimension() < 3) throw std::runtime_error("triangulate: fewer than 4 non-coplanar vertices");
   if (static_cast<int>(dt.number_of_vertices()) != nv) {
     throw std::runtime_error("triangulate: duplicate vertex positions (" + std::to_string(nv) + " points, " +
                              std::to_string(dt.number_of_vertices()) + " distinct)");
   }
+}
+
+// Cells (numbered in the triangulation's iteration order), neighbours, faces.
+void export_cells(Delaunay& dt, TetMesh& m, const Container& container) {
   int id = 0;
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) c->info() = id++;
   m.cells.resize(id);
@@ -77,8 +87,85 @@ TetMesh triangulate(const MeshInput& in) {
       m.neighbour[ci][i] = dt.is_infinite(nb) ? -1 : nb->info();
     }
   }
-  build_faces(m, in.container);
+  build_faces(m, container);
+}
+
+// True when dt, with its points as they are now, is still their Delaunay
+// triangulation: finite cells positively oriented, and no face whose opposite
+// vertex lies inside the cell's sphere (for a hull face: beyond its plane),
+// decided with CGAL's symbolic perturbation like its own insertions. Locally
+// Delaunay everywhere plus a convex hull is globally Delaunay.
+bool still_delaunay(const Delaunay& dt) {
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    if (dt.orientation(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point()) !=
+        CGAL::POSITIVE)
+      return false;
+  }
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+    const bool c_inf = dt.is_infinite(c);
+    for (int i = 0; i < 4; ++i) {
+      const auto nb = c->neighbor(i);
+      const bool nb_inf = dt.is_infinite(nb);
+      if (!c_inf && (nb_inf || nb->info() < c->info())) continue;  // tested from the other side
+      const auto q = nb->vertex(nb->index(c));
+      if (dt.is_infinite(q)) continue;
+      if (dt.side_of_sphere(c, q->point(), true) == CGAL::ON_BOUNDED_SIDE) return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+TetMesh triangulate(const MeshInput& in) {
+  TetMesh m;
+  mesh_vertices(in, m);
+  Delaunay dt;
+  insert_vertices(dt, m);
+  export_cells(dt, m, in.container);
   return m;
+}
+
+struct DelaunayCache::Impl {
+  Delaunay dt;
+  std::vector<Delaunay::Vertex_handle> vh;  // by vertex index
+};
+
+DelaunayCache::DelaunayCache() = default;
+DelaunayCache::~DelaunayCache() = default;
+DelaunayCache::DelaunayCache(DelaunayCache&&) noexcept = default;
+DelaunayCache& DelaunayCache::operator=(DelaunayCache&&) noexcept = default;
+void DelaunayCache::clear() { impl_.reset(); }
+bool DelaunayCache::empty() const { return !impl_; }
+
+TetMesh DelaunayCache::triangulate(const MeshInput& in) {
+  impl_.reset();
+  TetMesh m;
+  mesh_vertices(in, m);
+  auto impl = std::make_unique<Impl>();
+  insert_vertices(impl->dt, m);
+  export_cells(impl->dt, m, in.container);
+  impl->vh.resize(m.vertex_count());
+  for (auto v = impl->dt.finite_vertices_begin(); v != impl->dt.finite_vertices_end(); ++v) impl->vh[v->info()] = v;
+  impl_ = std::move(impl);
+  return m;
+}
+
+bool DelaunayCache::try_moved(const MeshInput& in, TetMesh& out) {
+  if (!impl_) return false;
+  TetMesh m;
+  mesh_vertices(in, m);
+  if (m.vertex_count() != static_cast<int>(impl_->vh.size())) {
+    impl_.reset();
+    return false;
+  }
+  for (int i = 0; i < m.vertex_count(); ++i) impl_->vh[i]->set_point(Point(m.x[i].x, m.x[i].y, m.x[i].z));
+  if (!still_delaunay(impl_->dt)) {
+    impl_.reset();  // its points moved: of no use any more
+    return false;
+  }
+  export_cells(impl_->dt, m, in.container);
+  out = std::move(m);
+  return true;
 }
 
 }  // namespace dfmdem::fluid

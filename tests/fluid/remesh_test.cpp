@@ -262,3 +262,76 @@ TEST(FluidSolver, StaleFactorCgMatchesFreshFactorizationOnMovedMesh) {
     }
   }
 }
+
+namespace {
+std::vector<std::array<int, 4>> sorted_cells(const TetMesh& m) {
+  std::vector<std::array<int, 4>> k = m.cells;
+  for (auto& c : k) std::sort(c.begin(), c.end());
+  std::sort(k.begin(), k.end());
+  return k;
+}
+}  // namespace
+
+// DelaunayCache::try_moved accepts moved vertices exactly when a fresh CGAL
+// triangulation of the new points has the cells of the last one, and then
+// returns that mesh: checked for the box and the cylinder (whose lattices of
+// virtual vertices make many in-sphere tests degenerate, decided by CGAL's
+// symbolic perturbation) over moves of 1e-9 to 0.1 mean radii.
+TEST(FluidMesh, MovedVerticesAreAcceptedExactlyWhenAFreshTriangulationAgrees) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  const Vec3 lo = pk.box.lo, hi = pk.box.hi, mid = (lo + hi) * 0.5;
+  const double rc = 0.5 * std::min(hi.x - lo.x, hi.y - lo.y);
+  // Cylinder: the coarse inside the inscribed cylinder.
+  std::vector<Vec3> cx;
+  std::vector<double> cr;
+  for (std::size_t i = 0; i < pk.coarse_x.size(); ++i) {
+    if (std::hypot(pk.coarse_x[i].x - mid.x, pk.coarse_x[i].y - mid.y) < rc - pk.coarse_r[i]) {
+      cx.push_back(pk.coarse_x[i]);
+      cr.push_back(pk.coarse_r[i]);
+    }
+  }
+  struct Case {
+    const char* name;
+    Container container;
+    const std::vector<Vec3>* x;
+    const std::vector<double>* r;
+  };
+  const Case cases[] = {{"box", pk.box, &pk.coarse_x, &pk.coarse_r},
+                        {"cylinder", Container::cylinder(mid.x, mid.y, rc, lo.z, hi.z), &cx, &cr}};
+  for (const Case& k : cases) {
+    double rmean = 0;
+    for (double r : *k.r) rmean += r / static_cast<double>(k.r->size());
+    MeshInput in;
+    in.container = k.container;
+    in.radii = k.r;
+    std::vector<Vec3> x = *k.x;
+    in.centres = &x;
+    DelaunayCache cache;
+    auto before = sorted_cells(cache.triangulate(in));
+    std::mt19937 rng(11);
+    std::normal_distribution<double> g(0.0, 1.0);
+    int accepted = 0, refused = 0;
+    // Each move from the last state; the small ones three times.
+    for (double amp : {1e-9, 1e-9, 1e-9, 1e-8, 1e-8, 1e-8, 1e-7, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1}) {
+      for (auto& p : x) p = p + Vec3{g(rng), g(rng), g(rng)} * (amp * rmean);
+      TetMesh moved;
+      const bool ok = cache.try_moved(in, moved);
+      const TetMesh fresh = triangulate(in);
+      const auto now = sorted_cells(fresh);
+      EXPECT_EQ(ok, now == before) << k.name << " amp " << amp;
+      if (ok) {
+        ++accepted;
+        EXPECT_EQ(moved.x, fresh.x) << k.name << " amp " << amp;
+        EXPECT_EQ(sorted_cells(moved), now) << k.name << " amp " << amp;
+        EXPECT_EQ(moved.face_count(), fresh.face_count()) << k.name << " amp " << amp;
+      } else {
+        ++refused;
+        EXPECT_TRUE(cache.empty());
+        cache.triangulate(in);
+      }
+      before = now;
+    }
+    EXPECT_GT(accepted, 2) << k.name;
+    EXPECT_GT(refused, 2) << k.name;
+  }
+}
