@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -465,7 +466,11 @@ double Generator::pack_skeleton_force_biased(std::vector<PackingRecord>& coarse)
   say(fmt::format("specimen: force-biased skeleton of {} coarse after {} iterations (at {:.1f} s): {} at radius scale "
                   "{:.5f}; the DEM growth goes on from there",
                   coarse.size(), fb.iterations, elapsed(), fb.reached ? "fits" : "jammed", fb.inner_scale));
-  return fb.inner_scale;
+  if (!(fb.inner_scale > 0))
+    throw std::runtime_error(fmt::format("{}: [specimen] the force-biased packing left two coarse spheres at one point "
+                                         "(radius scale {}); try another seed", sc_.file, fb.inner_scale));
+  // A loose skeleton may fit above full size: the engine starts at most at it.
+  return std::min(1.0, fb.inner_scale);
 }
 
 // At full size: lets the growth overlaps settle (no gravity, growth friction)

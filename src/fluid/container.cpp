@@ -29,18 +29,31 @@ namespace {
 struct SurfacePoints {
   std::vector<Vec3> lattice;      // may be dropped near projections
   std::vector<Vec3> keep;         // always kept (edges, corners, projections)
+  std::vector<std::int64_t> keep_source;  // per keep point: -1 fixed, else 8 x centre + surface
+  void add_fixed(const Vec3& q) {
+    keep.push_back(q);
+    keep_source.push_back(-1);
+  }
+  void add_projection(const Vec3& q, std::size_t centre, int surface) {
+    keep.push_back(q);
+    keep_source.push_back(8 * static_cast<std::int64_t>(centre) + surface);
+  }
 };
 
-void filter_and_append(SurfacePoints& s, double spacing, std::vector<Vec3>& out) {
+void filter_and_append(SurfacePoints& s, double spacing, std::vector<Vec3>& out, std::vector<std::int64_t>& src) {
   const double min_d2 = 0.16 * spacing * spacing;
   for (const Vec3& q : s.lattice) {
     bool near = false;
     for (const Vec3& k : s.keep) {
       if (norm2(q - k) < min_d2) { near = true; break; }
     }
-    if (!near) out.push_back(q);
+    if (!near) {
+      out.push_back(q);
+      src.push_back(-1);
+    }
   }
   out.insert(out.end(), s.keep.begin(), s.keep.end());
+  src.insert(src.end(), s.keep_source.begin(), s.keep_source.end());
 }
 
 int divisions(double length, double spacing) {
@@ -52,7 +65,7 @@ bool projected(const std::vector<double>* radii, std::size_t i, const VirtualVer
 }
 
 void box_virtuals(const Container& c, const std::vector<Vec3>& centres, const std::vector<double>* radii,
-                  const VirtualVertexOptions& o, std::vector<Vec3>& out) {
+                  const VirtualVertexOptions& o, std::vector<Vec3>& out, std::vector<std::int64_t>& src) {
   // Each face: fixed axis a (0, 1, 2) at side lo/hi; u, v the other axes.
   for (int a = 0; a < 3; ++a) {
     const int u = (a + 1) % 3, v = (a + 2) % 3;
@@ -68,7 +81,7 @@ void box_virtuals(const Container& c, const std::vector<Vec3>& centres, const st
           q[u] = c.lo[u] + (c.hi[u] - c.lo[u]) * i / nu;
           q[v] = c.lo[v] + (c.hi[v] - c.lo[v]) * j / nv;
           const bool edge = i == 0 || j == 0 || i == nu || j == nv;
-          (edge ? s.keep : s.lattice).push_back(q);
+          if (edge) s.add_fixed(q); else s.lattice.push_back(q);
         }
       }
       const double margin = 0.25 * o.spacing;  // projections keep off the edges
@@ -79,15 +92,15 @@ void box_virtuals(const Container& c, const std::vector<Vec3>& centres, const st
         q[a] = w;
         if (q[u] < c.lo[u] + margin || q[u] > c.hi[u] - margin) continue;
         if (q[v] < c.lo[v] + margin || q[v] > c.hi[v] - margin) continue;
-        s.keep.push_back(q);
+        s.add_projection(q, n, 2 * a + side);
       }
-      filter_and_append(s, o.spacing, out);
+      filter_and_append(s, o.spacing, out, src);
     }
   }
 }
 
 void cylinder_virtuals(const Container& c, const std::vector<Vec3>& centres, const std::vector<double>* radii,
-                       const VirtualVertexOptions& o, std::vector<Vec3>& out) {
+                       const VirtualVertexOptions& o, std::vector<Vec3>& out, std::vector<std::int64_t>& src) {
   const double R = c.radius, cx = c.axis_xy.x, cy = c.axis_xy.y;
   const int nt = std::max(8, divisions(2 * std::numbers::pi * R, o.spacing));
   const int nz = divisions(c.height(), o.spacing);
@@ -98,7 +111,7 @@ void cylinder_virtuals(const Container& c, const std::vector<Vec3>& centres, con
     for (int i = 0; i < nt; ++i) {
       const double t = 2 * std::numbers::pi * i / nt;
       const Vec3 q{cx + R * std::cos(t), cy + R * std::sin(t), z};
-      (k == 0 || k == nz ? lat.keep : lat.lattice).push_back(q);
+      if (k == 0 || k == nz) lat.add_fixed(q); else lat.lattice.push_back(q);
     }
   }
   const double margin = 0.25 * o.spacing;
@@ -107,9 +120,9 @@ void cylinder_virtuals(const Container& c, const std::vector<Vec3>& centres, con
     const double dx = p.x - cx, dy = p.y - cy, rho = std::hypot(dx, dy);
     if (!projected(radii, n, o) || rho < 1e-12 || R - rho > o.projection_distance) continue;
     if (p.z < c.lo.z + margin || p.z > c.hi.z - margin) continue;
-    lat.keep.push_back({cx + R * dx / rho, cy + R * dy / rho, p.z});
+    lat.add_projection({cx + R * dx / rho, cy + R * dy / rho, p.z}, n, 0);
   }
-  filter_and_append(lat, o.spacing, out);
+  filter_and_append(lat, o.spacing, out, src);
   // Discs: square lattice inside R - 0.5 spacing, plus projections.
   for (int side = 0; side < 2; ++side) {
     const double z = side == 0 ? c.lo.z : c.hi.z;
@@ -125,9 +138,9 @@ void cylinder_virtuals(const Container& c, const std::vector<Vec3>& centres, con
       const Vec3& p = centres[n];
       if (!projected(radii, n, o) || std::abs(p.z - z) > o.projection_distance) continue;
       if (std::hypot(p.x - cx, p.y - cy) > R - margin) continue;
-      s.keep.push_back({p.x, p.y, z});
+      s.add_projection({p.x, p.y, z}, n, 1 + side);
     }
-    filter_and_append(s, o.spacing, out);
+    filter_and_append(s, o.spacing, out, src);
   }
 }
 
@@ -147,19 +160,24 @@ struct Vec3Eq {
 }  // namespace
 
 std::vector<Vec3> virtual_vertices(const Container& c, const std::vector<Vec3>& centres,
-                                   const std::vector<double>* radii, const VirtualVertexOptions& opt) {
+                                   const std::vector<double>* radii, const VirtualVertexOptions& opt,
+                                   std::vector<std::int64_t>* sources) {
   std::vector<Vec3> raw;
+  std::vector<std::int64_t> raw_src;
   if (c.shape == Container::Shape::Box) {
-    box_virtuals(c, centres, radii, opt, raw);
+    box_virtuals(c, centres, radii, opt, raw, raw_src);
   } else {
-    cylinder_virtuals(c, centres, radii, opt, raw);
+    cylinder_virtuals(c, centres, radii, opt, raw, raw_src);
   }
   // Remove duplicates (edges and corners are shared by two or three faces).
   std::unordered_set<Vec3, Vec3Hash, Vec3Eq> seen;
   std::vector<Vec3> out;
   out.reserve(raw.size());
-  for (const Vec3& q : raw) {
-    if (seen.insert(q).second) out.push_back(q);
+  if (sources) sources->clear();
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    if (!seen.insert(raw[k]).second) continue;
+    out.push_back(raw[k]);
+    if (sources) sources->push_back(raw_src[k]);
   }
   return out;
 }

@@ -77,9 +77,12 @@ struct VirtualVertexOptions {
 // lattice of the given spacing (corners and edges included, no duplicates)
 // plus the projections of the nearby centres; lattice points closer than
 // 0.4 spacing to a projection are dropped to avoid slivers.
-// radii may be null (every centre is projected).
+// radii may be null (every centre is projected). sources, when given,
+// receives what each vertex is: -1 a fixed lattice point, else 8 x the index
+// of the centre projected + the surface (0-5) it was projected on.
 std::vector<Vec3> virtual_vertices(const Container& c, const std::vector<Vec3>& centres,
-                                   const std::vector<double>* radii, const VirtualVertexOptions& opt);
+                                   const std::vector<double>* radii, const VirtualVertexOptions& opt,
+                                   std::vector<std::int64_t>* sources = nullptr);
 
 // Surface of a hull triangle (a, b, c), from the container geometry: Top or
 // Bottom when all three corners lie on that plane (tolerance tol [m]), else Side.

@@ -6,6 +6,8 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 
@@ -24,7 +26,7 @@ using Point = K::Point_3;
 
 namespace {
 // The vertex arrays of the mesh of `in`: particles, then virtual vertices.
-void mesh_vertices(const MeshInput& in, TetMesh& m) {
+void mesh_vertices(const MeshInput& in, TetMesh& m, std::vector<std::int64_t>* sources = nullptr) {
   const auto& centres = *in.centres;
   const std::size_t n = centres.size();
   m.x = centres;
@@ -51,7 +53,7 @@ void mesh_vertices(const MeshInput& in, TetMesh& m) {
     if (vo.spacing <= 0) vo.spacing = ref_r > 0 ? 2 * ref_r : in.container.height() / 10;
     if (vo.projection_distance <= 0) vo.projection_distance = 1.5 * vo.spacing;
     if (vo.min_projected_radius <= 0) vo.min_projected_radius = 0.5 * ref_r;
-    const std::vector<Vec3> virt = virtual_vertices(in.container, centres, &m.radius, vo);
+    const std::vector<Vec3> virt = virtual_vertices(in.container, centres, &m.radius, vo, sources);
     m.x.insert(m.x.end(), virt.begin(), virt.end());
     m.radius.insert(m.radius.end(), virt.size(), in.virtual_radius);
     m.particle.insert(m.particle.end(), virt.size(), -1);
@@ -128,6 +130,8 @@ TetMesh triangulate(const MeshInput& in) {
 struct DelaunayCache::Impl {
   Delaunay dt;
   std::vector<Delaunay::Vertex_handle> vh;  // by vertex index
+  int particle_vertices = 0;
+  std::vector<std::int64_t> sources;  // what each virtual vertex is (virtual_vertices)
 };
 
 DelaunayCache::DelaunayCache() = default;
@@ -140,11 +144,12 @@ bool DelaunayCache::empty() const { return !impl_; }
 TetMesh DelaunayCache::triangulate(const MeshInput& in) {
   impl_.reset();
   TetMesh m;
-  mesh_vertices(in, m);
   auto impl = std::make_unique<Impl>();
+  mesh_vertices(in, m, &impl->sources);
   insert_vertices(impl->dt, m);
   export_cells(impl->dt, m, in.container);
   impl->vh.resize(m.vertex_count());
+  impl->particle_vertices = m.particle_vertices;
   for (auto v = impl->dt.finite_vertices_begin(); v != impl->dt.finite_vertices_end(); ++v) impl->vh[v->info()] = v;
   impl_ = std::move(impl);
   return m;
@@ -153,12 +158,30 @@ TetMesh DelaunayCache::triangulate(const MeshInput& in) {
 bool DelaunayCache::try_moved(const MeshInput& in, TetMesh& out) {
   if (!impl_) return false;
   TetMesh m;
-  mesh_vertices(in, m);
-  if (m.vertex_count() != static_cast<int>(impl_->vh.size())) {
+  std::vector<std::int64_t> sources;
+  mesh_vertices(in, m, &sources);
+  // The same vertices, moved: as many particles, and each virtual vertex the
+  // same fixed point or the projection of the same centre on the same
+  // surface (otherwise a vertex may stand for another point, and the mesh fold).
+  if (m.vertex_count() != static_cast<int>(impl_->vh.size()) || m.particle_vertices != impl_->particle_vertices ||
+      sources != impl_->sources) {
     impl_.reset();
     return false;
   }
   for (int i = 0; i < m.vertex_count(); ++i) impl_->vh[i]->set_point(Point(m.x[i].x, m.x[i].y, m.x[i].z));
+  // The cells of a valid triangulation tile its hull once; all positive and
+  // the hull the box itself, they fill exactly its volume (a fold would
+  // cover some of it twice).
+  if (in.add_virtuals && in.container.shape == Container::Shape::Box) {
+    double v = 0;
+    for (auto c = impl_->dt.finite_cells_begin(); c != impl_->dt.finite_cells_end(); ++c)
+      v += CGAL::to_double(impl_->dt.tetrahedron(c).volume());
+    const Vec3 e = in.container.hi - in.container.lo;
+    if (std::abs(v - e.x * e.y * e.z) > 1e-9 * e.x * e.y * e.z) {
+      impl_.reset();
+      return false;
+    }
+  }
   if (!still_delaunay(impl_->dt)) {
     impl_.reset();  // its points moved: of no use any more
     return false;

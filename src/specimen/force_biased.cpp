@@ -140,6 +140,7 @@ ForceBiasedResult pack_force_biased(const ContainerSpec& box, std::vector<Packin
 
   build_pairs(res.outer_scale, skin);
   double s_out = res.outer_scale;
+  const auto every = static_cast<std::uint64_t>(std::max(0.0, opt.progress_every));  // 0: never
   std::uint64_t it = 0;
   for (;; ++it) {
     // Pushes at the outer radii; the inner scale of the positions as they are.
@@ -150,9 +151,12 @@ ForceBiasedResult pack_force_biased(const ContainerSpec& box, std::vector<Packin
       const double d = norm(e), sum = r[p.i] + r[p.j];
       s_pairs = std::min(s_pairs, d / sum);
       const double ov = s_out * sum - d;
-      if (ov <= 0 || d <= 0) continue;
+      if (ov <= 0) continue;
       const double wi = r3[p.j] / (r3[p.i] + r3[p.j]);  // the smaller sphere moves more
-      const Vec3 push = (opt.relaxation * ov / d) * e;
+      // Coincident centres (two spheres clamped into one corner): apart along
+      // a direction fixed by the pair, so that they separate deterministically.
+      const Vec3 dir = d > 0 ? e : Vec3{std::cos(0.7 * p.i + 1.3 * p.j), std::sin(0.7 * p.i + 1.3 * p.j), 0.5};
+      const Vec3 push = (opt.relaxation * ov / (d > 0 ? d : norm(dir))) * dir;
       dx[p.i] -= wi * push;
       dx[p.j] += (1 - wi) * push;
     }
@@ -163,8 +167,7 @@ ForceBiasedResult pack_force_biased(const ContainerSpec& box, std::vector<Packin
     res.iterations = it;
     if (s_in >= opt.target_scale) break;            // the spheres fit at the target scale
     if (s_in >= s_out || it >= opt.max_iterations) break;  // jammed: nothing overlaps at the outer radii
-    if (progress && opt.progress_every > 0 && it > 0 && it % static_cast<std::uint64_t>(opt.progress_every) == 0)
-      progress(res);
+    if (progress && every > 0 && it > 0 && it % every == 0) progress(res);
     double moved2 = 0;
     for (std::size_t i = 0; i < n; ++i) {
       x[i] += dx[i];

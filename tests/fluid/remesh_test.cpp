@@ -276,7 +276,8 @@ std::vector<std::array<int, 4>> sorted_cells(const TetMesh& m) {
 // triangulation of the new points has the cells of the last one, and then
 // returns that mesh: checked for the box and the cylinder (whose lattices of
 // virtual vertices make many in-sphere tests degenerate, decided by CGAL's
-// symbolic perturbation) over moves of 1e-9 to 0.1 mean radii.
+// symbolic perturbation) over moves of 1e-9 to 0.1 mean radii; two particles
+// that trade places are refused.
 TEST(FluidMesh, MovedVerticesAreAcceptedExactlyWhenAFreshTriangulationAgrees) {
   const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
   const Vec3 lo = pk.box.lo, hi = pk.box.hi, mid = (lo + hi) * 0.5;
@@ -333,5 +334,10 @@ TEST(FluidMesh, MovedVerticesAreAcceptedExactlyWhenAFreshTriangulationAgrees) {
     }
     EXPECT_GT(accepted, 2) << k.name;
     EXPECT_GT(refused, 2) << k.name;
+    // Two particles trading places: the same point set, other vertices.
+    cache.triangulate(in);
+    std::swap(x.front(), x.back());
+    TetMesh swapped;
+    EXPECT_FALSE(cache.try_moved(in, swapped)) << k.name;
   }
 }

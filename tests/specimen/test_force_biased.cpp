@@ -90,4 +90,22 @@ TEST(ForceBiased, SameInputSamePacking) {
 }
 
 }  // namespace
+// Coincident centres (e.g. two spheres clamped into one corner) are pushed
+// apart along a fixed direction instead of staying stuck: eight spheres at
+// one point of a roomy box fit at full size.
+TEST(ForceBiased, CoincidentCentresSeparate) {
+  ContainerSpec box;
+  box.shape = ContainerSpec::Shape::Box;
+  box.size = {0.01, 0.01, 0.01};
+  std::vector<PackingRecord> s(8);
+  for (auto& q : s) {
+    q.r = 0.001;
+    q.x = {0.005, 0.005, 0.005};
+  }
+  const ForceBiasedResult r = pack_force_biased(box, s, fast_options());
+  EXPECT_TRUE(r.reached);
+  EXPECT_GE(inner_scale_brute_force(box, s), 1.0);
+  EXPECT_LT(r.iterations, 100000u);
+}
+
 }  // namespace dfmdem
