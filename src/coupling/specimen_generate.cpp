@@ -81,6 +81,12 @@ class Generator {
   void grow_attempt(double n0);
   double settle_overlaps();
   double pack_skeleton_force_biased(std::vector<PackingRecord>& coarse);
+  // skeleton-first and force-biased: the coarse skeleton forms alone, the
+  // fines are placed in its pores afterwards.
+  bool skeleton_first() const {
+    return sp_.grow_order == SpecimenSpec::GrowOrder::SkeletonFirst ||
+           sp_.grow_order == SpecimenSpec::GrowOrder::ForceBiased;
+  }
   void insert_fines(std::vector<PackingRecord> fines);
   void relax(const std::string& phase, std::uint64_t min_steps, bool quenched = false);
   std::size_t set_damping_touching(double zeta);  // returns the free particles without contact
@@ -250,9 +256,7 @@ double Generator::grow(int kind, double rate, std::uint64_t window) {
     step(kCheck);
     st_.steps_grow += kCheck;
     // skeleton-first: the fines grow in a settled skeleton; only their own contacts pause them.
-    const bool fines_alone = sp_.grow_order == SpecimenSpec::GrowOrder::SkeletonFirst ||
-                             sp_.grow_order == SpecimenSpec::GrowOrder::ForceBiased;
-    const OverlapStats ov = overlap_stats(e_, fines_alone ? kind : -1);
+    const OverlapStats ov = overlap_stats(e_, skeleton_first() ? kind : -1);
     if (ov.max_rel < sp_.grow_overlap) {
       const double s_new = std::min(1.0, s * (1.0 + rate * kCheck));
       e_.scale_radii(s_new / s, kind);
@@ -371,7 +375,7 @@ void Generator::grow_attempt(double n0) {
   const double phi = vs / V;
   // skeleton-first, force-biased: the fines wait outside the engine until the skeleton has formed.
   const bool force_biased = sp_.grow_order == SpecimenSpec::GrowOrder::ForceBiased;
-  const bool skeleton = force_biased || sp_.grow_order == SpecimenSpec::GrowOrder::SkeletonFirst;
+  const bool skeleton = skeleton_first();
   std::vector<PackingRecord> fines;
   if (skeleton) {
     std::vector<PackingRecord> coarse;

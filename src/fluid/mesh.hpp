@@ -116,15 +116,16 @@ class DelaunayCache {
   // As triangulate(in), and keeps the triangulation.
   TetMesh triangulate(const MeshInput& in);
   // The vertices of `in` (virtual ones included) moved into the kept
-  // triangulation: when they are as many as before, every finite cell stays
-  // positively oriented and every face passes CGAL's in-sphere test with its
-  // symbolic perturbation (the hull faces included: the hull stays convex),
-  // the kept triangulation is the Delaunay triangulation of the new points,
-  // the one triangulate(in) would build (cell order aside); then `out` is
-  // that mesh and the result true. Otherwise false, `out` untouched, and the
-  // cache empty until the next triangulate.
+  // triangulation: when they are the same vertices (as many particles; each
+  // virtual one the same lattice point or the same centre's projection on
+  // the same surface), every finite cell stays positively oriented, in a box
+  // the cells fill exactly its volume, and every face passes CGAL's in-sphere
+  // test with its symbolic perturbation (the hull faces included: the hull
+  // stays convex), the kept triangulation is the Delaunay triangulation of
+  // the new points, the one triangulate(in) would build (cell order aside);
+  // then `out` is that mesh and the result true. Otherwise false, `out`
+  // untouched, and the cache empty until the next triangulate.
   bool try_moved(const MeshInput& in, TetMesh& out);
-  void clear();
   bool empty() const;
 
  private:

@@ -138,7 +138,6 @@ DelaunayCache::DelaunayCache() = default;
 DelaunayCache::~DelaunayCache() = default;
 DelaunayCache::DelaunayCache(DelaunayCache&&) noexcept = default;
 DelaunayCache& DelaunayCache::operator=(DelaunayCache&&) noexcept = default;
-void DelaunayCache::clear() { impl_.reset(); }
 bool DelaunayCache::empty() const { return !impl_; }
 
 TetMesh DelaunayCache::triangulate(const MeshInput& in) {

@@ -140,7 +140,6 @@ ForceBiasedResult pack_force_biased(const ContainerSpec& box, std::vector<Packin
 
   build_pairs(res.outer_scale, skin);
   double s_out = res.outer_scale;
-  const auto every = static_cast<std::uint64_t>(std::max(0.0, opt.progress_every));  // 0: never
   std::uint64_t it = 0;
   for (;; ++it) {
     // Pushes at the outer radii; the inner scale of the positions as they are.
@@ -167,7 +166,7 @@ ForceBiasedResult pack_force_biased(const ContainerSpec& box, std::vector<Packin
     res.iterations = it;
     if (s_in >= opt.target_scale) break;            // the spheres fit at the target scale
     if (s_in >= s_out || it >= opt.max_iterations) break;  // jammed: nothing overlaps at the outer radii
-    if (progress && every > 0 && it > 0 && it % every == 0) progress(res);
+    if (progress && opt.progress_every > 0 && it > 0 && it % opt.progress_every == 0) progress(res);
     double moved2 = 0;
     for (std::size_t i = 0; i < n; ++i) {
       x[i] += dx[i];

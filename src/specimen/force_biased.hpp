@@ -28,7 +28,7 @@ struct ForceBiasedOptions {
   double relaxation = 0.5;        // share of each pair's outer overlap removed per iteration [-]
   double target_scale = 1.0;      // done as soon as the inner scale reaches this [-]
   std::uint64_t max_iterations = 20'000'000;
-  double progress_every = 0;      // call `progress` every this many iterations (0: never)
+  std::uint64_t progress_every = 0;  // call `progress` every this many iterations (0: never)
 };
 
 struct ForceBiasedResult {
