@@ -10,6 +10,8 @@ namespace dfmdem {
 
 namespace {
 
+constexpr double kMaxLg = 37.0;
+
 template <bool kCap>
 void drag_loop(std::size_t n, const DragBatch& in, double* __restrict fx, double* __restrict fy,
                double* __restrict fz, double* __restrict re) {
@@ -28,10 +30,15 @@ void drag_loop(std::size_t n, const DragBatch& in, double* __restrict fx, double
     const double speed = std::sqrt(w2);
     const double root = 0.63 * std::sqrt(speed) + c0[j];
     const double r = k[j] * speed;
-    const double lg = 1.5 - std::log10(r);
+    // |lg| <= 37 keeps the inner exp above -700: beyond it the vector exp
+    // takes its slow scalar path (resting fines, Re ~ 1e-147), while
+    // exp(-0.5 * 37^2) ~ 1e-297 already leaves phi_factor exactly phi^-3.7.
+    const double lg = std::clamp(1.5 - std::log10(r), -kMaxLg, kMaxLg);
     const double phi_factor = phi_37[j] * std::exp(0.65 * std::exp(-0.5 * lg * lg) * ln_phi[j]);
     double s = coef[j] * root * root * phi_factor;
-    if constexpr (kCap) s = std::min(s, s_max[j]);
+    // A select of values, not std::min: its reference result (an address
+    // chosen per lane) kept GCC 12 from vectorising the capped loop (3x slower).
+    if constexpr (kCap) s = s < s_max[j] ? s : s_max[j];
     fx[j] = s * wx[j];
     fy[j] = s * wy[j];
     fz[j] = s * wz[j];

@@ -128,6 +128,26 @@ TEST(DragKernel, MatchesTheScalarLaw) {
       EXPECT_LE(norm(Vec3{fx[j], fy[j], fz[j]} - f), 1e-12 * scale + 1e-300) << "case " << j << " |F| " << scale;
       EXPECT_NEAR(re[j], expect[j].reynolds, 1e-12 * expect[j].reynolds + 1e-100) << j;  // w = 0: Re ~ 1e-149
     }
+    // The capped loop (the one runs use) over the same lanes: a cap above
+    // every coefficient leaves the forces bit for bit; a cap at half of each
+    // lane's coefficient halves them.
+    std::vector<double> none(n, 1e300), half(n), gx(n), gy(n), gz(n), gre(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const double w = std::sqrt(wx[j] * wx[j] + wy[j] * wy[j] + wz[j] * wz[j]);
+      half[j] = w > 0 ? 0.5 * norm(expect[j].force) / w : 1e300;
+    }
+    drag_forces(n, {wx.data(), wy.data(), wz.data(), k.data(), c0.data(), coef.data(), lp.data(), p37.data(), none.data()},
+                gx.data(), gy.data(), gz.data(), gre.data());
+    for (std::size_t j = 0; j < n; ++j) {
+      EXPECT_EQ(gx[j], fx[j]) << j;
+      EXPECT_EQ(gz[j], fz[j]) << j;
+    }
+    drag_forces(n, {wx.data(), wy.data(), wz.data(), k.data(), c0.data(), coef.data(), lp.data(), p37.data(), half.data()},
+                gx.data(), gy.data(), gz.data(), gre.data());
+    for (std::size_t j = 0; j < n; ++j) {
+      const Vec3 f = expect[j].force;
+      EXPECT_LE(norm(Vec3{gx[j], gy[j], gz[j]} - 0.5 * f), 1e-12 * norm(f) + 1e-300) << "capped case " << j;
+    }
   }
 }
 
