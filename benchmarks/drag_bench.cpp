@@ -33,6 +33,9 @@ void BM_DragKernel(benchmark::State& state) {
   for (auto _ : state) {
     dfmdem::drag_forces(n, in, fx.data(), fy.data(), fz.data(), re.data());
     benchmark::DoNotOptimize(fx.data());
+    benchmark::DoNotOptimize(fy.data());
+    benchmark::DoNotOptimize(fz.data());
+    benchmark::DoNotOptimize(re.data());
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));

@@ -129,24 +129,28 @@ TEST(DragKernel, MatchesTheScalarLaw) {
       EXPECT_NEAR(re[j], expect[j].reynolds, 1e-12 * expect[j].reynolds + 1e-100) << j;  // w = 0: Re ~ 1e-149
     }
     // The capped loop (the one runs use) over the same lanes: a cap above
-    // every coefficient leaves the forces bit for bit; a cap at half of each
-    // lane's coefficient halves them.
-    std::vector<double> none(n, 1e300), half(n), gx(n), gy(n), gz(n), gre(n);
+    // every coefficient leaves the uncapped loop's forces (to round-off: the
+    // two loops may be vectorised differently); caps that bind on even lanes
+    // (half of the lane's coefficient) and not on odd ones (4x) halve the
+    // even lanes' forces and leave the odd ones, side by side in one vector.
+    std::vector<double> none(n, 1e300), mixed(n), gx(n), gy(n), gz(n), gre(n);
     for (std::size_t j = 0; j < n; ++j) {
       const double w = std::sqrt(wx[j] * wx[j] + wy[j] * wy[j] + wz[j] * wz[j]);
-      half[j] = w > 0 ? 0.5 * norm(expect[j].force) / w : 1e300;
+      mixed[j] = w > 0 ? (j % 2 == 0 ? 0.5 : 4.0) * norm(expect[j].force) / w : 1e300;
     }
     drag_forces(n, {wx.data(), wy.data(), wz.data(), k.data(), c0.data(), coef.data(), lp.data(), p37.data(), none.data()},
                 gx.data(), gy.data(), gz.data(), gre.data());
     for (std::size_t j = 0; j < n; ++j) {
-      EXPECT_EQ(gx[j], fx[j]) << j;
-      EXPECT_EQ(gz[j], fz[j]) << j;
+      const double scale = norm(Vec3{fx[j], fy[j], fz[j]});
+      EXPECT_LE(norm(Vec3{gx[j] - fx[j], gy[j] - fy[j], gz[j] - fz[j]}), 4e-16 * scale + 1e-300) << j;
+      EXPECT_NEAR(gre[j], re[j], 4e-16 * re[j]) << j;
     }
-    drag_forces(n, {wx.data(), wy.data(), wz.data(), k.data(), c0.data(), coef.data(), lp.data(), p37.data(), half.data()},
+    drag_forces(n, {wx.data(), wy.data(), wz.data(), k.data(), c0.data(), coef.data(), lp.data(), p37.data(), mixed.data()},
                 gx.data(), gy.data(), gz.data(), gre.data());
     for (std::size_t j = 0; j < n; ++j) {
       const Vec3 f = expect[j].force;
-      EXPECT_LE(norm(Vec3{gx[j], gy[j], gz[j]} - 0.5 * f), 1e-12 * norm(f) + 1e-300) << "capped case " << j;
+      const double share = j % 2 == 0 ? 0.5 : 1.0;
+      EXPECT_LE(norm(Vec3{gx[j], gy[j], gz[j]} - share * f), 1e-12 * norm(f) + 1e-300) << "capped case " << j;
     }
   }
 }
