@@ -649,7 +649,7 @@ Specimen Generator::file_method() {
     }
   }
   build_engine(recs, 1.0, false);
-  st_.porosity_target = sp_.porosity;
+  st_.porosity_target = sp_.porosity_as_loaded ? measure_specimen(e_, sc_.container, 1).porosity : sp_.porosity;
   e_.settings.gravity = sp_.gravity ? sc_.dem.gravity : Vec3{0, 0, 0};
   if (sp_.relax_loaded) {  // the file holds no tangential springs: relax to equilibrium
     set_materials(-1, true);

@@ -36,7 +36,9 @@ JsonObject specimen_summary(const SpecimenScenario& sc, const Specimen& s, const
       {"porosity", r.porosity},
       {"porosity_initial", r.porosity},
       {"porosity_target", st.porosity_target},
-      {"porosity_requested", sc.specimen.densest ? std::string("densest") : fmt::format("{}", sc.specimen.porosity)},
+      {"porosity_requested", sc.specimen.densest              ? std::string("densest")
+                             : sc.specimen.porosity_as_loaded ? std::string("as loaded")
+                                                              : fmt::format("{}", sc.specimen.porosity)},
       {"porosity_tolerance", sc.specimen.porosity_tolerance},
       {"porosity_below_top", r.porosity_below_top},
       {"specimen_height", r.height},
@@ -125,6 +127,8 @@ std::string format_report(const SpecimenScenario& sc, const Specimen& s, const S
   std::string requested;
   if (sc.specimen.densest)
     requested = fmt::format(", the densest reached; {} attempts jammed", s.stats.attempts);
+  else if (sc.specimen.porosity_as_loaded)
+    requested = ": as loaded";
   else if (sc.specimen.porosity_tolerance > 0)
     requested = fmt::format(", asked {:.4f} + up to {:.4f}; {} attempts jammed", sc.specimen.porosity,
                             sc.specimen.porosity_tolerance, s.stats.attempts);

@@ -91,9 +91,12 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
            : method == "file"    ? SpecimenSpec::Method::File : SpecimenSpec::Method::Grow;
   if (s.is_text("porosity") && s.text("porosity", "", "") == "densest") {
     p.densest = true;
+  } else if (p.method == SpecimenSpec::Method::File && !s.has("porosity")) {
+    p.porosity_as_loaded = true;  // a loaded packing has the porosity it has
   } else {
     p.porosity = s.number_required("porosity", "-", 0.05, 0.95,
-        "target porosity n0 = void / container volume, or \"densest\"");
+        "target porosity n0 = void / container volume, or \"densest\" (method = \"file\": optional, "
+        "the loaded packing's)");
     p.porosity_tolerance = s.number("porosity_tolerance", 0.0, "-", 0.0, 0.05,
         "grow: when the growth jams short of porosity, retry at the jam + 0.005 (force-biased: + 0.001) up to "
         "porosity + porosity_tolerance, and report the porosity reached (0: the target or an error)");

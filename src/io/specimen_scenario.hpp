@@ -36,6 +36,7 @@ struct SpecimenSpec {
   Method method = Method::Grow;
   double porosity = 0.4;       // target n0 = void / container volume [-]
   bool densest = false;        // porosity = "densest": the densest the generator reaches
+  bool porosity_as_loaded = false;  // method "file" without a porosity: the target is the loaded packing's
   double porosity_tolerance = 0;  // grow: after a jam, retry up to porosity + this (0: the target exactly) [-]
   std::string packing;         // method "file": packing to load (path as given, resolved)
   bool relax_loaded = true;    // method "file": relax the loaded packing to equilibrium (false: keep it as read)

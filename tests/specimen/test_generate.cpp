@@ -326,6 +326,20 @@ TEST(Generate, FileMethodLoadsAPackingUnchanged) {
     EXPECT_EQ(l.engine.particles.kind[i], recs[k].kind);
   }
   EXPECT_NEAR(test::check_specimen(l, sf).porosity, test::check_specimen(s, sc).porosity, 1e-9);
+  // Without a porosity key the target is the loaded packing's own porosity.
+  const SpecimenScenario sn =
+      test::scenario_from(replaced(replaced(text, "porosity = 0.42\n", ""), "method = \"file\"", "method = \"file\"\nrelax = false"));
+  EXPECT_TRUE(sn.specimen.porosity_as_loaded);
+  const Specimen n = generate_specimen(sn);
+  EXPECT_NEAR(n.stats.porosity_target, test::check_specimen(n, sn).porosity, 1e-12);
+  EXPECT_NEAR(n.stats.porosity_target, test::check_specimen(s, sc).porosity, 1e-9);
+  // Other methods still require it, naming the key.
+  try {
+    test::scenario_from(replaced(replaced(kSmallCylinder, "height = \"15 mm\"", "height = \"8 mm\""), "porosity = 0.42\n", ""));
+    ADD_FAILURE() << "a grow scenario without porosity was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("specimen.porosity"), std::string::npos) << e.what();
+  }
   // Relaxed (default): the tangential springs the file cannot hold build up
   // again; equilibrium after small displacements.
   const Specimen m = generate_specimen(test::scenario_from(text));
