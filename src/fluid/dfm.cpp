@@ -15,7 +15,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-DfmFluid::DfmFluid(DfmSetup setup) : setup_(std::move(setup)), solver_(setup_.options.backend) {}
+DfmFluid::DfmFluid(DfmSetup setup) : setup_(std::move(setup)), solver_(setup_.options.backend) {
+  solver_.carry_orderings_above = setup_.options.carry_orderings_above;
+}
 
 void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& vr, const std::vector<Vec3>& fx,
                        const std::vector<double>& fr) {
@@ -72,7 +74,9 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
       const auto& v = fresh.cells[c];
       new_centroids[c] = (fresh.x[v[0]] + fresh.x[v[1]] + fresh.x[v[2]] + fresh.x[v[3]]) * 0.25;
     }
-    p_ = transfer_pressure(mesh_, cells_, p_old, new_centroids, setup_.options.transfer);
+    std::vector<int> old_cell;  // of each new cell: the old cell the state came from
+    p_ = transfer_pressure(mesh_, cells_, p_old, new_centroids, setup_.options.transfer, &old_cell);
+    solver_.carry_ordering(old_cell);  // the next pattern's unknowns in the old order
     mesh_ = std::move(fresh);
     order_kept_ = false;
     timings_.geometry = seconds_since(t0);
@@ -217,6 +221,7 @@ void DfmFluid::reset_solver() {
   PressureSolver fresh(setup_.options.backend);
   fresh.cg_tolerance = solver_.cg_tolerance;
   fresh.stale_factor_iterations = solver_.stale_factor_iterations;
+  fresh.carry_orderings_above = solver_.carry_orderings_above;
   solver_ = std::move(fresh);
 }
 

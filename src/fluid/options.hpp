@@ -41,6 +41,10 @@ struct FluidOptions {
   ForceModel force = ForceModel::Linear;
   Scheme scheme = Scheme::Implicit;
   LinearBackend backend = LinearBackend::Auto;
+  // Auto backend: meshes of more cells than this (up to 20,000) order a
+  // rebuild's new pattern by METIS and carry it over later rebuilds
+  // (PressureSolver::carry_orderings_above). Not a scenario key.
+  int carry_orderings_above = 6000;
   double explicit_safety = 0.9;              // explicit sub-step = safety x stability limit
   double virtual_radius_factor = 0.0;        // virtual vertex radius / mean coarse radius (0: no solid)
   bool fines_in_storage_change = true;       // fines hopping between cells count in dV_p/dt

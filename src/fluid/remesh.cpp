@@ -72,6 +72,7 @@ std::vector<double> transfer_pressure(const TetMesh& old_mesh, const CellGeometr
   if (rule == TransferRule::NearestCentroid) {
     const auto idx = nearest_centroids(old_cells.centroid, new_centroids);
     for (std::size_t i = 0; i < p.size(); ++i) p[i] = old_p[idx[i]];
+    if (hint) hint->assign(idx.begin(), idx.end());
     return p;
   }
   std::vector<int> local;

@@ -27,7 +27,8 @@ RemeshDecision remesh_needed(const RemeshPolicy& policy, int steps_since_build, 
 
 // Pressure of each new cell from the old mesh (at the current vertex
 // positions): the old cell containing the new centroid (walking, hint
-// updated) or the nearest old centroid.
+// updated) or the nearest old centroid. hint, when given: the walks' start
+// cells in (-1: none), the old cell each new cell took its pressure from out.
 std::vector<double> transfer_pressure(const TetMesh& old_mesh, const CellGeometry& old_cells,
                                       const std::vector<double>& old_p, const std::vector<Vec3>& new_centroids,
                                       TransferRule rule, std::vector<int>* hint = nullptr);

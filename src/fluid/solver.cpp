@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <dlfcn.h>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -39,6 +40,9 @@ constexpr double kStaleBalanceOverDirect = 10.0;
 constexpr double kMaxExplicitSubsteps = 1e7;
 // Auto: Eigen's simplicial LDL^T with AMD below, CHOLMOD above.
 constexpr int kCholmodAbove = 20000;
+// A carried order is dropped (METIS again at the next new pattern) once its
+// factor has this many times the nonzeros of the last METIS order's.
+constexpr double kCarriedFillLimit = 1.25;
 
 double balance(double in, double out, double storage) {
   const double scale = std::max({std::abs(in), std::abs(out), std::abs(storage), 1e-300});
@@ -57,10 +61,16 @@ struct PressureSolver::Impl {
   std::vector<int> off_pos;       // value index of face f's off-diagonal
   std::vector<double> factored;   // values of the last factorized matrix
   bool have_factor = false;
-  // Unknown of cell i is q[i] (identity today: the factorizations order the
-  // unknowns themselves; kept so that an external ordering can be plugged in).
+  // Unknown of cell i is q[i]: the identity when the factorization orders
+  // the unknowns itself, else a METIS or carried order (permuted).
   std::vector<int> q;
   bool permuted = false;
+  OrderOrigin origin = OrderOrigin::Factorization;
+  int carry_above = 6000;         // PressureSolver::carry_orderings_above
+  std::vector<int> carry_key;     // pending: per new cell, its old cell's unknown (-1: none)
+  bool had_pattern = false;
+  std::int64_t metis_nnz = 0;
+  bool refresh_order = false;
   Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_nat;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_amd;
@@ -79,8 +89,40 @@ struct PressureSolver::Impl {
 
   void build_pattern(const FlowNetwork& net) { build_pattern(net.cells, net.face_a, net.face_b); }
 
-  // Pattern of n cells and the interior faces (fa[f], fb[f]).
-  void build_pattern(int n, const std::vector<int>& fa, const std::vector<int>& fb) {
+  // METIS nested dissection of the pattern (CHOLMOD's call, postordered):
+  // the unknown of each cell.
+  std::vector<int> metis_order(int n, const std::vector<int>& fa, const std::vector<int>& fb) {
+    std::vector<Eigen::Triplet<double, int>> t;
+    t.reserve(n + fa.size());
+    for (int i = 0; i < n; ++i) t.emplace_back(i, i, 1.0);
+    for (std::size_t f = 0; f < fa.size(); ++f) t.emplace_back(std::max(fa[f], fb[f]), std::min(fa[f], fb[f]), 1.0);
+    SpMat P(n, n);
+    P.setFromTriplets(t.begin(), t.end());
+    P.makeCompressed();
+    const SpMat& Pc = P;
+    cholmod_sparse cs = Eigen::viewAsCholmod(Pc.selfadjointView<Eigen::Lower>());
+    std::vector<int> perm(n), order(n);
+    if (!cholmod_metis(&cs, nullptr, 0, 1, perm.data(), &cholmod.cholmod()))
+      throw std::runtime_error("pressure solve: METIS ordering failed");
+    for (int k = 0; k < n; ++k) order[perm[k]] = k;
+    return order;
+  }
+
+  // Unknowns ordered by the carried keys (cells without an old cell last;
+  // ties in cell order).
+  std::vector<int> carried_order(int n) const {
+    std::vector<int> cell(n), order(n);
+    for (int i = 0; i < n; ++i) cell[i] = i;
+    const auto key = [this](int i) { return carry_key[i] < 0 ? std::numeric_limits<int>::max() : carry_key[i]; };
+    std::stable_sort(cell.begin(), cell.end(), [&](int a, int b) { return key(a) < key(b); });
+    for (int k = 0; k < n; ++k) order[cell[k]] = k;
+    return order;
+  }
+
+  // Pattern of n cells and the interior faces (fa[f], fb[f]). given: a
+  // checkpoint's order (restore; empty: the factorization's own) and origin.
+  void build_pattern(int n, const std::vector<int>& fa, const std::vector<int>& fb,
+                     const std::vector<int>* given = nullptr, OrderOrigin given_origin = OrderOrigin::Factorization) {
     const double t0 = now();
     backend = requested;
     if (backend == LinearBackend::Auto) {
@@ -91,10 +133,35 @@ struct PressureSolver::Impl {
     face_b = fb;
     const int nf = static_cast<int>(fa.size());
     q.resize(n);
-    // A geometric nested dissection of the cell graph was tried here and
-    // filled more than CHOLMOD's METIS choice (docs/benchmarks.md).
-    permuted = false;
     for (int i = 0; i < n; ++i) q[i] = i;
+    // A rebuild's new pattern of a mid-sized mesh (carry_orderings_above):
+    // METIS, whose order later rebuilds carry over. (A geometric nested
+    // dissection of the cell graph was tried and filled more than METIS.)
+    permuted = false;
+    origin = OrderOrigin::Factorization;
+    if (given) {
+      if (!given->empty()) {
+        q = *given;
+        permuted = true;
+        origin = given_origin;
+      }
+    } else if (requested == LinearBackend::Auto && backend == LinearBackend::EigenLDLT && n > carry_above &&
+               had_pattern) {
+      if (static_cast<int>(carry_key.size()) == n && metis_nnz > 0 && !refresh_order) {
+        q = carried_order(n);
+        origin = OrderOrigin::Carried;
+      } else {
+        q = metis_order(n, fa, fb);
+        origin = OrderOrigin::Metis;
+        refresh_order = false;
+      }
+      permuted = true;
+    }
+    // These orders go to CHOLMOD's supernodal factorization: 2x Eigen's
+    // LDL^T on the same order of S3's mesh (docs/benchmarks.md).
+    if (permuted) backend = LinearBackend::Cholmod;
+    carry_key.clear();
+    had_pattern = true;
     std::vector<Eigen::Triplet<double, int>> t;
     t.reserve(n + nf);
     for (int i = 0; i < n; ++i) t.emplace_back(q[i], q[i], 1.0);
@@ -130,10 +197,11 @@ struct PressureSolver::Impl {
       c.nmethods = cholmod_nmethods0;
       c.method[0].ordering = cholmod_ordering0;
       c.postorder = cholmod_postorder0;
-      if (permuted) {
+      if (permuted) {  // the order is q's; CHOLMOD postorders it (same fill, larger supernodes)
+        c.supernodal = CHOLMOD_SUPERNODAL;
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_NATURAL;
-        c.postorder = 0;
+        c.postorder = 1;
       } else if (n > kCholmodAbove) {
         // Large 3D meshes: METIS always beats AMD here (1.16e9 vs 5.4e9
         // flops on the large packing's coarse mesh), so skip CHOLMOD's AMD trial.
@@ -142,6 +210,11 @@ struct PressureSolver::Impl {
       }
       cholmod.analyzePattern(A);
       ++analyses;
+      if (permuted) {  // how good is the order?
+        const auto nnz = static_cast<std::int64_t>(c.lnz);
+        if (origin == OrderOrigin::Metis) metis_nnz = nnz;
+        if (origin == OrderOrigin::Carried && nnz > kCarriedFillLimit * metis_nnz) refresh_order = true;
+      }
     } else if (backend == LinearBackend::EigenLDLT) {
       if (permuted) ldlt_nat.analyzePattern(A); else ldlt_amd.analyzePattern(A);
       ++analyses;
@@ -313,7 +386,24 @@ SolverState PressureSolver::export_state() const {
   s.direct_balance = m.direct_balance;
   s.analyses = m.analyses;
   s.factorizations = m.factorizations;
+  if (m.permuted) s.order = m.q;
+  s.order_origin = m.origin;
+  s.had_pattern = m.had_pattern;
+  s.metis_nnz = m.metis_nnz;
+  s.refresh_order = m.refresh_order;
+  s.carry_key = m.carry_key;
   return s;
+}
+
+void PressureSolver::carry_ordering(const std::vector<int>& old_cell_of_new) {
+  Impl& m = *impl_;
+  m.carry_key.clear();
+  if (!m.permuted) return;
+  m.carry_key.resize(old_cell_of_new.size());
+  for (std::size_t i = 0; i < old_cell_of_new.size(); ++i) {
+    const int c = old_cell_of_new[i];
+    m.carry_key[i] = c >= 0 && c < m.cells ? m.q[c] : -1;
+  }
 }
 
 void PressureSolver::restore(const SolverState& s) {
@@ -332,8 +422,20 @@ void PressureSolver::restore(const SolverState& s) {
   Impl& m = *fresh;
   m.tolerance = s.cg_tolerance;
   m.stale_iterations = s.stale_factor_iterations;
+  if (!s.order.empty()) {
+    if (static_cast<int>(s.order.size()) != s.cells || s.order_origin == OrderOrigin::Factorization)
+      fail("an order of " + std::to_string(s.order.size()) + " unknowns for a pattern of " + std::to_string(s.cells));
+    std::vector<char> seen(s.order.size(), 0);
+    for (int u : s.order) {
+      if (u < 0 || u >= s.cells || seen[u]) fail("the unknowns' order is not a permutation");
+      seen[u] = 1;
+    }
+  }
+  for (int k : s.carry_key)
+    if (k < -1 || k >= s.cells) fail("a carried order key out of range");
+  m.metis_nnz = s.metis_nnz;
   if (s.cells >= 0) {
-    m.build_pattern(s.cells, s.face_a, s.face_b);
+    m.build_pattern(s.cells, s.face_a, s.face_b, &s.order, s.order_origin);
     if (m.backend != s.backend) fail("the pattern resolves to another backend than the state's");
     if (s.have_factor) {
       if (s.factored.size() != static_cast<std::size_t>(m.A.nonZeros()))
@@ -345,6 +447,10 @@ void PressureSolver::restore(const SolverState& s) {
     }
     m.refactor_next = s.refactor_next;
   }
+  m.had_pattern = s.had_pattern;
+  m.metis_nnz = s.metis_nnz;
+  m.refresh_order = s.refresh_order;
+  m.carry_key = s.carry_key;  // after build_pattern (which uses up a pending key)
   m.direct_balance = s.direct_balance;
   m.analyses = s.analyses;
   m.factorizations = s.factorizations;
@@ -375,6 +481,7 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
   Impl& s = *impl_;
   s.tolerance = cg_tolerance;
   s.stale_iterations = stale_factor_iterations;
+  s.carry_above = carry_orderings_above;
   s.times = {};
   if (!s.same_topology(net)) s.build_pattern(net);
   std::vector<double> storage(net.cells);
@@ -421,6 +528,7 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
   Impl& s = *impl_;
   s.tolerance = cg_tolerance;
   s.stale_iterations = stale_factor_iterations;
+  s.carry_above = carry_orderings_above;
   s.times = {};
   if (!s.same_topology(net)) s.build_pattern(net);
   s.assemble(net, bc, nullptr);

@@ -10,6 +10,7 @@
 // - explicit_step: the thesis' mass form (M per cell, rho = M / V_p, p from
 //   the state equation, M += rho_upwind Q dt), automatic sub-stepping.
 // - steady: incompressible (beta = 0), needs a prescribed surface.
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -26,6 +27,13 @@ struct StepResult {
   int substeps = 1;          // explicit sub-steps
   int iterations = 0;        // CG iterations (0 for direct solves)
   bool refactorized = false; // a numeric factorization was computed in this call
+};
+
+// Where the order of the unknowns of the current pattern came from.
+enum class OrderOrigin : std::uint8_t {
+  Factorization = 0,  // the factorization's own (AMD or CHOLMOD's METIS inside the analysis)
+  Metis = 1,          // METIS on a rebuild's pattern (PressureSolver::carry_orderings_above)
+  Carried = 2,        // carried over a rebuild from the previous pattern's order
 };
 
 // What a checkpoint keeps of a PressureSolver: everything that steers its
@@ -46,6 +54,14 @@ struct SolverState {
   bool refactor_next = false;        // the stale-factor CG drifted: the next changed matrix is factorized
   double direct_balance = 0;         // mass-balance error of the last direct solve (the stale CG's bar)
   int analyses = 0, factorizations = 0;  // counters
+  // The unknowns' order (carry_ordering): the unknown of each cell (empty:
+  // the factorization's own), its origin, and what steers the next one.
+  std::vector<int> order;
+  OrderOrigin order_origin = OrderOrigin::Factorization;
+  bool had_pattern = false;        // a pattern was built before the current one
+  std::int64_t metis_nnz = 0;      // nnz(L) of the last METIS order (0: none)
+  bool refresh_order = false;      // the carried order filled too much: METIS at the next new pattern
+  std::vector<int> carry_key;      // given by carry_ordering, not yet used by a new pattern
 };
 
 class PressureSolver {
@@ -73,6 +89,21 @@ class PressureSolver {
   // the last direct solve's; otherwise, or when it does not converge (or
   // needed more than 3/4 of them last time), refactorize. 0: always refactorize.
   int stale_factor_iterations = 20;
+  // Auto backend, patterns of more cells than this but few enough for
+  // Eigen's LDL^T (20,000): the first new pattern after the first one (a
+  // rebuild that changed the topology) is ordered by METIS, and later ones
+  // carry that order over (each new cell takes the place of the old cell
+  // named by carry_ordering) while their factor has at most 1.25x the
+  // nonzeros of the last METIS order's; these orders are factorized by
+  // CHOLMOD's supernodal Cholesky. On S3's 7,900-cell mesh, re-analysed at
+  // 9 of 10 rebuilds: factorization 93 -> 40 ms against AMD + Eigen's LDL^T
+  // (docs/benchmarks.md). Smaller meshes gained nothing (S4: 3,800 cells).
+  int carry_orderings_above = 6000;
+  // The next pattern's order from the current one's: old_cell_of_new[i] is
+  // the current pattern's cell that new cell i came from (-1: none). Used
+  // when the current order is METIS's or carried and the next pattern has
+  // as many cells.
+  void carry_ordering(const std::vector<int>& old_cell_of_new);
   // Wall seconds of the last call's phases (0 when skipped).
   struct PhaseTimes { double analyze = 0, factorize = 0, solve = 0; };
   const PhaseTimes& last_times() const;

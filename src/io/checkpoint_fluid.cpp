@@ -39,8 +39,11 @@ void check_container(BinaryReader& in, const fluid::Container& c) {
 // Layout of section "fluid" (a u32 first; format 1, before the solver state,
 // began with the container's u8 shape 0 or 1). Format 3 adds the kept cell
 // order, its counter and the solver's last direct balance; format 2 is read
-// as "fresh order, no direct solve yet", which is what it meant.
-constexpr std::uint32_t kFluidFormat = 3;
+// as "fresh order, no direct solve yet", which is what it meant. Format 4
+// adds the solver's order of the unknowns (METIS or carried over rebuilds)
+// and what steers the next one; 2 and 3 are read as "the factorization's
+// own order", which is what they had.
+constexpr std::uint32_t kFluidFormat = 4;
 
 void save_solver(BinaryWriter& out, const fluid::SolverState& s, bool pattern_is_network) {
   out.begin_section("fluid.solver");
@@ -58,6 +61,12 @@ void save_solver(BinaryWriter& out, const fluid::SolverState& s, bool pattern_is
   out.pod(static_cast<std::int32_t>(s.analyses));
   out.pod(static_cast<std::int32_t>(s.factorizations));
   out.pod(s.direct_balance);
+  out.vec(s.order);
+  out.pod(static_cast<std::uint8_t>(s.order_origin));
+  out.pod(static_cast<std::uint8_t>(s.had_pattern));
+  out.pod(s.metis_nnz);
+  out.pod(static_cast<std::uint8_t>(s.refresh_order));
+  out.vec(s.carry_key);
   out.end_section();
 }
 
@@ -83,6 +92,19 @@ void load_solver(BinaryReader& in, fluid::SolverState& s, bool& pattern_is_netwo
   s.analyses = in.get<std::int32_t>();
   s.factorizations = in.get<std::int32_t>();
   if (format >= 3) in.pod(s.direct_balance);
+  if (format >= 4) {
+    in.vec(s.order);
+    const auto origin = in.get<std::uint8_t>();
+    if (origin > static_cast<std::uint8_t>(fluid::OrderOrigin::Carried))
+      in.fail(fmt::format("unknown order origin {} in the fluid solver state", origin));
+    s.order_origin = static_cast<fluid::OrderOrigin>(origin);
+    s.had_pattern = in.get<std::uint8_t>() != 0;
+    in.pod(s.metis_nnz);
+    s.refresh_order = in.get<std::uint8_t>() != 0;
+    in.vec(s.carry_key);
+  } else {
+    s.had_pattern = s.cells >= 0;
+  }
   in.end_section();
 }
 
@@ -120,14 +142,14 @@ void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
   fluid::DfmState s;
   in.begin_section("fluid");
   const auto format = in.get<std::uint32_t>();
-  if (format != kFluidFormat && format != 2) {
+  if (format != kFluidFormat && format != 2 && format != 3) {
     if ((format & 0xffu) <= 1u)
       in.fail(fmt::format(
           "fluid section of format 1 (written by dfmdem {}, without the pressure solver's state): "
-          "this dfmdem reads fluid formats 2 and {} only; restart that run from its start or with the dfmdem "
+          "this dfmdem reads fluid formats 2 to {} only; restart that run from its start or with the dfmdem "
           "that wrote it",
           in.written_by(), kFluidFormat));
-    in.fail(fmt::format("unsupported fluid section format {} (this dfmdem reads formats 2 and {})", format, kFluidFormat));
+    in.fail(fmt::format("unsupported fluid section format {} (this dfmdem reads formats 2 to {})", format, kFluidFormat));
   }
   check_container(in, fluid.setup().container);
   in.vec(s.rebuild_vx);

@@ -263,6 +263,70 @@ TEST(FluidSolver, StaleFactorCgMatchesFreshFactorizationOnMovedMesh) {
   }
 }
 
+// Rebuilds whose topology changes (the coarse moved by up to 5 % of their
+// radii): with carry_orderings_above = 0 the first new pattern is ordered by
+// METIS and the next ones carry its order; every solve agrees with a fresh
+// factorization, and a fluid restored from the state continues bitwise like
+// the original. At the default (6,000 cells) this 4,926-cell mesh keeps the
+// factorization's own order.
+TEST(FluidSolver, CarriedOrderingsSolveLikeAFreshFactorizationAndRestoreBitwise) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmSetup setup;
+  setup.container = pk.box;
+  setup.options.scheme = Scheme::Steady;
+  const BoundaryPressure bc = BoundaryPressure::top_bottom(1e4, 0.0);
+  const auto moved = [&](int k) {
+    std::vector<Vec3> x = pk.coarse_x;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[i].x += 0.05 * pk.coarse_r[i] * std::sin(3.0 * i + k);
+      x[i].z += 0.05 * pk.coarse_r[i] * std::cos(5.0 * i - k);
+    }
+    return x;
+  };
+  DfmFluid fluid(setup), plain(setup);
+  fluid.solver().carry_orderings_above = 0;
+  fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  plain.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  fluid.solve(bc, 0.0);
+  plain.solve(bc, 0.0);
+  EXPECT_EQ(fluid.solver().export_state().order_origin, OrderOrigin::Factorization);  // a first pattern: AMD
+  std::vector<OrderOrigin> origins;
+  for (int k = 1; k <= 4; ++k) {
+    const int kept = fluid.rebuilds_kept();
+    fluid.rebuild(moved(k), pk.coarse_r, pk.fine_x, pk.fine_r);
+    plain.rebuild(moved(k), pk.coarse_r, pk.fine_x, pk.fine_r);
+    ASSERT_EQ(fluid.rebuilds_kept(), kept) << "the move should change the topology";
+    const StepResult r = fluid.solve(bc, 0.0);
+    plain.solve(bc, 0.0);
+    EXPECT_LT(r.balance_error, 1e-10);
+    const SolverState st = fluid.solver().export_state();
+    origins.push_back(st.order_origin);
+    EXPECT_EQ(st.order.size(), static_cast<std::size_t>(st.order.empty() ? 0 : fluid.mesh().cell_count()));
+    EXPECT_EQ(plain.solver().export_state().order_origin, OrderOrigin::Factorization);
+    PressureSolver fresh(LinearBackend::Cholmod);
+    fresh.stale_factor_iterations = 0;
+    std::vector<double> p;
+    fresh.steady(fluid.network(), bc, p);
+    double worst = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::abs(p[i] - fluid.pressure()[i]));
+    EXPECT_LT(worst, 1e-8 * 1e4) << "rebuild " << k;
+  }
+  EXPECT_EQ(origins[0], OrderOrigin::Metis);
+  EXPECT_EQ(origins[1], OrderOrigin::Carried);
+  // Restored from the state: the next rebuild and solve are bitwise the original's.
+  DfmFluid back(setup);
+  back.solver().carry_orderings_above = 0;
+  back.restore(fluid.export_state());
+  EXPECT_EQ(back.solver().export_state().order, fluid.solver().export_state().order);
+  for (DfmFluid* f : {&fluid, &back}) {
+    f->rebuild(moved(5), pk.coarse_r, pk.fine_x, pk.fine_r);
+    f->solve(bc, 0.0);
+  }
+  EXPECT_EQ(back.solver().export_state().order, fluid.solver().export_state().order);
+  EXPECT_EQ(back.solver().export_state().order_origin, fluid.solver().export_state().order_origin);
+  EXPECT_EQ(back.pressure(), fluid.pressure());
+}
+
 namespace {
 std::vector<std::array<int, 4>> sorted_cells(const TetMesh& m) {
   std::vector<std::array<int, 4>> k = m.cells;

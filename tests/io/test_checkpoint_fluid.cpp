@@ -57,6 +57,9 @@ class CheckpointFluidBackend : public ::testing::TestWithParam<LinearBackend> {
     DfmSetup s;
     s.container = pk.box;
     s.options.backend = GetParam();
+    // Auto: the ordering carried over rebuilds (METIS, then carried), which
+    // at the default threshold starts above this mesh's 4,926 cells.
+    if (GetParam() == LinearBackend::Auto) s.options.carry_orderings_above = 0;
     return s;
   }
 
@@ -140,6 +143,11 @@ class CheckpointFluidBackend : public ::testing::TestWithParam<LinearBackend> {
     EXPECT_TRUE(bitwise_equal(a.pressure(), b.pressure()));
     solve_both(a, b, "rebuild, new topology");
     EXPECT_EQ(a.solver().analyses(), analyses + (direct ? 1 : 0));  // the CG backend analyzes nothing
+    if (GetParam() == LinearBackend::Auto) {  // carried, or METIS again when the carried order filled too much
+      EXPECT_NE(a.solver().export_state().order_origin, fluid::OrderOrigin::Factorization);
+      EXPECT_EQ(a.solver().export_state().order_origin, b.solver().export_state().order_origin);
+      EXPECT_EQ(a.solver().export_state().order, b.solver().export_state().order);
+    }
     const auto xt = jiggle(xc, pk.coarse_r, 1e-5, 22);
     a.move(xt, fs, pk.fine_r);
     b.move(xt, fs, pk.fine_r);
@@ -175,6 +183,10 @@ TEST_P(CheckpointFluidBackend, RestoredFluidContinuesBitwiseWithoutReset) {
     EXPECT_GT(stale_before, 0);
   }
 
+  if (GetParam() == LinearBackend::Auto) {  // the remesh's pattern is ordered by METIS (saved with the state)
+    EXPECT_EQ(a.export_state().solver.order_origin, fluid::OrderOrigin::Metis);
+    EXPECT_FALSE(a.export_state().solver.order.empty());
+  }
   const auto b = save_and_load(a, "stale");  // no reset_solver() on a
   ASSERT_EQ(b->mesh().cell_count(), a.mesh().cell_count());
   EXPECT_TRUE(b->mesh().cells == a.mesh().cells);
@@ -199,9 +211,18 @@ TEST_P(CheckpointFluidBackend, CheckpointBetweenRemeshAndSolve) {
   auto x = jiggle(pk.coarse_x, pk.coarse_r, 1e-5, 30);
   a.move(x, pk.fine_x, pk.fine_r);
   a.solve(bc, dt);
+  // A first remesh of another topology (Auto: its pattern ordered by METIS),
+  // then the one whose solve the checkpoint comes before.
+  x = jiggle(x, pk.coarse_r, 0.02, 32);
+  a.rebuild(x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  a.solve(bc, dt);
   x = jiggle(x, pk.coarse_r, 0.02, 31);
   a.rebuild(x, pk.coarse_r, pk.fine_x, pk.fine_r);
   const fluid::DfmState st = a.export_state();
+  if (GetParam() == LinearBackend::Auto) {  // the carried order is pending in the state
+    EXPECT_EQ(st.solver.order_origin, fluid::OrderOrigin::Metis);
+    EXPECT_EQ(st.solver.carry_key.size(), static_cast<std::size_t>(a.mesh().cell_count()));
+  }
   EXPECT_FALSE(st.solver_pattern_is_network);
   EXPECT_FALSE(st.solver.face_a.empty());
   const auto b = save_and_load(a, "remesh");
@@ -225,7 +246,7 @@ TEST_P(CheckpointFluidBackend, CheckpointBeforeAnySolve) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, CheckpointFluidBackend,
                          ::testing::Values(LinearBackend::EigenLDLT, LinearBackend::Cholmod,
-                                           LinearBackend::ConjugateGradient),
+                                           LinearBackend::ConjugateGradient, LinearBackend::Auto),
                          [](const auto& info) { return std::string(name(info.param)); });
 
 // The message load_fluid throws on `path`, or "" (and a failure) when it loads.
