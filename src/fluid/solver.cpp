@@ -69,8 +69,8 @@ struct PressureSolver::Impl {
   int carry_above = 6000;         // PressureSolver::carry_orderings_above
   std::vector<int> carry_key;     // pending: per new cell, its old cell's unknown (-1: none)
   bool had_pattern = false;
-  std::int64_t metis_nnz = 0;
-  bool refresh_order = false;
+  double metis_fill = 0;          // nnz(L) per unknown of the last METIS order (0: none yet)
+  std::int64_t last_lnz = -1;     // nnz(L) of CHOLMOD's last analysis (-1: Eigen's)
   Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt_nat;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_amd;
@@ -146,27 +146,41 @@ struct PressureSolver::Impl {
         origin = given_origin;
       }
     } else if (requested == LinearBackend::Auto && backend == LinearBackend::EigenLDLT && n > carry_above &&
-               had_pattern) {
-      if (static_cast<int>(carry_key.size()) == n && metis_nnz > 0 && !refresh_order) {
+               had_pattern && blas_is_openblas()) {
+      if (static_cast<int>(carry_key.size()) == n && metis_fill > 0) {
         q = carried_order(n);
         origin = OrderOrigin::Carried;
       } else {
         q = metis_order(n, fa, fb);
         origin = OrderOrigin::Metis;
-        refresh_order = false;
       }
       permuted = true;
     }
-    // These orders go to CHOLMOD's supernodal factorization: 2x Eigen's
-    // LDL^T on the same order of S3's mesh (docs/benchmarks.md).
+    // These orders go to CHOLMOD's supernodal factorization (with OpenBLAS:
+    // 2x Eigen's LDL^T on the same order of S3's mesh, docs/benchmarks.md;
+    // with the reference BLAS the supernodal factorization is the slower).
     if (permuted) backend = LinearBackend::Cholmod;
     carry_key.clear();
     had_pattern = true;
+    analyze_pattern(nf);
+    if (!given && origin == OrderOrigin::Carried &&
+        static_cast<double>(last_lnz) > kCarriedFillLimit * metis_fill * n) {
+      q = metis_order(n, fa, fb);  // the carried order filled too much: METIS again, now
+      origin = OrderOrigin::Metis;
+      analyze_pattern(nf);
+    }
+    if (origin == OrderOrigin::Metis) metis_fill = static_cast<double>(last_lnz) / n;
+    times.analyze = now() - t0;
+  }
+
+  // The matrix pattern in the order q, and its symbolic analysis.
+  void analyze_pattern(int nf) {
+    const int n = cells;
     std::vector<Eigen::Triplet<double, int>> t;
     t.reserve(n + nf);
     for (int i = 0; i < n; ++i) t.emplace_back(q[i], q[i], 1.0);
     for (int f = 0; f < nf; ++f) {
-      const int a = q[fa[f]], b = q[fb[f]];
+      const int a = q[face_a[f]], b = q[face_b[f]];
       t.emplace_back(std::max(a, b), std::min(a, b), 1.0);
     }
     A.resize(n, n);
@@ -183,7 +197,7 @@ struct PressureSolver::Impl {
     for (int i = 0; i < n; ++i) diag_pos[i] = find(q[i], q[i]);
     off_pos.resize(nf);
     for (int f = 0; f < nf; ++f) {
-      const int a = q[fa[f]], b = q[fb[f]];
+      const int a = q[face_a[f]], b = q[face_b[f]];
       off_pos[f] = find(std::max(a, b), std::min(a, b));
     }
     have_factor = false;
@@ -210,16 +224,12 @@ struct PressureSolver::Impl {
       }
       cholmod.analyzePattern(A);
       ++analyses;
-      if (permuted) {  // how good is the order?
-        const auto nnz = static_cast<std::int64_t>(c.lnz);
-        if (origin == OrderOrigin::Metis) metis_nnz = nnz;
-        if (origin == OrderOrigin::Carried && nnz > kCarriedFillLimit * metis_nnz) refresh_order = true;
-      }
+      last_lnz = static_cast<std::int64_t>(c.lnz);
     } else if (backend == LinearBackend::EigenLDLT) {
       if (permuted) ldlt_nat.analyzePattern(A); else ldlt_amd.analyzePattern(A);
       ++analyses;
+      last_lnz = -1;
     }
-    times.analyze = now() - t0;
   }
 
   bool same_topology(const FlowNetwork& net) const {
@@ -389,22 +399,25 @@ SolverState PressureSolver::export_state() const {
   if (m.permuted) s.order = m.q;
   s.order_origin = m.origin;
   s.had_pattern = m.had_pattern;
-  s.metis_nnz = m.metis_nnz;
-  s.refresh_order = m.refresh_order;
+  s.metis_fill = m.metis_fill;
   s.carry_key = m.carry_key;
   return s;
 }
 
 void PressureSolver::carry_ordering(const std::vector<int>& old_cell_of_new) {
   Impl& m = *impl_;
-  m.carry_key.clear();
   if (!m.permuted) return;
-  m.carry_key.resize(old_cell_of_new.size());
+  // The old cells are those of the mesh just replaced: the current pattern's,
+  // or, after a rebuild not yet solved, those the pending key numbers.
+  const std::vector<int> from = m.carry_key.empty() ? m.q : m.carry_key;
+  m.carry_key.assign(old_cell_of_new.size(), -1);
   for (std::size_t i = 0; i < old_cell_of_new.size(); ++i) {
     const int c = old_cell_of_new[i];
-    m.carry_key[i] = c >= 0 && c < m.cells ? m.q[c] : -1;
+    if (c >= 0 && c < static_cast<int>(from.size())) m.carry_key[i] = from[c];
   }
 }
+
+std::int64_t PressureSolver::factor_nonzeros() const { return impl_->last_lnz; }
 
 void PressureSolver::restore(const SolverState& s) {
   const auto fail = [](const std::string& what) { throw std::runtime_error("PressureSolver::restore: " + what); };
@@ -433,7 +446,7 @@ void PressureSolver::restore(const SolverState& s) {
   }
   for (int k : s.carry_key)
     if (k < -1 || k >= s.cells) fail("a carried order key out of range");
-  m.metis_nnz = s.metis_nnz;
+  m.metis_fill = s.metis_fill;
   if (s.cells >= 0) {
     m.build_pattern(s.cells, s.face_a, s.face_b, &s.order, s.order_origin);
     if (m.backend != s.backend) fail("the pattern resolves to another backend than the state's");
@@ -448,8 +461,7 @@ void PressureSolver::restore(const SolverState& s) {
     m.refactor_next = s.refactor_next;
   }
   m.had_pattern = s.had_pattern;
-  m.metis_nnz = s.metis_nnz;
-  m.refresh_order = s.refresh_order;
+  m.metis_fill = s.metis_fill;
   m.carry_key = s.carry_key;  // after build_pattern (which uses up a pending key)
   m.direct_balance = s.direct_balance;
   m.analyses = s.analyses;

@@ -59,8 +59,7 @@ struct SolverState {
   std::vector<int> order;
   OrderOrigin order_origin = OrderOrigin::Factorization;
   bool had_pattern = false;        // a pattern was built before the current one
-  std::int64_t metis_nnz = 0;      // nnz(L) of the last METIS order (0: none)
-  bool refresh_order = false;      // the carried order filled too much: METIS at the next new pattern
+  double metis_fill = 0;           // nnz(L) per unknown of the last METIS order (0: none)
   std::vector<int> carry_key;      // given by carry_ordering, not yet used by a new pattern
 };
 
@@ -94,7 +93,8 @@ class PressureSolver {
   // rebuild that changed the topology) is ordered by METIS, and later ones
   // carry that order over (each new cell takes the place of the old cell
   // named by carry_ordering) while their factor has at most 1.25x the
-  // nonzeros of the last METIS order's; these orders are factorized by
+  // nonzeros per unknown of the last METIS order's (else METIS again at
+  // once); with OpenBLAS as the BLAS only. These orders are factorized by
   // CHOLMOD's supernodal Cholesky. On S3's 7,900-cell mesh, re-analysed at
   // 9 of 10 rebuilds: factorization 93 -> 40 ms against AMD + Eigen's LDL^T
   // (docs/benchmarks.md). Smaller meshes gained nothing (S4: 3,800 cells).
@@ -104,6 +104,9 @@ class PressureSolver {
   // when the current order is METIS's or carried and the next pattern has
   // as many cells.
   void carry_ordering(const std::vector<int>& old_cell_of_new);
+  // nnz(L) of the current pattern's symbolic analysis when CHOLMOD made it
+  // (-1: Eigen's LDL^T).
+  std::int64_t factor_nonzeros() const;
   // Wall seconds of the last call's phases (0 when skipped).
   struct PhaseTimes { double analyze = 0, factorize = 0, solve = 0; };
   const PhaseTimes& last_times() const;

@@ -64,8 +64,7 @@ void save_solver(BinaryWriter& out, const fluid::SolverState& s, bool pattern_is
   out.vec(s.order);
   out.pod(static_cast<std::uint8_t>(s.order_origin));
   out.pod(static_cast<std::uint8_t>(s.had_pattern));
-  out.pod(s.metis_nnz);
-  out.pod(static_cast<std::uint8_t>(s.refresh_order));
+  out.pod(s.metis_fill);
   out.vec(s.carry_key);
   out.end_section();
 }
@@ -99,8 +98,7 @@ void load_solver(BinaryReader& in, fluid::SolverState& s, bool& pattern_is_netwo
       in.fail(fmt::format("unknown order origin {} in the fluid solver state", origin));
     s.order_origin = static_cast<fluid::OrderOrigin>(origin);
     s.had_pattern = in.get<std::uint8_t>() != 0;
-    in.pod(s.metis_nnz);
-    s.refresh_order = in.get<std::uint8_t>() != 0;
+    in.pod(s.metis_fill);
     in.vec(s.carry_key);
   } else {
     s.had_pattern = s.cells >= 0;

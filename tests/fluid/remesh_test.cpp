@@ -263,8 +263,8 @@ TEST(FluidSolver, StaleFactorCgMatchesFreshFactorizationOnMovedMesh) {
   }
 }
 
-// Rebuilds whose topology changes (the coarse moved by up to 5 % of their
-// radii): with carry_orderings_above = 0 the first new pattern is ordered by
+// Rebuilds whose topology changes (the coarse moving by 0.5 % of their
+// radii between rebuilds, as between a run's fluid steps): with carry_orderings_above = 0 the first new pattern is ordered by
 // METIS and the next ones carry its order; every solve agrees with a fresh
 // factorization, and a fluid restored from the state continues bitwise like
 // the original. At the default (6,000 cells) this 4,926-cell mesh keeps the
@@ -278,8 +278,8 @@ TEST(FluidSolver, CarriedOrderingsSolveLikeAFreshFactorizationAndRestoreBitwise)
   const auto moved = [&](int k) {
     std::vector<Vec3> x = pk.coarse_x;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      x[i].x += 0.05 * pk.coarse_r[i] * std::sin(3.0 * i + k);
-      x[i].z += 0.05 * pk.coarse_r[i] * std::cos(5.0 * i - k);
+      x[i].x += 0.005 * k * pk.coarse_r[i] * std::sin(3.0 * i);
+      x[i].z += 0.005 * k * pk.coarse_r[i] * std::cos(5.0 * i);
     }
     return x;
   };
@@ -303,13 +303,24 @@ TEST(FluidSolver, CarriedOrderingsSolveLikeAFreshFactorizationAndRestoreBitwise)
     origins.push_back(st.order_origin);
     EXPECT_EQ(st.order.size(), static_cast<std::size_t>(st.order.empty() ? 0 : fluid.mesh().cell_count()));
     EXPECT_EQ(plain.solver().export_state().order_origin, OrderOrigin::Factorization);
-    PressureSolver fresh(LinearBackend::Cholmod);
+    PressureSolver fresh(LinearBackend::Cholmod);  // CHOLMOD's own order: AMD on this mesh
     fresh.stale_factor_iterations = 0;
     std::vector<double> p;
     fresh.steady(fluid.network(), bc, p);
     double worst = 0;
     for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::abs(p[i] - fluid.pressure()[i]));
     EXPECT_LT(worst, 1e-8 * 1e4) << "rebuild " << k;
+    // The orders are good ones: METIS's fills less than AMD, a carried one at
+    // most 1.25x METIS's per unknown.
+    const double n = fluid.mesh().cell_count();
+    const auto lnz = static_cast<double>(fluid.solver().factor_nonzeros());
+    ASSERT_GT(lnz, 0);
+    if (st.order_origin == OrderOrigin::Metis) {
+      EXPECT_LT(lnz, 0.95 * fresh.factor_nonzeros()) << "rebuild " << k;
+    }
+    EXPECT_LE(lnz, 1.25 * st.metis_fill * n) << "rebuild " << k;
+    std::printf("rebuild %d: %s order, nnz(L) %.0f (AMD %lld)\n", k, st.order_origin == OrderOrigin::Metis ? "METIS" : "carried",
+                lnz, static_cast<long long>(fresh.factor_nonzeros()));
   }
   EXPECT_EQ(origins[0], OrderOrigin::Metis);
   EXPECT_EQ(origins[1], OrderOrigin::Carried);

@@ -142,7 +142,15 @@ class CheckpointFluidBackend : public ::testing::TestWithParam<LinearBackend> {
     b.rebuild(xc, pk.coarse_r, fs, pk.fine_r);
     EXPECT_TRUE(bitwise_equal(a.pressure(), b.pressure()));
     solve_both(a, b, "rebuild, new topology");
-    EXPECT_EQ(a.solver().analyses(), analyses + (direct ? 1 : 0));  // the CG backend analyzes nothing
+    // The CG backend analyzes nothing; Auto's carried order is analyzed, and
+    // when it fills too much METIS's too.
+    if (GetParam() == LinearBackend::Auto) {
+      EXPECT_GE(a.solver().analyses(), analyses + 1);
+      EXPECT_LE(a.solver().analyses(), analyses + 2);
+    } else {
+      EXPECT_EQ(a.solver().analyses(), analyses + (direct ? 1 : 0));
+    }
+    EXPECT_EQ(a.solver().analyses(), b.solver().analyses());
     if (GetParam() == LinearBackend::Auto) {  // carried, or METIS again when the carried order filled too much
       EXPECT_NE(a.solver().export_state().order_origin, fluid::OrderOrigin::Factorization);
       EXPECT_EQ(a.solver().export_state().order_origin, b.solver().export_state().order_origin);
