@@ -40,9 +40,26 @@ constexpr double kStaleBalanceOverDirect = 10.0;
 constexpr double kMaxExplicitSubsteps = 1e7;
 // Auto: Eigen's simplicial LDL^T with AMD below, CHOLMOD above.
 constexpr int kCholmodAbove = 20000;
-// A carried order is dropped (METIS again at the next new pattern) once its
-// factor has this many times the nonzeros of the last METIS order's.
+// A carried order is replaced by METIS's (in the same rebuild) when its
+// factor has more than this many times the nonzeros per unknown of the last
+// METIS order's.
 constexpr double kCarriedFillLimit = 1.25;
+
+// Lower triangle (diagonal included) of the pattern of n cells and the faces
+// (fa[f], fb[f]), cell i as unknown q[i], values 1.
+SpMat lower_pattern(int n, const std::vector<int>& fa, const std::vector<int>& fb, const std::vector<int>& q) {
+  std::vector<Eigen::Triplet<double, int>> t;
+  t.reserve(n + fa.size());
+  for (int i = 0; i < n; ++i) t.emplace_back(q[i], q[i], 1.0);
+  for (std::size_t f = 0; f < fa.size(); ++f) {
+    const int a = q[fa[f]], b = q[fb[f]];
+    t.emplace_back(std::max(a, b), std::min(a, b), 1.0);
+  }
+  SpMat P(n, n);
+  P.setFromTriplets(t.begin(), t.end());
+  P.makeCompressed();
+  return P;
+}
 
 double balance(double in, double out, double storage) {
   const double scale = std::max({std::abs(in), std::abs(out), std::abs(storage), 1e-300});
@@ -92,15 +109,10 @@ struct PressureSolver::Impl {
   // METIS nested dissection of the pattern (CHOLMOD's call, postordered):
   // the unknown of each cell.
   std::vector<int> metis_order(int n, const std::vector<int>& fa, const std::vector<int>& fb) {
-    std::vector<Eigen::Triplet<double, int>> t;
-    t.reserve(n + fa.size());
-    for (int i = 0; i < n; ++i) t.emplace_back(i, i, 1.0);
-    for (std::size_t f = 0; f < fa.size(); ++f) t.emplace_back(std::max(fa[f], fb[f]), std::min(fa[f], fb[f]), 1.0);
-    SpMat P(n, n);
-    P.setFromTriplets(t.begin(), t.end());
-    P.makeCompressed();
-    const SpMat& Pc = P;
-    cholmod_sparse cs = Eigen::viewAsCholmod(Pc.selfadjointView<Eigen::Lower>());
+    std::vector<int> identity(n);
+    for (int i = 0; i < n; ++i) identity[i] = i;
+    const SpMat P = lower_pattern(n, fa, fb, identity);
+    cholmod_sparse cs = Eigen::viewAsCholmod(P.selfadjointView<Eigen::Lower>());
     std::vector<int> perm(n), order(n);
     if (!cholmod_metis(&cs, nullptr, 0, 1, perm.data(), &cholmod.cholmod()))
       throw std::runtime_error("pressure solve: METIS ordering failed");
@@ -176,16 +188,7 @@ struct PressureSolver::Impl {
   // The matrix pattern in the order q, and its symbolic analysis.
   void analyze_pattern(int nf) {
     const int n = cells;
-    std::vector<Eigen::Triplet<double, int>> t;
-    t.reserve(n + nf);
-    for (int i = 0; i < n; ++i) t.emplace_back(q[i], q[i], 1.0);
-    for (int f = 0; f < nf; ++f) {
-      const int a = q[face_a[f]], b = q[face_b[f]];
-      t.emplace_back(std::max(a, b), std::min(a, b), 1.0);
-    }
-    A.resize(n, n);
-    A.setFromTriplets(t.begin(), t.end());
-    A.makeCompressed();
+    A = lower_pattern(n, face_a, face_b, q);
     const int* outer = A.outerIndexPtr();
     const int* inner = A.innerIndexPtr();
     const auto find = [&](int row, int col) {
@@ -446,7 +449,6 @@ void PressureSolver::restore(const SolverState& s) {
   }
   for (int k : s.carry_key)
     if (k < -1 || k >= s.cells) fail("a carried order key out of range");
-  m.metis_fill = s.metis_fill;
   if (s.cells >= 0) {
     m.build_pattern(s.cells, s.face_a, s.face_b, &s.order, s.order_origin);
     if (m.backend != s.backend) fail("the pattern resolves to another backend than the state's");
