@@ -252,8 +252,13 @@ StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
   const FluidOptions& o = setup_.options;
   auto t0 = std::chrono::steady_clock::now();
   StepResult r;
+  // Forchheimer faces: the conductances of the current pressure (the last
+  // step's, or the one transferred to a new mesh) start the step's Kacanov
+  // iterations; the implicit and steady schemes iterate (below), the explicit
+  // one keeps this lag for the whole step.
+  if (net_.nonlinear()) apply_flow_law(net_, bc, p_);
   if (o.scheme == Scheme::Steady) {
-    r = solver_.steady(net_, bc, p_);
+    r = nonlinear_solve(bc, [&](std::vector<double>& p) { return solver_.steady(net_, bc, p); });
   } else {
     // Pore volumes at the start of the step: the last solve's, or, when the
     // fines are left out of dV_p/dt, shifted so that only the coarse part of
@@ -272,7 +277,10 @@ StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
     if (o.scheme == Scheme::Implicit) {
       std::vector<double> dvp(net_.cells);
       for (int i = 0; i < net_.cells; ++i) dvp[i] = (net_.pore_volume[i] - vp_begin[i]) / dt;
-      r = solver_.implicit_step(net_, bc, o.compressibility, dt, p_, &dvp);
+      const std::vector<double> p_start = p_;
+      r = nonlinear_solve(bc, [&](std::vector<double>& p) {
+        return solver_.implicit_step(net_, bc, o.compressibility, dt, p, &dvp, &p_start);
+      });
     } else {
       r = explicit_step(net_, bc, o.compressibility, dt, p_, &vp_begin, o.explicit_safety);
     }
@@ -280,6 +288,36 @@ StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
   vp_previous_ = net_.pore_volume;
   vc_previous_ = coarse_pore_volume();
   timings_.solve = seconds_since(t0);
+  return r;
+}
+
+StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc,
+                                     const std::function<StepResult(std::vector<double>&)>& solve_once) {
+  StepResult r = solve_once(p_);
+  if (!net_.nonlinear()) return r;
+  // Kacanov (secant-conductance) iterations: each solve uses the face
+  // conductances of the previous iterate's pressure drops. The face law's
+  // flux grows with |dp| and its conductance falls, so the iteration
+  // converges monotonically (Kacanov 1959; Zeidler 1990, Nonlinear Functional
+  // Analysis II/B, §25.12). The solve that stands keeps the conductances it
+  // was made with: its fluxes balance every cell to round-off, and differ
+  // from the exact face law by less than the tolerance.
+  const FluidOptions& o = setup_.options;
+  const int max_it = std::max(1, o.forchheimer_max_iterations);
+  int it = 1;
+  double change = 0;
+  std::vector<double> g_used, bg_used;
+  for (;; ++it) {
+    g_used = net_.g;
+    bg_used = net_.bg;
+    change = apply_flow_law(net_, bc, p_);
+    if (change <= o.forchheimer_tolerance || it >= max_it) break;
+    r = solve_once(p_);
+  }
+  net_.g = std::move(g_used);
+  net_.bg = std::move(bg_used);
+  r.flow_iterations = it;
+  r.flow_change = change;
   return r;
 }
 

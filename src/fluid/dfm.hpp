@@ -3,6 +3,7 @@
 // SPEC §7's fluid step in one place: (re)build or move the mesh, locate the
 // fines, porosity, permeability, conductances, pressure solve, velocities and
 // coarse pressure forces. Works on plain arrays; no DEM type is seen here.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -115,6 +116,11 @@ class DfmFluid {
   void reset_solver();
 
  private:
+  // solve_once(p) with the network's conductances, then, for Forchheimer
+  // faces, repeated with the conductances of each new pressure until the
+  // fluxes settle (FluidOptions::forchheimer_tolerance).
+  StepResult nonlinear_solve(const BoundaryPressure& bc,
+                             const std::function<StepResult(std::vector<double>&)>& solve_once);
   // new_topology: cell arrays changed (network built anew; the fines are
   // located from scratch unless keep_hints: walks from fine_hint_, valid for
   // a kept cell order).

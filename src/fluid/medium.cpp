@@ -28,6 +28,10 @@ double kozeny_carman(double d, double phi) {
   return d * d * phi * phi * phi / (180.0 * s * s);
 }
 
+double ergun_inertial(double b, double rho, double d, double phi) {
+  return b * rho * (1.0 - phi) / (phi * phi * phi * d);
+}
+
 Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooking* fines, const FluidOptions& o) {
   const int nc = m.cell_count();
   Medium md;
@@ -35,6 +39,7 @@ Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooki
   md.porosity.resize(nc);
   md.grain_diameter.resize(nc);
   md.permeability.resize(nc);
+  md.inertial.resize(nc);
   // Fallback diameter for cells without solids.
   double vs_all = 0, ss_all = 0;
   for (int c = 0; c < nc; ++c) {
@@ -60,7 +65,9 @@ Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooki
       if (vs > 0 && ss > 0) d = 6.0 * vs / ss;
     }
     md.grain_diameter[c] = d;
-    md.permeability[c] = kozeny_carman(d, std::min(phi, o.porosity_max_kc));
+    const double phi_kc = std::min(phi, o.porosity_max_kc);
+    md.permeability[c] = kozeny_carman(d, phi_kc);
+    md.inertial[c] = ergun_inertial(o.ergun_inertial, o.density, d, phi_kc);
   }
   return md;
 }
@@ -72,6 +79,7 @@ Medium uniform_medium(const CellGeometry& cg, double porosity, double permeabili
   md.porosity.assign(nc, porosity);
   md.grain_diameter.assign(nc, 0.0);
   md.permeability.assign(nc, permeability);
+  md.inertial.assign(nc, 0.0);  // linear (Darcy) unless set
   for (std::size_t c = 0; c < nc; ++c) md.pore_volume[c] = porosity * cg.volume[c];
   return md;
 }
@@ -81,6 +89,14 @@ namespace {
 void fill_conductances(FlowNetwork& net, const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg,
                        const Medium& md, const FluidOptions& o) {
   const bool open = o.face_area == FaceArea::Open;
+  const bool inertia = o.flow_law == FlowLaw::Forchheimer && md.inertial.size() == md.permeability.size();
+  if (inertia) {
+    net.inertia.resize(net.g.size());
+    net.binertia.resize(net.bg.size());
+  } else {
+    net.inertia.clear();
+    net.binertia.clear();
+  }
   for (int f = 0; f < m.interior_faces; ++f) {
     const int a = m.faces[f].cell[0], b = m.faces[f].cell[1];
     const double ka = md.permeability[a], kb = md.permeability[b];
@@ -89,6 +105,7 @@ void fill_conductances(FlowNetwork& net, const TetMesh& m, const CellGeometry& c
     const double len = o.face_distance == FaceDistance::Normal ? std::abs(dot(d, fg.normal[f])) : norm(d);
     const double area = open ? fg.open_area[f] : fg.area[f];
     net.g[f] = len > 0 ? kf * area / (o.viscosity * len) : 0.0;
+    if (inertia) net.inertia[f] = area > 0 ? 0.5 * (md.inertial[a] + md.inertial[b]) * kf / (o.viscosity * area) : 0.0;
   }
   for (int f = m.interior_faces; f < m.face_count(); ++f) {
     const int b = f - m.interior_faces, c = m.faces[f].cell[0];
@@ -98,8 +115,16 @@ void fill_conductances(FlowNetwork& net, const TetMesh& m, const CellGeometry& c
     const double len = std::max(distance_to_face(m, f, cg.centroid[c]), 0.05 * std::cbrt(std::abs(cg.volume[c])));
     const double area = open ? fg.open_area[f] : fg.area[f];
     net.bg[b] = len > 0 ? md.permeability[c] * area / (o.viscosity * len) : 0.0;
+    if (inertia) net.binertia[b] = area > 0 ? md.inertial[c] * md.permeability[c] / (o.viscosity * area) : 0.0;
   }
   net.pore_volume = md.pore_volume;
+  if (inertia) {
+    net.g_darcy = net.g;
+    net.bg_darcy = net.bg;
+  } else {
+    net.g_darcy.clear();
+    net.bg_darcy.clear();
+  }
 }
 
 }  // namespace

@@ -26,11 +26,17 @@ struct Medium {
   std::vector<double> porosity;        // phi [-]
   std::vector<double> grain_diameter;  // d_m [m]
   std::vector<double> permeability;    // K [m^2]
+  // Ergun's inertial coefficient B = b rho_f (1 - phi) / (phi^3 d_m), phi as
+  // for K (b = FluidOptions::ergun_inertial) [kg/m^4]: -grad p = (mu/K) q + B |q| q.
+  std::vector<double> inertial;
   int floored = 0;                     // cells at the porosity floor
 };
 
 // Kozeny–Carman with c = 5, S = 6/d: K = d^2 phi^3 / (180 (1 - phi)^2) [m^2].
 double kozeny_carman(double d, double phi);
+// Ergun's inertial coefficient B = b rho (1 - phi) / (phi^3 d) [kg/m^4]
+// (Ergun 1952, b = 1.75).
+double ergun_inertial(double b, double rho, double d, double phi);
 
 // Porosity phi = (V_tet - V_coarse - V_fine) / V_tet floored at porosity_min;
 // d_m from options (Sauter of the cell's solids, or the fines diameter; cells
@@ -44,7 +50,10 @@ Medium uniform_medium(const CellGeometry& cg, double porosity, double permeabili
 
 // Conductances: g_f = K_f A_f / (mu L_f), K_f the harmonic mean, L_f the
 // centroid distance, A_f full or open area; boundary faces g = K A / (mu L),
-// L the centroid's distance to the face.
+// L the centroid's distance to the face. With FlowLaw::Forchheimer also the
+// inertial coefficients c_f = B_f K_f / (mu A_f), B_f the mean of the two
+// cells' B (the two half-paths in series), and g_darcy = g (the solver's g
+// is then set by apply_flow_law).
 FlowNetwork build_network(const TetMesh& m, const CellGeometry& cg, const FaceGeometry& fg, const Medium& md,
                           const FluidOptions& o);
 

@@ -17,6 +17,7 @@ FluidOptions fluid_preset(std::string_view model) {
     // scheme = Explicit to reproduce the thesis' stepping, e.g. in S1).
     o.virtual_radius_factor = 1.1;  // "slightly larger than a particle's"
     o.transfer = TransferRule::NearestCentroid;
+    o.flow_law = FlowLaw::Darcy;  // the thesis' linear law
     return o;
   }
   throw std::invalid_argument("fluid model '" + std::string(model) + "' is not one of \"dfmdem\", \"thesis\"");

@@ -11,7 +11,11 @@ enum class FaceArea { Full, Open };                  // A_f of the conductance
 enum class ForceModel { Linear, Plain, Gradient };   // coarse pressure force (SPEC §6)
 enum class Scheme { Implicit, Explicit, Steady };    // time scheme (SPEC §5.4)
 enum class TransferRule { Containing, NearestCentroid };  // remesh state transfer (SPEC §5.5)
-enum class FaceDistance { Centroids, Normal };  // L_f: centroid distance, or its projection on the face normal
+enum class FaceDistance { Centroids, Normal };
+// Flow law of every face: Darcy (linear; the thesis), or Darcy plus Ergun's
+// inertial term (Forchheimer; the dfmdem model): -grad p = (mu/K) q (1 + beta_F |q|),
+// beta_F = B K / mu, B = 1.75 rho_f (1 - phi) / (phi^3 d) (docs/theory/fluid.md §3).
+enum class FlowLaw { Darcy, Forchheimer };  // L_f: centroid distance, or its projection on the face normal
 // Auto: Eigen's SimplicialLDLT (AMD) below 20,000 unknowns, CHOLMOD above
 // (the faster of the two on the shared packings, docs/benchmarks.md).
 enum class LinearBackend { Auto, Cholmod, EigenLDLT, ConjugateGradient };
@@ -38,6 +42,13 @@ struct FluidOptions {
   FaceArea face_area = FaceArea::Full;
   double open_area_min_fraction = 0.02;      // open area floor, fraction of the triangle area
   FaceDistance face_distance = FaceDistance::Centroids;
+  FlowLaw flow_law = FlowLaw::Forchheimer;
+  // Forchheimer: Kacanov (secant) iterations per fluid step, each a solve with
+  // the conductances of the last iterate's pressure, until the face fluxes
+  // change by less than this (relative, summed over the faces) [-] ...
+  double forchheimer_tolerance = 1e-3;
+  int forchheimer_max_iterations = 50;  // ... or this many solves
+  double ergun_inertial = 1.75;         // Ergun's inertial constant (B = this rho (1-phi)/(phi^3 d)) [-]
   ForceModel force = ForceModel::Linear;
   Scheme scheme = Scheme::Implicit;
   LinearBackend backend = LinearBackend::Auto;

@@ -489,7 +489,8 @@ void boundary_totals(const FlowNetwork& net, const BoundaryPressure& bc, const d
 }  // namespace
 
 StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
-                                         std::vector<double>& p, const std::vector<double>* dvp_dt) {
+                                         std::vector<double>& p, const std::vector<double>* dvp_dt,
+                                         const std::vector<double>* p_start) {
   if (!(dt > 0)) throw std::invalid_argument("implicit_step: dt must be > 0");
   if (static_cast<int>(p.size()) != net.cells) p.assign(net.cells, 0.0);
   Impl& s = *impl_;
@@ -502,16 +503,17 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
   for (int i = 0; i < net.cells; ++i) storage[i] = beta * net.pore_volume[i] / dt;
   s.assemble(net, bc, &storage);
   const std::vector<int>& q = s.q;
+  if (p_start && p_start->size() != p.size()) throw std::invalid_argument("implicit_step: p_start has the wrong size");
+  const std::vector<double> p_old = p_start ? *p_start : p;
   Vector rhs(net.cells), x(net.cells);
   for (int i = 0; i < net.cells; ++i) {
-    rhs[q[i]] = storage[i] * p[i] - (dvp_dt ? (*dvp_dt)[i] : 0.0);
+    rhs[q[i]] = storage[i] * p_old[i] - (dvp_dt ? (*dvp_dt)[i] : 0.0);
     x[q[i]] = p[i];
   }
   for (int b = 0; b < net.boundary_faces(); ++b) {
     if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
   }
   const Vector x0 = x;
-  const std::vector<double> p_old = p;
   StepResult r;
   for (int attempt = 0; attempt < 2; ++attempt) {
     if (attempt == 1) {  // the stale-factor CG missed round-off balance: factorize
@@ -656,6 +658,30 @@ StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, dou
   const double scale = std::max({m_in, m_out, std::abs(stored), 1e-300});
   r.balance_error = std::abs(m_in - m_out - stored) / scale;
   return r;
+}
+
+double apply_flow_law(FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>& p) {
+  if (!net.nonlinear()) return 0.0;
+  if (static_cast<int>(p.size()) != net.cells || net.g_darcy.size() != net.g.size() ||
+      net.bg_darcy.size() != net.bg.size() || net.inertia.size() != net.g.size() || net.binertia.size() != net.bg.size())
+    throw std::invalid_argument("apply_flow_law: pressure or network arrays of the wrong size");
+  double changed = 0, total = 0;
+  for (int f = 0; f < net.interior_faces(); ++f) {
+    const double dp = std::abs(p[net.face_a[f]] - p[net.face_b[f]]);
+    const double g = secant_conductance(net.g_darcy[f], net.inertia[f], dp);
+    changed += std::abs(g - net.g[f]) * dp;
+    total += net.g[f] * dp;
+    net.g[f] = g;
+  }
+  for (int b = 0; b < net.boundary_faces(); ++b) {
+    if (!bc.is_prescribed(net.bsurface[b])) continue;
+    const double dp = std::abs(p[net.bcell[b]] - bc.at(net.bsurface[b]));
+    const double g = secant_conductance(net.bg_darcy[b], net.binertia[b], dp);
+    changed += std::abs(g - net.bg[b]) * dp;
+    total += net.bg[b] * dp;
+    net.bg[b] = g;
+  }
+  return total > 0 ? changed / total : 0.0;
 }
 
 std::vector<double> face_fluxes(const FlowNetwork& net, const std::vector<double>& p) {

@@ -27,6 +27,8 @@ struct StepResult {
   int substeps = 1;          // explicit sub-steps
   int iterations = 0;        // CG iterations (0 for direct solves)
   bool refactorized = false; // a numeric factorization was computed in this call
+  int flow_iterations = 0;   // Forchheimer: solves of this fluid step (0: a Darcy network)
+  double flow_change = 0;    // Forchheimer: relative change of the face fluxes at the last iteration [-]
 };
 
 // Where the order of the unknowns of the current pattern came from.
@@ -72,8 +74,11 @@ class PressureSolver {
 
   // One backward-Euler step of length dt [s] from p [Pa] (updated in place).
   // dvp_dt: rate of pore volume change per cell [m^3/s], or null.
+  // p_start: the pressure at the start of the step when it is not p (p is
+  // then only the warm start: Forchheimer iterations of one step), or null.
   StepResult implicit_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta, double dt,
-                           std::vector<double>& p, const std::vector<double>* dvp_dt = nullptr);
+                           std::vector<double>& p, const std::vector<double>* dvp_dt = nullptr,
+                           const std::vector<double>* p_start = nullptr);
   // Incompressible steady state; p is the warm start for CG and the result.
   StepResult steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p);
 
@@ -133,6 +138,13 @@ StepResult explicit_step(const FlowNetwork& net, const BoundaryPressure& bc, dou
 
 // Stability limit of the explicit scheme: min_i beta V_p,i / sum_f g_f [s].
 double explicit_stable_step(const FlowNetwork& net, const BoundaryPressure& bc, double beta);
+
+// Forchheimer faces (net.nonlinear()): sets g and bg to the secant
+// conductances of the pressure drops of p (bc for the prescribed surfaces)
+// and returns the relative change of the face fluxes this makes,
+// sum_f |g_new - g_old| |dp_f| / sum_f g_old |dp_f| (0 when nothing flows).
+// A Darcy network is left as it is (returns 0).
+double apply_flow_law(FlowNetwork& net, const BoundaryPressure& bc, const std::vector<double>& p);
 
 // Flux through each interior face, from face_a to face_b [m^3/s].
 std::vector<double> face_fluxes(const FlowNetwork& net, const std::vector<double>& p);
