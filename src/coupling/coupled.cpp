@@ -6,6 +6,15 @@
 
 namespace dfmdem {
 
+namespace {
+// Resistance drag: the coefficient a cell's grains feel at their own
+// relative velocity is the network's (drag along the water velocity over
+// the velocity), capped at this many times the cell's Kozeny-Carman value
+// (cells where the reconstructed velocity is tiny or skewed); the rest of
+// the exchange stays a velocity-independent part, so the total is unchanged.
+constexpr double kMaxResistanceRatio = 10.0;
+}  // namespace
+
 CoupledModel::CoupledModel(DemEngine& dem, fluid::DfmSetup setup, CouplingOptions opt)
     : dem_(dem), dfm_(std::move(setup)), opt_(opt) {
   if (opt_.fluid_every < 1 || opt_.remesh_every < 1)
@@ -41,21 +50,84 @@ void CoupledModel::fluid_update(bool rebuild) {
   }
   const double dt_f = opt_.fluid_every * dem_.dt();
   stats_.last_solve = dfm_.solve(bc_, dt_f);
+  stats_.flow_iterations += stats_.last_solve.flow_iterations;
+  stats_.flow_iterations_max = std::max(stats_.flow_iterations_max, stats_.last_solve.flow_iterations);
   cv_ = dfm_.velocities(bc_);
   const fluid::CellVelocities& cv = cv_;
-  const std::vector<Vec3> fp = dfm_.coarse_forces(bc_);
+  const bool resistance = opt_.drag == DragModel::Resistance;
+  const bool need_grad = resistance || opt_.fines_pressure_force || dfm_.setup().options.force != fluid::ForceModel::Plain;
+  const std::vector<Vec3> grad = need_grad ? dfm_.cell_gradients(bc_) : std::vector<Vec3>{};
+  std::vector<Vec3> by_cell;
+  std::vector<Vec3> fp = dfm_.coarse_forces(bc_, grad, resistance ? &by_cell : nullptr);
   const std::size_t nid = static_cast<std::size_t>(P.next_id());
   u_by_id_.assign(nid, Vec3{});
   fp_by_id_.assign(nid, Vec3{});
   phi_by_id_.assign(nid, 1.0);
-  for (std::size_t k = 0; k < coarse.size(); ++k) fp_by_id_[coarse[k].first] = fp[k];
+  a_by_id_.assign(resistance ? nid : 0, 0.0);
+  b_by_id_.assign(resistance ? nid : 0, 0.0);
   const std::vector<int>& cell = dfm_.fine_cells();
   const std::vector<double>& phi = dfm_.medium().porosity;
+  if (resistance) {
+    // One momentum exchange (docs/theory/coupling.md): each solid takes its
+    // wetted-surface share of its cell's resistance, at its own velocity
+    // relative to the cell's water. The coarse part is held for the fluid step.
+    // Per cell: the exchange D_c the network realizes (DfmFluid::drag_exchange),
+    // split into a part along the cell's water velocity v, kappa (1 + b |v|) v,
+    // that each grain feels at its own relative velocity w instead of v, and
+    // the rest E_c, shared as it is: grains at rest receive exactly D_c.
+    const fluid::DfmFluid::Resistance res = dfm_.resistance();
+    const std::vector<Vec3> D = dfm_.drag_exchange(bc_, grad, by_cell);
+    const fluid::TetMesh& m = dfm_.mesh();
+    const int nc = m.cell_count();
+    std::vector<double> kappa(nc);
+    std::vector<Vec3> rest(nc);
+    for (int c = 0; c < nc; ++c) {
+      const Vec3& v = cv.interstitial[c];
+      const double sp = norm(v), b = res.inertial[c];
+      // Still water: the Kozeny-Carman/Ergun coefficient of the cell itself.
+      double k = res.linear[c];
+      if (sp > 0) k = std::clamp(dot(D[c], v) / ((1.0 + b * sp) * sp * sp), 0.0, kMaxResistanceRatio * res.linear[c]);
+      kappa[c] = k;
+      rest[c] = D[c] - (k * (1.0 + b * sp)) * v;
+    }
+    const auto& vs = dfm_.cells().vertex_surface;
+    for (int c = 0; c < nc; ++c) {
+      if (!(res.surface[c] > 0)) continue;
+      for (int k = 0; k < 4; ++k) {
+        const int v = m.cells[c][k];
+        if (v >= m.particle_vertices || !(vs[c][k] > 0)) continue;
+        const double share = vs[c][k] / res.surface[c];
+        const Vec3 w = cv.interstitial[c] - P.v[coarse[v].second];
+        fp[v] += share * ((kappa[c] * (1.0 + res.inertial[c] * norm(w))) * w + rest[c]);
+      }
+    }
+    fine_rest_.assign(nid, Vec3{});
+    for (std::size_t k = 0; k < fines.size(); ++k) {
+      const int c = cell[k];
+      if (c < 0 || !(res.surface[c] > 0)) continue;
+      const double r = fr[k];
+      const double share = 4.0 * std::numbers::pi * r * r / res.surface[c];
+      a_by_id_[fines[k].first] = share * kappa[c];
+      b_by_id_[fines[k].first] = res.inertial[c];
+      fine_rest_[fines[k].first] = share * rest[c];
+    }
+  }
+  Vec3 fc{};
+  for (std::size_t k = 0; k < coarse.size(); ++k) {
+    fp_by_id_[coarse[k].first] = fp[k];
+    fc += fp[k];
+  }
+  stats_.force_coarse = fc;
   for (std::size_t k = 0; k < fines.size(); ++k) {
     const int c = cell[k];
     if (c < 0) continue;
     u_by_id_[fines[k].first] = cv.interstitial[c];
     phi_by_id_[fines[k].first] = std::clamp(phi[c], 1e-3, 1.0);
+    if ((opt_.fines_pressure_force || resistance) && !grad.empty()) {
+      const double r = fr[k];
+      fp_by_id_[fines[k].first] = (-4.0 / 3.0 * std::numbers::pi * r * r * r) * grad[c];
+    }
+    if (resistance) fp_by_id_[fines[k].first] += fine_rest_[fines[k].first];
   }
   refresh_particle_terms();
   updated_at_ = dem_steps_;
@@ -77,7 +149,9 @@ void CoupledModel::refresh_particle_terms() {
     const double r = P.r[i];
     Vec3 f = opt_.buoyancy ? buoyancy(opt_.fluid.density, 4.0 / 3.0 * std::numbers::pi * r * r * r, g) : Vec3{};
     if (P.kind[i] == Kind::Fine) {
-      const DragCoefficients c = drag_coefficients(opt_.drag, opt_.fluid, 2 * r, phi_by_id_[id]);
+      f += fp_by_id_[id];  // pressure-gradient force (0 unless fines_pressure_force)
+      const DragModel law = opt_.drag == DragModel::Resistance ? DragModel::DiFelice : opt_.drag;
+      const DragCoefficients c = drag_coefficients(law, opt_.fluid, 2 * r, phi_by_id_[id]);
       F.id.push_back(P.id[i]);
       F.k.push_back(c.k);
       F.c0.push_back(c.c0);
@@ -88,6 +162,8 @@ void CoupledModel::refresh_particle_terms() {
       F.ux.push_back(u_by_id_[id].x);
       F.uy.push_back(u_by_id_[id].y);
       F.uz.push_back(u_by_id_[id].z);
+      F.a.push_back(id < a_by_id_.size() ? a_by_id_[id] : 0.0);
+      F.b.push_back(id < b_by_id_.size() ? b_by_id_[id] : 0.0);
     } else {
       f += fp_by_id_[id];
     }
@@ -107,16 +183,20 @@ void CoupledModel::map_slots() {
   for (std::size_t j = 0; j < F.id.size(); ++j) {
     const std::int64_t i = P.index_of(F.id[j]);
     if (i < 0) continue;
-    for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.s_max, &F.ux, &F.uy, &F.uz}) (*v)[kept] = (*v)[j];
+    for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.s_max, &F.ux, &F.uy, &F.uz, &F.a, &F.b})
+      (*v)[kept] = (*v)[j];
     F.id[kept] = F.id[j];
     F.slot[kept] = static_cast<std::uint32_t>(i);
     ++kept;
   }
-  for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.s_max, &F.ux, &F.uy, &F.uz, &F.wx, &F.wy, &F.wz, &F.fx, &F.fy,
-                  &F.fz, &F.re})
+  for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.s_max, &F.ux, &F.uy, &F.uz, &F.a, &F.b, &F.wx, &F.wy,
+                  &F.wz, &F.fx, &F.fy, &F.fz, &F.re})
     v->resize(kept);
   F.id.resize(kept);
   F.slot.resize(kept);
+  fines_pressure_sum_ = Vec3{};
+  for (std::int64_t id : F.id)
+    if (static_cast<std::size_t>(id) < fp_by_id_.size()) fines_pressure_sum_ += fp_by_id_[id];
   f_base_slot_.assign(P.size(), Vec3{});
   for (std::size_t i = 0; i < P.size(); ++i) {
     const auto id = static_cast<std::size_t>(P.id[i]);
@@ -140,22 +220,31 @@ void CoupledModel::apply_fluid_forces() {
     F.wy[j] = F.uy[j] - v.y;
     F.wz[j] = F.uz[j] - v.z;
   }
-  drag_forces(n, {F.wx.data(), F.wy.data(), F.wz.data(), F.k.data(), F.c0.data(), F.coef.data(), F.ln_phi.data(),
-                  F.phi_37.data(), F.s_max.data()},
-              F.fx.data(), F.fy.data(), F.fz.data(), F.re.data());
+  if (opt_.drag == DragModel::Resistance) {
+    resistance_forces(n, {F.wx.data(), F.wy.data(), F.wz.data(), F.a.data(), F.b.data(), F.k.data(), F.s_max.data()},
+                      F.fx.data(), F.fy.data(), F.fz.data(), F.re.data());
+  } else {
+    drag_forces(n, {F.wx.data(), F.wy.data(), F.wz.data(), F.k.data(), F.c0.data(), F.coef.data(), F.ln_phi.data(),
+                    F.phi_37.data(), F.s_max.data()},
+                F.fx.data(), F.fy.data(), F.fz.data(), F.re.data());
+  }
   double re_max = 0, re_sum = 0;
+  Vec3 drag_sum{};
   for (std::size_t j = 0; j < n; ++j) {
-    P.f_ext[F.slot[j]] += Vec3{F.fx[j], F.fy[j], F.fz[j]};
+    const Vec3 fd{F.fx[j], F.fy[j], F.fz[j]};
+    P.f_ext[F.slot[j]] += fd;
+    drag_sum += fd;
     re_max = std::max(re_max, F.re[j]);
     re_sum += F.re[j];
   }
+  stats_.force_fines = drag_sum + fines_pressure_sum_;
   stats_.re_max = re_max;
   stats_.re_mean = n ? re_sum / n : 0.0;
   stats_.drag_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 CoupledModel::State CoupledModel::state() const {
-  return {dem_steps_, updated_at_, stats_, bc_, u_by_id_, fp_by_id_, phi_by_id_};
+  return {dem_steps_, updated_at_, stats_, bc_, u_by_id_, fp_by_id_, phi_by_id_, a_by_id_, b_by_id_};
 }
 
 void CoupledModel::restore(const State& s) {
@@ -166,6 +255,8 @@ void CoupledModel::restore(const State& s) {
   u_by_id_ = s.u_by_id;
   fp_by_id_ = s.fp_by_id;
   phi_by_id_ = s.phi_by_id;
+  a_by_id_ = s.a_by_id;
+  b_by_id_ = s.b_by_id;
   refresh_particle_terms();
   if (dfm_.mesh().cell_count() > 0) cv_ = dfm_.velocities(bc_);
 }

@@ -27,6 +27,9 @@ struct CouplingOptions {
   DragModel drag = DragModel::DiFelice;
   FluidProperties fluid;   // rho_f, mu_f for drag and buoyancy
   bool buoyancy = true;
+  // Pressure-gradient force -V grad p on the fines (part of the momentum
+  // exchange of DragModel::Resistance; off in the thesis).
+  bool fines_pressure_force = false;
 };
 
 struct FluidStepStats {
@@ -34,6 +37,12 @@ struct FluidStepStats {
   fluid::StepResult last_solve;  // fluxes and mass balance of the last fluid step
   double re_max = 0;          // largest fine Reynolds number at the last DEM step [-]
   double re_mean = 0;         // mean fine Reynolds number at the last DEM step [-]
+  // Fluid forces (buoyancy excluded) summed over the grains [N]: on the
+  // coarse at the last fluid step (pressure + drag), on the fines at the last
+  // DEM step (drag + pressure gradient).
+  Vec3 force_coarse, force_fines;
+  std::uint64_t flow_iterations = 0;  // Forchheimer solves summed over the fluid steps
+  int flow_iterations_max = 0;        // ... the most in one fluid step
   double last_update_s = 0;   // wall time of the last fluid update [s]
   double fluid_wall_s = 0;    // total wall time in fluid updates [s]
   double drag_wall_s = 0;     // total wall time in the per-step fluid forces (drag, buoyancy) [s]
@@ -71,6 +80,7 @@ class CoupledModel {
     fluid::BoundaryPressure bc;
     std::vector<Vec3> u_by_id, fp_by_id;
     std::vector<double> phi_by_id;
+    std::vector<double> a_by_id, b_by_id;  // DragModel::Resistance coefficients of the fines
   };
   State state() const;
   void restore(const State& s);
@@ -93,8 +103,12 @@ class CoupledModel {
   std::uint64_t updated_at_ = ~std::uint64_t{0};  // dem_steps_ of the last fluid update
   FluidStepStats stats_;
   // Per stable particle id (sized to next_id()).
+  // fp_by_id_: the fluid force held for a fluid step, buoyancy excluded: on
+  // a coarse particle pressure (+ drag), on a fine the pressure gradient force.
   std::vector<Vec3> u_by_id_, fp_by_id_;
   std::vector<double> phi_by_id_;
+  std::vector<double> a_by_id_, b_by_id_;  // resistance drag of the fines: a [kg/s], b [s/m]
+  std::vector<Vec3> fine_rest_;            // scratch: velocity-independent part of a fine's exchange [N]
   // Derived from the above at each fluid step: buoyancy + pressure force,
   // drag coefficients of the fines (k = 0: no cell, no drag).
   std::vector<Vec3> f_base_by_id_;
@@ -103,10 +117,11 @@ class CoupledModel {
   struct FineArrays {
     std::vector<std::int64_t> id;
     std::vector<std::uint32_t> slot;
-    std::vector<double> k, c0, coef, ln_phi, phi_37, s_max, ux, uy, uz;
+    std::vector<double> k, c0, coef, ln_phi, phi_37, s_max, ux, uy, uz, a, b;
     std::vector<double> wx, wy, wz, fx, fy, fz, re;
   } fines_;
   std::vector<Vec3> f_base_slot_;  // f_base_by_id_ in slot order
+  Vec3 fines_pressure_sum_;        // pressure-gradient force on the mapped fines [N]
   std::uint64_t mapped_permutations_ = ~std::uint64_t{0};
   std::size_t mapped_size_ = 0;
   fluid::CellVelocities cv_;

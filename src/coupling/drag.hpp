@@ -9,8 +9,13 @@
 namespace dfmdem {
 
 enum class DragModel {
-  DiFelice,  // Re = rho_f d phi |w| / mu, F = 0.5 C_d rho_f (pi d^2/4) phi^2 |w| w phi^(-chi)
-  Thesis,    // the thesis' variant: Re = rho_f d |w| / mu, no phi^2 factor
+  DiFelice,    // Re = rho_f d phi |w| / mu, F = 0.5 C_d rho_f (pi d^2/4) phi^2 |w| w phi^(-chi)
+  Thesis,      // the thesis' variant: Re = rho_f d |w| / mu, no phi^2 factor
+  // The dfmdem model: each grain takes its wetted-surface share of its cell's
+  // flow resistance (Kozeny-Carman + Ergun, the law of the pressure solve),
+  // so that the water loses what the grains receive (docs/theory/coupling.md):
+  // F = a (1 + b |w|) w, a = (S_i / S_c) phi^2 V mu / K, b = B K phi / mu.
+  Resistance,
 };
 
 struct FluidProperties {
@@ -73,6 +78,16 @@ struct DragBatch {
   const double* s_max = nullptr;
 };
 void drag_forces(std::size_t n, const DragBatch& in, double* fx, double* fy, double* fz, double* re);
+
+// Resistance drag of many fines (DragModel::Resistance): F = s w with
+// s = a (1 + b |w|) [kg/s], capped at s_max where given (the explicit step's
+// stability, as for DragBatch); re = k |w|.
+struct ResistanceBatch {
+  const double *wx, *wy, *wz;
+  const double *a, *b, *k;
+  const double* s_max = nullptr;
+};
+void resistance_forces(std::size_t n, const ResistanceBatch& in, double* fx, double* fy, double* fz, double* re);
 
 // Buoyancy -rho_f V g [N] of a volume V [m^3] under gravity g [m/s^2].
 inline Vec3 buoyancy(double rho_f, double volume, const Vec3& g) {

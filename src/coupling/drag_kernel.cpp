@@ -2,6 +2,7 @@
 // Compiled with -ffast-math so that exp/log10 vectorise (src/CMakeLists.txt);
 // the zero-velocity limit is reached without a branch (w2 + 1e-300).
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "coupling/drag.hpp"
@@ -46,7 +47,36 @@ void drag_loop(std::size_t n, const DragBatch& in, double* __restrict fx, double
   }
 }
 
+template <bool kCap>
+void resistance_loop(std::size_t n, const ResistanceBatch& in, double* __restrict fx, double* __restrict fy,
+                     double* __restrict fz, double* __restrict re) {
+  const double* __restrict wx = in.wx;
+  const double* __restrict wy = in.wy;
+  const double* __restrict wz = in.wz;
+  const double* __restrict a = in.a;
+  const double* __restrict b = in.b;
+  const double* __restrict k = in.k;
+  const double* __restrict s_max = in.s_max;
+#pragma omp simd
+  for (std::size_t j = 0; j < n; ++j) {
+    const double speed = std::sqrt(wx[j] * wx[j] + wy[j] * wy[j] + wz[j] * wz[j]);
+    double s = a[j] * (1.0 + b[j] * speed);
+    if constexpr (kCap) s = s < s_max[j] ? s : s_max[j];
+    fx[j] = s * wx[j];
+    fy[j] = s * wy[j];
+    fz[j] = s * wz[j];
+    re[j] = k[j] * speed;
+  }
+}
+
 }  // namespace
+
+void resistance_forces(std::size_t n, const ResistanceBatch& in, double* fx, double* fy, double* fz, double* re) {
+  if (in.s_max)
+    resistance_loop<true>(n, in, fx, fy, fz, re);
+  else
+    resistance_loop<false>(n, in, fx, fy, fz, re);
+}
 
 void drag_forces(std::size_t n, const DragBatch& in, double* fx, double* fy, double* fz, double* re) {
   if (in.s_max)

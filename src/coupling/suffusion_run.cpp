@@ -44,7 +44,8 @@ const std::vector<std::string> kColumns = {
     "contacts", "wall_contacts", "contacts_strong", "strong_cc", "strong_cf", "strong_ff", "weak_cc", "weak_cf",
     "weak_ff", "fines_in_strong_share", "coordination", "coordination_coarse", "anisotropy", "anisotropy_strong",
     "strain_energy_n_J", "strain_energy_t_J", "strain_energy_rate_W", "kinetic_energy_J", "unbalanced_force_ratio",
-    "volumetric_strain", "height_m", "fluid_velocity_mean_m_s", "re_max", "re_mean", "mesh_cells", "mesh_rebuilds",
+    "volumetric_strain", "height_m", "fluid_velocity_mean_m_s", "re_max", "re_mean", "re_pore_mean", "re_pore_max",
+    "fluid_force_coarse_N", "fluid_force_fines_N", "seepage_force_N", "flow_iterations", "mesh_cells", "mesh_rebuilds",
     "mesh_clipped_cells", "mesh_floored_cells", "transfer_mass_change_kg", "mass_balance_error", "wall_s"};
 
 struct ErodedRecord {
@@ -148,6 +149,7 @@ class SuffusionRun {
   double wall_offset_ = 0;  // wall seconds of the run before a restart
   int snapshot_ = 0;
   double last_strain_energy_ = kNaN, last_strain_time_ = 0;
+  bool warned_darcy_ = false;  // the Darcy-law warning is printed once
   ContactStats last_stats_;
   double prof_monitor_ = 0, prof_output_ = 0, prof_step_ = 0;
   std::uint64_t run_steps_ = 0;
@@ -254,6 +256,28 @@ void SuffusionRun::monitor() {
   }
   const std::size_t nc = phi.size();
   if (nc > 0) phi_mean /= nc;
+  // Pore (particle) Reynolds number of the flow, rho_f |q| d_m / mu per cell
+  // (q the Darcy velocity, d_m the cell's grain diameter): volume-weighted
+  // mean and maximum.
+  const auto& qd = model_->cell_velocities().darcy;
+  const auto& dm = f.medium().grain_diameter;
+  const fluid::FluidOptions& fo = spec_.fluid.options;
+  double re_p_sum = 0, re_p_max = 0;
+  for (std::size_t c = 0; c < nc && c < qd.size(); ++c) {
+    const double re = fo.density * norm(qd[c]) * dm[c] / fo.viscosity;
+    re_p_sum += std::max(vol[c], 0.0) * re;
+    re_p_max = std::max(re_p_max, re);
+  }
+  const double re_p_mean = v_sum > 0 ? re_p_sum / v_sum : 0.0;
+  if (fo.flow_law == fluid::FlowLaw::Darcy && re_p_max > 10 && !warned_darcy_) {
+    warned_darcy_ = true;
+    fmt::print(stderr, "warning: t = {:.6g} s: flow_law = \"darcy\" at a pore Reynolds number of {:.3g} (mean {:.3g}): "
+               "Darcy's law holds below ~10 and overestimates the flow beyond (Ergun); flow_law = \"forchheimer\" "
+               "adds the inertial term\n", t, re_p_max, re_p_mean);
+  }
+  // Fluid forces on the grains along the flow (buoyancy excluded) against
+  // the seepage force dp A that the water loses between inlet and outlet.
+  const double dir = bc.at(fluid::Surface::Top) >= bc.at(fluid::Surface::Bottom) ? -1.0 : 1.0;
   if (!std::isfinite(porosity_initial_) && nc > 0) porosity_initial_ = phi_mean;
   const double strain_e = st.strain_energy_n + st.strain_energy_t;
   const double rate = std::isfinite(last_strain_energy_) && t > last_strain_time_
@@ -305,6 +329,12 @@ void SuffusionRun::monitor() {
             vp_sum > 0 ? speed / vp_sum : 0.0,
             fs.re_max,
             fs.re_mean,
+            re_p_mean,
+            re_p_max,
+            dir * fs.force_coarse.z,
+            dir * fs.force_fines.z,
+            dp * area,
+            static_cast<double>(fs.last_solve.flow_iterations),
             static_cast<double>(nc),
             static_cast<double>(fs.rebuilds),
             static_cast<double>(f.cells().clipped_count),
@@ -379,7 +409,10 @@ void SuffusionRun::make_model() {
   CouplingOptions co;
   co.fluid_every = spec_.fluid.steps_per_update;
   co.remesh_every = spec_.fluid.remesh_every;
-  co.drag = spec_.fluid.drag == "thesis" ? DragModel::Thesis : DragModel::DiFelice;
+  co.drag = spec_.fluid.drag == "thesis"       ? DragModel::Thesis
+            : spec_.fluid.drag == "difelice"   ? DragModel::DiFelice
+                                               : DragModel::Resistance;
+  co.fines_pressure_force = spec_.fluid.fines_pressure_force;
   co.fluid = {spec_.fluid.options.density, spec_.fluid.options.viscosity};
   co.buoyancy = spec_.fluid.buoyancy;
   model_ = std::make_unique<CoupledModel>(*e_, setup, co);
@@ -435,6 +468,8 @@ void SuffusionRun::write_checkpoint() {
   w.vec(cs.u_by_id);
   w.vec(cs.fp_by_id);
   w.vec(cs.phi_by_id);
+  w.vec(cs.a_by_id);
+  w.vec(cs.b_by_id);
   w.end_section();
   w.begin_section("run.state");
   w.vec(x0_by_id_);
@@ -485,6 +520,8 @@ void SuffusionRun::resume(BinaryReader& r) {
   r.vec(cs.u_by_id);
   r.vec(cs.fp_by_id);
   r.vec(cs.phi_by_id);
+  r.vec(cs.a_by_id);
+  r.vec(cs.b_by_id);
   r.end_section();
   model_->restore(cs);
   r.begin_section("run.state");
@@ -687,6 +724,10 @@ SuffusionOutcome SuffusionRun::run(BinaryReader* restart) {
       {"fluid_analyses", static_cast<I>(model_->fluid().solver().analyses())},
       {"fluid_factorizations", static_cast<I>(model_->fluid().solver().factorizations())},
       {"re_max_final", fs.re_max},
+      {"flow_law", std::string(spec_.fluid.options.flow_law == fluid::FlowLaw::Darcy ? "darcy" : "forchheimer")},
+      {"flow_iterations", static_cast<I>(fs.flow_iterations)},
+      {"flow_iterations_max", static_cast<I>(fs.flow_iterations_max)},
+      {"flow_iterations_mean", fs.fluid_steps ? static_cast<double>(fs.flow_iterations) / fs.fluid_steps : 0.0},
       {"coordination", last_stats_.coordination},
       {"unbalanced_force_ratio", e.unbalanced_force_ratio()},
       {"profile_dem_s", std::max(0.0, prof_step_ - fluid_s - drag_s)},

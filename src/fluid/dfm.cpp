@@ -327,8 +327,66 @@ CellVelocities DfmFluid::velocities(const BoundaryPressure& bc) const {
 
 std::vector<Vec3> DfmFluid::coarse_forces(const BoundaryPressure& bc) const {
   std::vector<Vec3> grad;
-  if (setup_.options.force != ForceModel::Plain) grad = cell_gradients(mesh_, cells_, faces_, p_, bc);
+  if (setup_.options.force != ForceModel::Plain) grad = cell_gradients(bc);
   return pressure_forces(mesh_, cells_, p_, grad, setup_.options.force);
+}
+
+std::vector<Vec3> DfmFluid::coarse_forces(const BoundaryPressure&, const std::vector<Vec3>& grad,
+                                         std::vector<Vec3>* by_cell) const {
+  return pressure_forces(mesh_, cells_, p_, grad, setup_.options.force, by_cell);
+}
+
+std::vector<Vec3> DfmFluid::drag_exchange(const BoundaryPressure& bc, const std::vector<Vec3>& grad,
+                                          const std::vector<Vec3>& coarse_by_cell) const {
+  const FluidOptions& o = setup_.options;
+  const int nc = mesh_.cell_count();
+  std::vector<Vec3> d(nc);
+  const bool inertia = o.flow_law == FlowLaw::Forchheimer;
+  const auto& K = medium_.permeability;
+  const auto& B = medium_.inertial;
+  for (int f = 0; f < mesh_.interior_faces; ++f) {
+    const int a = mesh_.faces[f].cell[0], b = mesh_.faces[f].cell[1];
+    const double dp = p_[a] - p_[b], area = faces_.area[f];
+    const double q = area > 0 ? std::abs(net_.g[f] * dp) / area : 0.0;  // |Darcy velocity| through the face
+    const double ra = o.viscosity / K[a] + (inertia ? B[a] * q : 0.0);
+    const double rb = o.viscosity / K[b] + (inertia ? B[b] * q : 0.0);
+    const Vec3 t = (dp * area) * faces_.normal[f];  // pressure drop over the whole path, a -> b
+    d[a] += (ra / (ra + rb)) * t;
+    d[b] += (rb / (ra + rb)) * t;
+  }
+  for (int f = mesh_.interior_faces; f < mesh_.face_count(); ++f) {
+    const Surface s = mesh_.faces[f].surface;
+    if (!bc.is_prescribed(s)) continue;  // a wall: no flow across, no drop
+    const int c = mesh_.faces[f].cell[0];
+    d[c] += ((p_[c] - bc.at(s)) * faces_.area[f]) * faces_.normal[f];
+  }
+  for (int c = 0; c < nc; ++c) {
+    d[c] -= c < static_cast<int>(coarse_by_cell.size()) ? coarse_by_cell[c] : Vec3{};
+    if (!fines_.volume.empty() && c < static_cast<int>(grad.size())) d[c] += fines_.volume[c] * grad[c];
+  }
+  return d;
+}
+
+std::vector<Vec3> DfmFluid::cell_gradients(const BoundaryPressure& bc) const {
+  return fluid::cell_gradients(mesh_, cells_, faces_, p_, bc);
+}
+
+DfmFluid::Resistance DfmFluid::resistance() const {
+  const FluidOptions& o = setup_.options;
+  const int nc = mesh_.cell_count();
+  Resistance r;
+  r.linear.resize(nc);
+  r.inertial.resize(nc);
+  r.surface.resize(nc);
+  const bool inertia = o.flow_law == FlowLaw::Forchheimer;
+  for (int c = 0; c < nc; ++c) {
+    const double phi = medium_.porosity[c], k = medium_.permeability[c];
+    const double v = std::max(cells_.volume[c], 0.0);
+    r.linear[c] = k > 0 ? phi * phi * v * o.viscosity / k : 0.0;
+    r.inertial[c] = inertia ? medium_.inertial[c] * k * phi / o.viscosity : 0.0;
+    r.surface[c] = cells_.solid_surface[c] + (fines_.surface.empty() ? 0.0 : fines_.surface[c]);
+  }
+  return r;
 }
 
 }  // namespace dfmdem::fluid

@@ -80,6 +80,34 @@ class DfmFluid {
 
   CellVelocities velocities(const BoundaryPressure& bc) const;
   std::vector<Vec3> coarse_forces(const BoundaryPressure& bc) const;  // per mesh vertex [N]
+  // The same with the cell gradients given (cell_gradients(bc); unused by the
+  // plain force); by_cell: see fluid::pressure_forces.
+  std::vector<Vec3> coarse_forces(const BoundaryPressure& bc, const std::vector<Vec3>& grad,
+                                  std::vector<Vec3>* by_cell = nullptr) const;
+  // Least-squares pressure gradient of every cell [Pa/m] (fluid/forces.hpp).
+  std::vector<Vec3> cell_gradients(const BoundaryPressure& bc) const;
+
+  // The flow resistance of each cell as the pressure solve sees it, for the
+  // momentum exchange with the grains (docs/theory/coupling.md): the force
+  // of the water on the cell's solids at a relative interstitial velocity w
+  // is linear (1 + inertial |w|) w, shared among them by wetted surface.
+  struct Resistance {
+    std::vector<double> linear;    // phi^2 V mu / K [kg/s]
+    std::vector<double> inertial;  // B K phi / mu (0 for the Darcy law) [s/m]
+    std::vector<double> surface;   // wetted solid surface: coarse sectors + fines [m^2]
+  };
+  Resistance resistance() const;
+  // The force of the water on the solids of each cell beyond the pressure
+  // force on their surfaces [N]: the drop of pressure over the cell's half of
+  // every face path (the network's own series split: mu/K + B |q| of each
+  // half) times the face area along its normal, summed over the cell's faces,
+  // minus the pressure force on the cell's solids (coarse_by_cell, from
+  // fluid::pressure_forces, and -V_fines grad p). Summed over the mesh the
+  // first part is exactly the boundary pressure force (dp A along the flow
+  // between vertical walls), so grains that take these forces (plus their
+  // pressure forces) receive what the water loses (docs/theory/coupling.md).
+  std::vector<Vec3> drag_exchange(const BoundaryPressure& bc, const std::vector<Vec3>& grad,
+                                  const std::vector<Vec3>& coarse_by_cell) const;
 
   const TetMesh& mesh() const { return mesh_; }
   // Rebuilds so far that found the Delaunay topology unchanged and kept the

@@ -110,9 +110,10 @@ std::vector<Vec3> cell_gradients(const TetMesh& m, const CellGeometry& cg, const
 }
 
 std::vector<Vec3> pressure_forces(const TetMesh& m, const CellGeometry& cg, const std::vector<double>& p,
-                                  const std::vector<Vec3>& grad, ForceModel model) {
+                                  const std::vector<Vec3>& grad, ForceModel model, std::vector<Vec3>* by_cell) {
   const int nv = m.vertex_count();
   std::vector<Vec3> force(nv);
+  if (by_cell) by_cell->assign(m.cell_count(), Vec3{});
   std::vector<Vec3> gsum;
   std::vector<double> wsum;
   if (model == ForceModel::Gradient) {
@@ -128,11 +129,13 @@ std::vector<Vec3> pressure_forces(const TetMesh& m, const CellGeometry& cg, cons
         const double w = cg.solid_angle[c][k];
         gsum[v[k]] += grad[c] * w;
         wsum[v[k]] += w;
+        if (by_cell) (*by_cell)[c] -= grad[c] * (w * r * r * r / 3.0);
         continue;
       }
       const PatchMoments pm = patch_moments(m, c, k, r);
       if (model == ForceModel::Plain) {
         force[v[k]] -= pm.a * p[c];
+        if (by_cell) (*by_cell)[c] -= pm.a * p[c];
         continue;
       }
       const Vec3& g = grad[c];
@@ -140,6 +143,7 @@ std::vector<Vec3> pressure_forces(const TetMesh& m, const CellGeometry& cg, cons
       Vec3 mg;
       for (int i = 0; i < 3; ++i) mg[i] = pm.M[i][0] * g.x + pm.M[i][1] * g.y + pm.M[i][2] * g.z;
       force[v[k]] -= pm.a * pk + mg * r;
+      if (by_cell) (*by_cell)[c] -= pm.a * pk + mg * r;
     }
   }
   if (model == ForceModel::Gradient) {

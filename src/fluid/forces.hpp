@@ -32,7 +32,10 @@ std::vector<Vec3> cell_gradients(const TetMesh& m, const CellGeometry& cg, const
 //   Plain:    F_k = -sum_c p_c a_kc
 //   Gradient: F_k = -V_k g_k, g_k the solid-angle-weighted mean of g_c around k.
 // grad may be empty for Plain.
+// by_cell (optional): the part of these forces acting in each cell, summed
+// over its vertices [N] (Gradient: -(Omega_kc r^3 / 3) g_c per vertex).
 std::vector<Vec3> pressure_forces(const TetMesh& m, const CellGeometry& cg, const std::vector<double>& p,
-                                  const std::vector<Vec3>& grad, ForceModel model);
+                                  const std::vector<Vec3>& grad, ForceModel model,
+                                  std::vector<Vec3>* by_cell = nullptr);
 
 }  // namespace dfmdem::fluid

@@ -28,6 +28,7 @@ CellGeometry cell_geometry(const TetMesh& m, double porosity_min) {
   g.solid_angle.resize(nc);
   g.solid_volume.resize(nc);
   g.solid_surface.resize(nc);
+  g.vertex_surface.assign(nc, {0.0, 0.0, 0.0, 0.0});
   g.clipped.assign(nc, 0);
   for (int c = 0; c < nc; ++c) {
     const auto& v = m.cells[c];
@@ -45,6 +46,7 @@ CellGeometry cell_geometry(const TetMesh& m, double porosity_min) {
       if (r <= 0) continue;
       vs += om * r * r * r / 3.0;
       ss += om * r * r;
+      g.vertex_surface[c][k] = om * r * r;
       // Height of vertex k over the opposite face: 3 V / area.
       const Vec3 a = p[(k + 1) % 4], b = p[(k + 2) % 4], d = p[(k + 3) % 4];
       const double area = 0.5 * norm(cross(b - a, d - a));

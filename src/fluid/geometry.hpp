@@ -16,6 +16,7 @@ struct CellGeometry {
   std::vector<std::array<double, 4>> solid_angle;  // Omega at each local vertex [sr]
   std::vector<double> solid_volume;               // vertex spheres inside the cell, clipped [m^3]
   std::vector<double> solid_surface;              // sum Omega_k r_k^2 [m^2] (for the Sauter diameter)
+  std::vector<std::array<double, 4>> vertex_surface;  // each local vertex sphere's surface inside the cell [m^2]
   std::vector<std::uint8_t> clipped;              // 1 where the sectors had to be clipped
   int clipped_count = 0;                          // number of clipped cells
   int inverted_count = 0;                         // cells with V_tet <= 0

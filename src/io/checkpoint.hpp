@@ -32,7 +32,7 @@
 namespace dfmdem {
 
 inline constexpr char kCheckpointMagic[8] = {'D', 'F', 'M', 'D', 'E', 'M', 'C', 'K'};
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: coupled state with resistance drag, fluid forces
 
 class BinaryWriter {
  public:

@@ -53,8 +53,26 @@ void read_fluid(Section f, const SpecimenScenario& sc, FluidRunSpec& out) {
                        "containing"
                    ? fluid::TransferRule::Containing
                    : fluid::TransferRule::NearestCentroid;
-  out.drag = f.choice("drag", "difelice", {"difelice", "thesis"},
-                      "drag on fines: Di Felice (Re with phi, phi^2 factor) or the thesis' variant (SPEC 6)");
+  const bool thesis = out.model == "thesis";
+  o.flow_law = f.choice("flow_law", thesis ? "darcy" : "forchheimer", {"forchheimer", "darcy"},
+                        "face flow law: Darcy plus Ergun's inertial term (-grad p = mu/K q + B |q| q), or "
+                        "Darcy's linear law (the thesis; overestimates the flow above Re_p ~ 10)") == "darcy"
+                   ? fluid::FlowLaw::Darcy
+                   : fluid::FlowLaw::Forchheimer;
+  o.forchheimer_tolerance =
+      f.number("forchheimer_tolerance", o.forchheimer_tolerance, "-", 1e-10, 0.1,
+               "Forchheimer iterations of a fluid step stop when the face fluxes change by less than this (relative)");
+  o.forchheimer_max_iterations = static_cast<int>(
+      f.integer("forchheimer_max_iterations", o.forchheimer_max_iterations, 1, 1000,
+                "Forchheimer iterations (pressure solves) of a fluid step at most"));
+  out.drag = f.choice("drag", thesis ? "thesis" : "resistance", {"resistance", "difelice", "thesis"},
+                      "fluid force on the grains: \"resistance\" (each grain takes its wetted-surface share of its "
+                      "cell's flow resistance: water and grains exchange one momentum; docs/theory/coupling.md), "
+                      "Di Felice's drag on the fines only, or the thesis' variant of it (one-way, SPEC 6)");
+  out.fines_pressure_force =
+      f.boolean("fines_pressure_force", out.drag == "resistance",
+                "pressure-gradient force -V grad p on the fines (default: on with drag = \"resistance\", where it is "
+                "part of the momentum exchange; off in the thesis)");
   out.buoyancy = f.boolean("buoyancy", true, "buoyancy -rho_f V g on every particle");
   const double dt = sc.dem.dt;
   if (f.has("dt") && f.has("steps_per_update"))

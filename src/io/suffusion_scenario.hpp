@@ -5,8 +5,9 @@
 // [grading], [specimen], [plate], [dem]):
 //
 //   [fluid]   model preset, scheme, viscosity, density, compressibility,
-//             grain_diameter, face_area, pressure_force, porosity_min, drag,
-//             buoyancy, steps_per_update | dt, remesh_every, transfer
+//             grain_diameter, face_area, pressure_force, porosity_min, flow_law,
+//             forchheimer_tolerance, forchheimer_max_iterations, drag,
+//             fines_pressure_force, buoyancy, steps_per_update | dt, remesh_every, transfer
 //   [flow]    gradient | dp, direction, schedule (constant | steps | ramp |
 //             cyclic) with its keys, start (flow begins; before: still water)
 //   [run]     duration, monitor_interval, vtk_interval, layers,
@@ -27,7 +28,8 @@ namespace dfmdem {
 struct FluidRunSpec {
   std::string model = "dfmdem";     // preset the options started from
   fluid::FluidOptions options;      // preset + the keys given
-  std::string drag = "difelice";    // "difelice" | "thesis" (SPEC §6)
+  std::string drag = "resistance";  // "resistance" | "difelice" | "thesis" (SPEC §6)
+  bool fines_pressure_force = true; // -V grad p on the fines
   bool buoyancy = true;
   int steps_per_update = 100;       // DEM steps per fluid step (dt_f = N dt)
   int remesh_every = 1;             // fluid steps per mesh rebuild (between: the mesh moves)
