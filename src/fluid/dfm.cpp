@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fluid/forces.hpp"
+#include "fluid/locate.hpp"
 
 namespace dfmdem::fluid {
 
@@ -41,6 +42,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
   if (!kept) fresh = delaunay_.triangulate(in);
   timings_.triangulate = seconds_since(t0);
   std::vector<int> kept_hints;
+  std::vector<double> vp_carried, vc_carried;  // pore volumes "at the last solve" carried over a transfer
   if (kept || (mesh_.cell_count() > 0 && !p_.empty() && same_topology(fresh))) {
     // The Delaunay topology is unchanged (the vertices moved too little to
     // flip a cell): keep the cell order, so that the pressure solver sees the
@@ -60,6 +62,9 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     // Transfer the state of the old mesh to the new cells. With the same
     // vertex set the old mesh is first moved to the current positions; when
     // particles were removed or added it is taken as it was last moved.
+    // The pore volumes of the last solve, so that the change since (the old
+    // cells moved to the current positions) still feeds dV_p/dt.
+    const std::vector<double> vp_solved = vp_previous_, vc_solved = vc_previous_;
     if (mesh_.particle_vertices == static_cast<int>(vx.size())) {
       const double tri = timings_.triangulate;
       move(vx, fx, fr);
@@ -67,6 +72,8 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     }
     t0 = std::chrono::steady_clock::now();
     const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
+    const std::vector<double> vc_old = coarse_pore_volume();
+    const std::vector<Vec3> old_centroids = cells_.centroid;
     // Only the new centroids are needed here (the full geometry follows in
     // refresh_medium); the same expression as cell_geometry's.
     std::vector<Vec3> new_centroids(fresh.cell_count());
@@ -82,6 +89,27 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     timings_.geometry = seconds_since(t0);
     refresh_medium(fx, fr, true);
     transfer_ = transfer_report(vp_old, p_old, medium_.pore_volume, p_, setup_.options.compressibility);
+    // Storage across the rebuild: the pore volume change of each old cell
+    // since the last solve (the old cells moved to the current positions)
+    // goes to the new cell that contains the old cell's centroid, so that
+    // compaction and dilation enter dV_p/dt as on a moved mesh, and their
+    // total is carried exactly (cells of the old mesh outside the new hull
+    // go to the nearest hull cell, as the walk books them).
+    if (vp_solved.size() == vp_old.size()) {
+      std::vector<int> into(old_centroids.size(), -1);
+      locate_all(mesh_, old_centroids, into);
+      const auto carried = [&](const std::vector<double>& now_new, const std::vector<double>& solved_old,
+                               const std::vector<double>& now_old) {
+        std::vector<double> out = now_new;
+        if (solved_old.size() != now_old.size()) return out;
+        for (std::size_t c = 0; c < into.size(); ++c)
+          if (into[c] >= 0) out[into[c]] += solved_old[c] - now_old[c];
+        for (std::size_t i = 0; i < out.size(); ++i) out[i] = std::max(out[i], 1e-3 * now_new[i]);
+        return out;
+      };
+      vp_carried = carried(medium_.pore_volume, vp_solved, vp_old);
+      vc_carried = carried(coarse_pore_volume(), vc_solved, vc_old);
+    }
   } else {
     mesh_ = std::move(fresh);
     order_kept_ = false;
@@ -89,8 +117,13 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     p_.assign(mesh_.cell_count(), 0.0);
     transfer_ = {};
   }
-  vp_previous_ = medium_.pore_volume;
-  vc_previous_ = coarse_pore_volume();
+  if (!vp_carried.empty()) {
+    vp_previous_ = std::move(vp_carried);
+    vc_previous_ = std::move(vc_carried);
+  } else if (!order_kept_ || vp_previous_.size() != medium_.pore_volume.size()) {
+    vp_previous_ = medium_.pore_volume;
+    vc_previous_ = coarse_pore_volume();
+  }  // a kept topology keeps the last solve's pore volumes of its (same) cells
   inputs_ = {};
   if (order_kept_) inputs_.kept_hints = std::move(kept_hints);
   inputs_.rebuild_vx = vx;
@@ -156,6 +189,10 @@ DfmState DfmFluid::export_state() const {
   s.p = p_;
   s.vp_previous = vp_previous_;
   s.vc_previous = vc_previous_;
+  if (net_.nonlinear()) {
+    s.g_solved = net_.g;
+    s.bg_solved = net_.bg;
+  }
   s.transfer = transfer_;
   s.solver = solver_.export_state();
   if (s.solver.cells == net_.cells && s.solver.face_a == net_.face_a && s.solver.face_b == net_.face_b) {
@@ -202,6 +239,12 @@ void DfmFluid::restore(const DfmState& s) {
   vp_previous_ = s.vp_previous;
   vc_previous_ = s.vc_previous;
   transfer_ = s.transfer;
+  if (!s.g_solved.empty() || !s.bg_solved.empty()) {
+    if (!net_.nonlinear() || s.g_solved.size() != net_.g.size() || s.bg_solved.size() != net_.bg.size())
+      throw std::runtime_error("DfmFluid::restore: the checkpoint's Forchheimer conductances do not fit the network");
+    net_.g = s.g_solved;
+    net_.bg = s.bg_solved;
+  }
   try {
     if (s.solver_pattern_is_network) {
       if (s.solver.cells != net_.cells) throw std::runtime_error("the solver's pattern is not the replayed network's");

@@ -50,6 +50,9 @@ struct DfmState {
   int rebuilds_kept = 0;  // the counter rebuilds_kept()
   std::vector<double> p;                         // cell pressures [Pa]
   std::vector<double> vp_previous, vc_previous;  // pore volumes at the last solve [m^3]
+  // Forchheimer: the conductances the last solve used (the network's g, bg;
+  // empty for a Darcy network) [m^3/(Pa s)].
+  std::vector<double> g_solved, bg_solved;
   TransferReport transfer;
   // The pressure solver. When its pattern is the network's (the usual case)
   // solver.face_a/face_b are left empty and solver_pattern_is_network is set:

@@ -42,8 +42,10 @@ void check_container(BinaryReader& in, const fluid::Container& c) {
 // as "fresh order, no direct solve yet", which is what it meant. Format 4
 // adds the solver's order of the unknowns (METIS or carried over rebuilds)
 // and what steers the next one; 2 and 3 are read as "the factorization's
-// own order", which is what they had.
-constexpr std::uint32_t kFluidFormat = 4;
+// own order", which is what they had. Format 5 adds the conductances of the
+// last solve of a Forchheimer network (empty for Darcy; earlier formats are
+// Darcy-only).
+constexpr std::uint32_t kFluidFormat = 5;
 
 void save_solver(BinaryWriter& out, const fluid::SolverState& s, bool pattern_is_network) {
   out.begin_section("fluid.solver");
@@ -132,6 +134,8 @@ void save_fluid(BinaryWriter& out, const fluid::DfmFluid& fluid) {
   out.vec(s.kept_neighbour);
   out.vec(s.kept_hints);
   out.pod(static_cast<std::int32_t>(s.rebuilds_kept));
+  out.vec(s.g_solved);
+  out.vec(s.bg_solved);
   save_solver(out, s.solver, s.solver_pattern_is_network);
   out.end_section();
 }
@@ -140,7 +144,7 @@ void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
   fluid::DfmState s;
   in.begin_section("fluid");
   const auto format = in.get<std::uint32_t>();
-  if (format != kFluidFormat && format != 2 && format != 3) {
+  if (format < 2 || format > kFluidFormat) {
     if ((format & 0xffu) <= 1u)
       in.fail(fmt::format(
           "fluid section of format 1 (written by dfmdem {}, without the pressure solver's state): "
@@ -170,6 +174,10 @@ void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
     in.vec(s.kept_neighbour);
     in.vec(s.kept_hints);
     s.rebuilds_kept = in.get<std::int32_t>();
+  }
+  if (format >= 5) {
+    in.vec(s.g_solved);
+    in.vec(s.bg_solved);
   }
   load_solver(in, s.solver, s.solver_pattern_is_network, format);
   in.end_section();

@@ -227,6 +227,7 @@ TEST(FluidSolver, StaleFactorCgMatchesFreshFactorizationOnMovedMesh) {
   DfmSetup setup;
   setup.container = pk.box;
   setup.options.scheme = Scheme::Steady;
+  setup.options.flow_law = FlowLaw::Darcy;  // one linear solve per step: the solver's own decisions
   DfmFluid fluid(setup);
   fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
   const BoundaryPressure bc = BoundaryPressure::top_bottom(1e4, 0.0);

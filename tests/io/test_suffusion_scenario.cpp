@@ -33,7 +33,9 @@ TEST(SuffusionScenario, TheDefaultReadsAsDocumented) {
   const SuffusionScenario s = read_with({});
   EXPECT_EQ(s.fluid.steps_per_update, 100);
   EXPECT_EQ(s.fluid.remesh_every, 1);
-  EXPECT_EQ(s.fluid.drag, "difelice");
+  EXPECT_EQ(s.fluid.drag, "resistance");  // the dfmdem model: one momentum exchange
+  EXPECT_TRUE(s.fluid.fines_pressure_force);
+  EXPECT_EQ(s.fluid.options.flow_law, fluid::FlowLaw::Forchheimer);
   EXPECT_DOUBLE_EQ(s.flow.schedule.gradient, 5.0);
   EXPECT_DOUBLE_EQ(s.flow.start, 2e-3);
   EXPECT_DOUBLE_EQ(s.flow.length, 0.012);  // the container height

@@ -1,0 +1,69 @@
+// Storage on rebuilds (issue 12): compaction since the last solve feeds
+// dV_p/dt whether the mesh was moved or rebuilt. A uniform 0.1 % squeeze of
+// the ch3 packing (positions scaled about the box centre, the box walls
+// impermeable, no inflow) raises the pore pressure by the same amount on a
+// moved and on a rebuilt mesh, within 5 %; and the closed system's mass
+// balance says by how much: beta sum V_p dp = -dV_p.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "fixtures.hpp"
+#include "fluid/dfm.hpp"
+
+using namespace dfmdem;
+using namespace dfmdem::fluid;
+
+namespace {
+
+struct Squeeze {
+  double dp_mean = 0;  // pore-volume weighted mean pressure rise [Pa]
+  double dv = 0;       // pore volume change of the cells that report it [m^3]
+  double beta_vp = 0;  // beta sum V_p [m^3/Pa]
+};
+
+Squeeze squeeze(bool rebuild, double strain) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmSetup setup;
+  setup.container = pk.box;
+  DfmFluid fluid(setup);
+  fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  const BoundaryPressure closed;  // every surface impermeable
+  const double dt = 1e-5;
+  fluid.solve(closed, dt);  // at rest: p = 0
+  const Vec3 c = (pk.box.lo + pk.box.hi) * 0.5;
+  const double s = std::cbrt(1.0 - strain);  // volume of the particle cloud x (1 - strain)
+  std::vector<Vec3> cx = pk.coarse_x, fx = pk.fine_x;
+  for (auto& x : cx) x = c + (x - c) * s;
+  for (auto& x : fx) x = c + (x - c) * s;
+  double vp0 = 0;
+  for (double v : fluid.medium().pore_volume) vp0 += v;
+  if (rebuild) fluid.rebuild(cx, pk.coarse_r, fx, pk.fine_r); else fluid.move(cx, fx, pk.fine_r);
+  fluid.solve(closed, dt);
+  Squeeze out;
+  double w = 0, vp1 = 0;
+  const auto& vp = fluid.medium().pore_volume;
+  for (std::size_t i = 0; i < vp.size(); ++i) {
+    out.dp_mean += vp[i] * fluid.pressure()[i];
+    w += vp[i];
+    vp1 += vp[i];
+  }
+  out.dp_mean /= w;
+  out.dv = vp1 - vp0;
+  out.beta_vp = setup.options.compressibility * w;
+  return out;
+}
+
+}  // namespace
+
+TEST(FluidStorage, SqueezeRaisesThePressureAlikeOnMovedAndRebuiltMeshes) {
+  const Squeeze moved = squeeze(false, 1e-3), rebuilt = squeeze(true, 1e-3);
+  std::printf("0.1 %% squeeze of ch3 (closed box): mean pressure rise %.4e Pa (moved), %.4e Pa (rebuilt), "
+              "ratio %.4f; -dV_p / (beta V_p) = %.4e Pa\n",
+              moved.dp_mean, rebuilt.dp_mean, rebuilt.dp_mean / moved.dp_mean, -moved.dv / moved.beta_vp);
+  EXPECT_GT(moved.dp_mean, 0.0);
+  EXPECT_NEAR(rebuilt.dp_mean / moved.dp_mean, 1.0, 0.05);
+  // The moved mesh's closed balance: beta V_p dp = -dV_p (storage only).
+  EXPECT_NEAR(moved.dp_mean, -moved.dv / moved.beta_vp, 0.02 * std::abs(moved.dp_mean));
+}
