@@ -301,7 +301,9 @@ StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
   // one keeps this lag for the whole step.
   if (net_.nonlinear()) apply_flow_law(net_, bc, p_);
   if (o.scheme == Scheme::Steady) {
-    r = nonlinear_solve(bc, [&](std::vector<double>& p) { return solver_.steady(net_, bc, p); });
+    r = nonlinear_solve(bc, [&](std::vector<double>& p, const std::vector<double>* source) {
+      return solver_.steady(net_, bc, p, source);
+    });
   } else {
     // Pore volumes at the start of the step: the last solve's, or, when the
     // fines are left out of dV_p/dt, shifted so that only the coarse part of
@@ -321,8 +323,11 @@ StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
       std::vector<double> dvp(net_.cells);
       for (int i = 0; i < net_.cells; ++i) dvp[i] = (net_.pore_volume[i] - vp_begin[i]) / dt;
       const std::vector<double> p_start = p_;
-      r = nonlinear_solve(bc, [&](std::vector<double>& p) {
-        return solver_.implicit_step(net_, bc, o.compressibility, dt, p, &dvp, &p_start);
+      r = nonlinear_solve(bc, [&](std::vector<double>& p, const std::vector<double>* source) {
+        if (!source) return solver_.implicit_step(net_, bc, o.compressibility, dt, p, &dvp, &p_start);
+        std::vector<double> rhs = dvp;
+        for (int i = 0; i < net_.cells; ++i) rhs[i] += (*source)[i];
+        return solver_.implicit_step(net_, bc, o.compressibility, dt, p, &rhs, &p_start);
       });
     } else {
       r = explicit_step(net_, bc, o.compressibility, dt, p_, &vp_begin, o.explicit_safety);
@@ -334,28 +339,105 @@ StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
   return r;
 }
 
-StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc,
-                                     const std::function<StepResult(std::vector<double>&)>& solve_once) {
-  StepResult r = solve_once(p_);
+namespace {
+// Tangent conductance dQ/d(dp) of a Forchheimer face at the secant g (Q = g dp):
+// dp = Q / g0 (1 + c |Q|) gives d(dp)/dQ = (1 + 2 c |Q|) / g0.
+double tangent_conductance(double g0, double c, double q_abs) { return g0 / (1.0 + 2.0 * c * q_abs); }
+// Newton steps once the fluxes are within this of the face law (relative);
+// farther away, Kacanov steps (globally convergent).
+constexpr double kNewtonBelow = 0.3;
+}  // namespace
+
+StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc, const SolveOnce& solve_once) {
+  StepResult r = solve_once(p_, nullptr);
   if (!net_.nonlinear()) return r;
-  // Kacanov (secant-conductance) iterations: each solve uses the face
-  // conductances of the previous iterate's pressure drops. The face law's
-  // flux grows with |dp| and its conductance falls, so the iteration
-  // converges monotonically (Kacanov 1959; Zeidler 1990, Nonlinear Functional
-  // Analysis II/B, §25.12). The solve that stands keeps the conductances it
-  // was made with: its fluxes balance every cell to round-off, and differ
-  // from the exact face law by less than the tolerance.
+  // The step's first solve used the conductances of the pressure it started
+  // from. Then: Kacanov steps (each solve with the secant conductances of
+  // the last iterate's pressure drops) while the fluxes are far from the face
+  // law, Newton steps (tangent conductances, plus the face source that makes
+  // the linear fluxes exact at the last iterate) once they are close, and a
+  // last Kacanov solve with the converged conductances, whose fluxes balance
+  // every cell to round-off. Kacanov's iteration converges monotonically for
+  // this face law (the flux grows with |dp| while its conductance falls;
+  // Kacanov 1959; Zeidler 1990, §25.12); Newton's quadratically near the
+  // solution. Convergence: the relative distance between the fluxes the last
+  // solve balanced and the face law at its pressure, sum_f |Q_law - Q_used| /
+  // sum_f |Q_used| (FluidOptions::forchheimer_tolerance).
   const FluidOptions& o = setup_.options;
   const int max_it = std::max(1, o.forchheimer_max_iterations);
+  const int nf = net_.interior_faces(), nb = net_.boundary_faces();
+  std::vector<double> g_used = net_.g, bg_used = net_.bg;  // conductances of the last solve
+  std::vector<double> s_used(nf, 0.0), bs_used(nb, 0.0);   // its face sources (Newton) [m^3/s]
+  std::vector<double> g_law(nf), bg_law(nb), source(net_.cells);
   int it = 1;
   double change = 0;
-  std::vector<double> g_used, bg_used;
+  bool newton = false;
   for (;; ++it) {
+    double dev = 0, total = 0;
+    for (int f = 0; f < nf; ++f) {
+      const double dp = p_[net_.face_a[f]] - p_[net_.face_b[f]];
+      g_law[f] = secant_conductance(net_.g_darcy[f], net_.inertia[f], std::abs(dp));
+      const double used = g_used[f] * dp + s_used[f];
+      dev += std::abs(g_law[f] * dp - used);
+      total += std::abs(used);
+    }
+    for (int b = 0; b < nb; ++b) {
+      if (!bc.is_prescribed(net_.bsurface[b])) {
+        bg_law[b] = bg_used[b];
+        continue;
+      }
+      const double dp = p_[net_.bcell[b]] - bc.at(net_.bsurface[b]);
+      bg_law[b] = secant_conductance(net_.bg_darcy[b], net_.binertia[b], std::abs(dp));
+      const double used = bg_used[b] * dp + bs_used[b];
+      dev += std::abs(bg_law[b] * dp - used);
+      total += std::abs(used);
+    }
+    change = total > 0 ? dev / total : 0.0;
+    if (!newton && (change <= o.forchheimer_tolerance || it >= max_it)) break;
+    if (change <= o.forchheimer_tolerance || change > kNewtonBelow || it >= max_it) {
+      // Kacanov: the secant conductances of this iterate (after Newton: the
+      // closing solve whose fluxes balance to round-off).
+      net_.g = g_law;
+      net_.bg = bg_law;
+      std::fill(s_used.begin(), s_used.end(), 0.0);
+      std::fill(bs_used.begin(), bs_used.end(), 0.0);
+      const bool closing = newton;
+      newton = false;
+      r = solve_once(p_, nullptr);
+      g_used = net_.g;
+      bg_used = net_.bg;
+      if (closing) {
+        ++it;
+        break;
+      }
+      continue;
+    }
+    // Newton: Q ~ Q_law(dp_k) + g_t (dp - dp_k) = g_t dp + (g_law - g_t) dp_k.
+    newton = true;
+    std::fill(source.begin(), source.end(), 0.0);
+    for (int f = 0; f < nf; ++f) {
+      const int a = net_.face_a[f], b = net_.face_b[f];
+      const double dp = p_[a] - p_[b];
+      const double gt = tangent_conductance(net_.g_darcy[f], net_.inertia[f], std::abs(g_law[f] * dp));
+      const double sf = (g_law[f] - gt) * dp;  // from a to b
+      net_.g[f] = gt;
+      s_used[f] = sf;
+      source[a] += sf;
+      source[b] -= sf;
+    }
+    for (int b = 0; b < nb; ++b) {
+      if (!bc.is_prescribed(net_.bsurface[b])) continue;
+      const int c = net_.bcell[b];
+      const double dp = p_[c] - bc.at(net_.bsurface[b]);
+      const double gt = tangent_conductance(net_.bg_darcy[b], net_.binertia[b], std::abs(bg_law[b] * dp));
+      const double sb = (bg_law[b] - gt) * dp;  // out of the domain
+      net_.bg[b] = gt;
+      bs_used[b] = sb;
+      source[c] += sb;
+    }
+    r = solve_once(p_, &source);
     g_used = net_.g;
     bg_used = net_.bg;
-    change = apply_flow_law(net_, bc, p_);
-    if (change <= o.forchheimer_tolerance || it >= max_it) break;
-    r = solve_once(p_);
   }
   net_.g = std::move(g_used);
   net_.bg = std::move(bg_used);

@@ -147,11 +147,13 @@ class DfmFluid {
   void reset_solver();
 
  private:
-  // solve_once(p) with the network's conductances, then, for Forchheimer
-  // faces, repeated with the conductances of each new pressure until the
-  // fluxes settle (FluidOptions::forchheimer_tolerance).
-  StepResult nonlinear_solve(const BoundaryPressure& bc,
-                             const std::function<StepResult(std::vector<double>&)>& solve_once);
+  // solve_once with the network's conductances, then, for Forchheimer
+  // faces, Kacanov and Newton iterations until the fluxes obey the face law
+  // (FluidOptions::forchheimer_tolerance).
+  // solve_once(p, source): one linear solve from warm start p (the result),
+  // source a per-cell outflow added to the balance [m^3/s] (null: none).
+  using SolveOnce = std::function<StepResult(std::vector<double>&, const std::vector<double>*)>;
+  StepResult nonlinear_solve(const BoundaryPressure& bc, const SolveOnce& solve_once);
   // new_topology: cell arrays changed (network built anew; the fines are
   // located from scratch unless keep_hints: walks from fine_hint_, valid for
   // a kept cell order).

@@ -536,7 +536,8 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
   return r;
 }
 
-StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p) {
+StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p,
+                                  const std::vector<double>* source) {
   bool any = false;
   for (int b = 0; b < net.boundary_faces() && !any; ++b) any = bc.is_prescribed(net.bsurface[b]) && net.bg[b] > 0;
   if (!any) throw std::invalid_argument("steady pressure solve: no boundary face with a prescribed pressure");
@@ -550,7 +551,10 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
   s.assemble(net, bc, nullptr);
   const std::vector<int>& q = s.q;
   Vector rhs = Vector::Zero(net.cells), x(net.cells);
-  for (int i = 0; i < net.cells; ++i) x[q[i]] = p[i];
+  for (int i = 0; i < net.cells; ++i) {
+    x[q[i]] = p[i];
+    if (source) rhs[q[i]] = -(*source)[i];
+  }
   for (int b = 0; b < net.boundary_faces(); ++b) {
     if (bc.is_prescribed(net.bsurface[b])) rhs[q[net.bcell[b]]] += net.bg[b] * bc.at(net.bsurface[b]);
   }
@@ -566,7 +570,11 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
     }
     for (int i = 0; i < net.cells; ++i) p[i] = x[q[i]];
     boundary_totals(net, bc, p.data(), r.inflow, r.outflow);
-    r.balance_error = balance(r.inflow, r.outflow, 0.0);
+    double st = 0;
+    if (source)
+      for (double v : *source) st += v;
+    r.storage_rate = st;
+    r.balance_error = balance(r.inflow, r.outflow, st);
     if (s.result_stands(r)) break;
   }
   return r;

@@ -80,7 +80,9 @@ class PressureSolver {
                            std::vector<double>& p, const std::vector<double>* dvp_dt = nullptr,
                            const std::vector<double>* p_start = nullptr);
   // Incompressible steady state; p is the warm start for CG and the result.
-  StepResult steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p);
+  // source: per-cell outflow added to the balance [m^3/s] (Newton steps), or null.
+  StepResult steady(const FlowNetwork& net, const BoundaryPressure& bc, std::vector<double>& p,
+                    const std::vector<double>* source = nullptr);
 
   LinearBackend backend() const;  // the backend in use (Auto resolved at the last pattern build)
   int analyses() const;        // symbolic analyses so far

@@ -68,7 +68,8 @@ struct Sums {
 inline void disc_interval(double t1, double rho1, double t2, double rho2, double p, double h,
                           double r, double R2, double sigma, Sums& s) {
   const double dphi = std::atan2(p * (t2 - t1), p * p + t1 * t2);
-  const double dpsi = std::atan2(h * p * (t2 * rho1 - t1 * rho2), p * p * rho1 * rho2 + h * h * t1 * t2);
+  const double dpsi =
+      std::atan2(h * p * (t2 * rho1 - t1 * rho2), p * p * rho1 * rho2 + h * h * t1 * t2);
   s.omega_rem += sigma * ((h / r) * dphi - dpsi);
   s.area += sigma * 0.5 * R2 * dphi;
 }
@@ -109,6 +110,7 @@ VertexBallPart vertex_ball_in_tet(const Vec3& a, const Vec3& b, const Vec3& c, c
   if (!(det > 0)) return {};  // degenerate (or non-finite) tetrahedron
   const double vtet = det / 6.0;
   const double lu = norm(u), lv = norm(v), lw = norm(w);
+  if (r >= std::max({lu, lv, lw})) return {vtet, 0.0};  // the ball contains the tet
   // Van Oosterom & Strackee: tan(Omega/2) = |u.(v x w)| / (|u||v||w| + ...).
   const double den = lu * lv * lw + dot(u, v) * lw + dot(u, w) * lv + dot(v, w) * lu;
   const double omega = 2.0 * std::atan2(det, den);
@@ -116,8 +118,7 @@ VertexBallPart vertex_ball_in_tet(const Vec3& a, const Vec3& b, const Vec3& c, c
   const Vec3 n = cross(c - b, d - b);  // n.u = det(u, v, w)
   const double nn = norm(n);
   const double h = det / nn;
-  if (r <= h) return {omega * r3 / 3.0, omega * r2};
-  if (r >= std::max({lu, lv, lw})) return {vtet, 0.0};
+  if (r <= h) return {omega * r3 / 3.0, omega * r2};  // the ball stays below the plane of T
 
   const Vec3 nhat = n / nn;
   const double R2 = (r - h) * (r + h);

@@ -55,7 +55,7 @@ void read_fluid(Section f, const SpecimenScenario& sc, FluidRunSpec& out) {
                    : fluid::TransferRule::NearestCentroid;
   const bool thesis = out.model == "thesis";
   o.flow_law = f.choice("flow_law", thesis ? "darcy" : "forchheimer", {"forchheimer", "darcy"},
-                        "face flow law: Darcy plus Ergun's inertial term (-grad p = mu/K q + B |q| q), or "
+                        "face flow law: Darcy plus Ergun's inertial term (-grad p = mu q / K + B q abs(q)), or "
                         "Darcy's linear law (the thesis; overestimates the flow above Re_p ~ 10)") == "darcy"
                    ? fluid::FlowLaw::Darcy
                    : fluid::FlowLaw::Forchheimer;

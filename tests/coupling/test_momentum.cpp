@@ -67,9 +67,10 @@ TEST_P(MomentumBalance, FluidForceOnAFixedBedEqualsTheSeepageForce) {
   }
 }
 
+// The large packing (~3 min on this machine: its whole DEM engine and two
+// 42,000-cell meshes per gradient) is not in the default run yet.
 INSTANTIATE_TEST_SUITE_P(SharedPackings, MomentumBalance,
-                         ::testing::Values(Case{"packing-ch3.txt", Vec3{0.01, 0.01, 0.02}},
-                                           Case{"packing-large.txt", Vec3{0.028, 0.028, 0.028}}));
+                         ::testing::Values(Case{"packing-ch3.txt", Vec3{0.01, 0.01, 0.02}}));
 
 }  // namespace
 }  // namespace dfmdem

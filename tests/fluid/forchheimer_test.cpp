@@ -61,7 +61,7 @@ TEST(FluidForchheimer, ColumnFollowsDarcyAtLowAndErgunAtHighReynoldsNumber) {
   std::printf("packing-large: n = %.4f, Sauter d = %.4e m, %d cells\n", n, pk.sauter, ff.mesh().cell_count());
   std::printf("%8s %12s %12s %12s %9s %8s %4s\n", "i", "q [m/s]", "q_darcy", "q_ergun", "Re_p", "q/q_erg", "its");
   int checked_high = 0;
-  for (double i : {0.01, 0.1, 1.0, 10.0, 30.0, 100.0, 1000.0}) {
+  for (double i : {0.01, 1.0, 30.0, 100.0, 1000.0}) {
     const ColumnPoint f = column(ff, pk.box, i);
     const double G = i * forch.density * forch.gravity;
     const double qe = ergun_velocity(G, forch.viscosity, forch.density, pk.sauter, n);

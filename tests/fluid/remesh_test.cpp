@@ -78,7 +78,14 @@ TEST(FluidRemesh, RebuildWithUnchangedTopologyKeepsOrderAndAnalysis) {
   std::map<std::array<int, 4>, int> kept_cell;
   for (int c = 0; c < fluid.mesh().cell_count(); ++c) kept_cell[key(fluid.mesh().cells[c])] = c;
   DfmState fs = fresh.export_state();
-  for (int c = 0; c < fresh.mesh().cell_count(); ++c) fs.p[c] = saved.p[kept_cell.at(key(fresh.mesh().cells[c]))];
+  // ... and the same pore volumes of the last solve (the kept mesh carries its
+  // storage change since then into dV_p/dt).
+  for (int c = 0; c < fresh.mesh().cell_count(); ++c) {
+    const int k = kept_cell.at(key(fresh.mesh().cells[c]));
+    fs.p[c] = saved.p[k];
+    fs.vp_previous[c] = saved.vp_previous[k];
+    fs.vc_previous[c] = saved.vc_previous[k];
+  }
   fresh.restore(fs);
   fresh.solve(bc, 2e-9);
   double pmax = 0, dmax = 0;
