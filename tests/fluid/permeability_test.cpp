@@ -26,6 +26,11 @@ PermeabilityResult measure(const std::string& name, const FluidOptions& o) {
   setup.container = pk.box;
   setup.options = o;
   setup.options.scheme = Scheme::Steady;
+  // V11 is the laminar (intrinsic) permeability: 10 kPa over the box is a
+  // gradient of ~50, well inside the inertial regime, so the linear law is
+  // measured (the Forchheimer law's low-gradient permeability equals it
+  // within 1 %: FluidForchheimer.ColumnFollowsDarcyAtLowAndErgunAtHighReynoldsNumber).
+  setup.options.flow_law = FlowLaw::Darcy;
   if (setup.options.fines_diameter <= 0) {
     double d = 0;
     for (double r : pk.fine_r) d += 2 * r;

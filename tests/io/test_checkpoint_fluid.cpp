@@ -57,6 +57,10 @@ class CheckpointFluidBackend : public ::testing::TestWithParam<LinearBackend> {
     DfmSetup s;
     s.container = pk.box;
     s.options.backend = GetParam();
+    // The solver's own decisions (stale factor or not) are what these tests
+    // steer: one linear solve per step (the Forchheimer iterations have
+    // their own restart test below).
+    s.options.flow_law = fluid::FlowLaw::Darcy;
     // Auto: the ordering carried over rebuilds (METIS, then carried), which
     // at the default threshold starts above this mesh's 4,926 cells.
     if (GetParam() == LinearBackend::Auto) s.options.carry_orderings_above = 0;
@@ -332,5 +336,51 @@ TEST(CheckpointFluid, FormatOneIsRejected) {
   EXPECT_NE(e.find(path), std::string::npos) << e;
 }
 
+
+// A Forchheimer network (the default flow law) restores bitwise too: the
+// checkpoint keeps the conductances of the last solve (fluid format 5), and
+// the restored object's next steps (moves, a rebuild, their iterations) are
+// the original's.
+TEST(CheckpointFluid, ForchheimerRestoresBitwise) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmSetup setup;
+  setup.container = pk.box;
+  ASSERT_EQ(setup.options.flow_law, fluid::FlowLaw::Forchheimer);
+  const BoundaryPressure bc = BoundaryPressure::top_bottom(5e4, 0.0);
+  fluid::DfmFluid a(setup);
+  a.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  a.solve(bc, 1e-5);
+  std::vector<Vec3> x = pk.coarse_x;
+  for (std::size_t i = 0; i < x.size(); ++i) x[i].z += 1e-3 * pk.coarse_r[i] * std::sin(1.0 * i);
+  a.move(x, pk.fine_x, pk.fine_r);
+  const fluid::StepResult before = a.solve(bc, 1e-5);
+  EXPECT_GT(before.flow_iterations, 0);
+  const std::string path = ::testing::TempDir() + "dfmdem_fluid_forchheimer.ckpt";
+  {
+    BinaryWriter w(path);
+    save_fluid(w, a);
+    w.commit();
+  }
+  fluid::DfmFluid b(setup);
+  {
+    BinaryReader r(path);
+    load_fluid(r, b);
+  }
+  EXPECT_TRUE(bitwise_equal(b.network().g, a.network().g));
+  EXPECT_TRUE(bitwise_equal(b.pressure(), a.pressure()));
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < x.size(); ++i) x[i].x += 1e-4 * pk.coarse_r[i] * std::cos(2.0 * i + k);
+    if (k == 1) {
+      a.rebuild(x, pk.coarse_r, pk.fine_x, pk.fine_r);
+      b.rebuild(x, pk.coarse_r, pk.fine_x, pk.fine_r);
+    } else {
+      a.move(x, pk.fine_x, pk.fine_r);
+      b.move(x, pk.fine_x, pk.fine_r);
+    }
+    const fluid::StepResult ra = a.solve(bc, 1e-5), rb = b.solve(bc, 1e-5);
+    EXPECT_EQ(ra.flow_iterations, rb.flow_iterations) << "step " << k;
+    EXPECT_TRUE(bitwise_equal(b.pressure(), a.pressure())) << "step " << k;
+  }
+}
 }  // namespace
 }  // namespace dfmdem
