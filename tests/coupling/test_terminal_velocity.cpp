@@ -169,7 +169,10 @@ double check_settled(const SettlingCase& c, const Settled& s, const char* label,
   EXPECT_EQ(s.contacts, 0u) << label << ": the fine touched something";
   EXPECT_GT(s.z1, 0.015) << label << ": the fine reached the bottom region";
   EXPECT_GT(s.phi, 0.9) << label << ": the fine's cell should be large and porous";
-  if (still_water) {
+  // A fine counted in dV_p/dt pushes water out of the cell it enters (the
+  // storage change is carried across rebuilds too): the water is then not
+  // exactly still.
+  if (still_water && !c.fines_in_storage_change) {
     EXPECT_EQ(s.u_max, 0.0) << label << ": the water is not still";
     EXPECT_LT(s.lateral, 1e-12) << label << ": the fine drifts sideways";
   } else {
@@ -223,9 +226,10 @@ TEST(TerminalVelocity, StokesLimitAtLowReynolds) {
 }
 
 // The default above rebuilds the mesh every fluid step (remesh_every = 1);
-// there DfmFluid::rebuild resets the pore volumes of the last solve, so dV_p/dt
-// is 0 and the water stays still exactly even though the fine enters five
-// cells. With a moving mesh (built once: the coarse spheres are fixed) the
+// the pore volume changes since the last solve are carried across each
+// rebuild (docs/theory/coupling.md §4), so the fine's hops kick the water as
+// on a moving mesh (measured: 0.4 mm/s, 0.3 % of the settling speed). With a
+// moving mesh (built once: the coarse spheres are fixed) the
 // fine's hop between cells is a storage change (SPEC §5.4's note): leaving
 // the fines out of dV_p/dt keeps the water still; counting them kicks the
 // fine's cell velocity (measured: 1.1 mm/s, 0.8 % of the settling speed) and
