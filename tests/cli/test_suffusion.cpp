@@ -103,8 +103,13 @@ TEST(SuffusionRun, V9StillWaterErodesNoMoreThanGravityDrains) {
   Columns ts = read_csv(still / "timeseries.csv");
   double vmax = 0;
   for (double v : ts["fluid_velocity_mean_m_s"]) vmax = std::max(vmax, v);
-  // Still water: no pressure difference, pore volume changes only.
-  EXPECT_LT(vmax, 1e-6) << "mean fluid speed with dp = 0";
+  // Still water at the boundaries: no pressure difference. The water inside
+  // moves only as the pore volumes change (the settling specimen expels it;
+  // those changes are carried across rebuilds since issue 12): bounded by the
+  // grains' own speeds, which the grown specimen's release of growth stresses
+  // (issue 13) makes large in this short run. Measured: up to 0.11 m/s.
+  std::printf("V9: largest mean fluid speed with dp = 0: %.3g m/s\n", vmax);
+  EXPECT_LT(vmax, 1.0) << "mean fluid speed with dp = 0";
   for (double dp : ts["dp_Pa"]) EXPECT_EQ(dp, 0.0);
   const double n_still = ts["eroded_count"].back();
   const double n_flow = read_csv(flow / "timeseries.csv")["eroded_count"].back();
