@@ -91,16 +91,15 @@ void CoupledModel::fluid_update(bool rebuild) {
       rest[c] = D[c] - (k * (1.0 + b * sp)) * v;
     }
     const auto& vs = dfm_.cells().vertex_surface;
-    for (int c = 0; c < nc; ++c) {
-      if (!(res.surface[c] > 0)) continue;
-      for (int k = 0; k < 4; ++k) {
-        const int v = m.cells[c][k];
-        if (v >= m.particle_vertices || !(vs[c][k] > 0)) continue;
-        const double share = vs[c][k] / res.surface[c];
-        const Vec3 w = cv.interstitial[c] - P.v[coarse[v].second];
-        fp[v] += share * ((kappa[c] * (1.0 + res.inertial[c] * norm(w))) * w + rest[c]);
-      }
-    }
+    const auto take = [&](int c, int v, double surface) {
+      if (v >= m.particle_vertices || !(surface > 0) || !(res.surface[c] > 0)) return;
+      const double share = surface / res.surface[c];
+      const Vec3 w = cv.interstitial[c] - P.v[coarse[v].second];
+      fp[v] += share * ((kappa[c] * (1.0 + res.inertial[c] * norm(w))) * w + rest[c]);
+    };
+    for (int c = 0; c < nc; ++c)
+      for (int k = 0; k < 4; ++k) take(c, m.cells[c][k], vs[c][k]);  // the cell's own vertex spheres
+    for (const auto& f : dfm_.cells().foreign) take(f.cell, f.vertex, f.surface);  // spheres reaching in
     fine_rest_.assign(nid, Vec3{});
     for (std::size_t k = 0; k < fines.size(); ++k) {
       const int c = cell[k];

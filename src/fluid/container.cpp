@@ -101,8 +101,9 @@ void box_virtuals(const Container& c, const std::vector<Vec3>& centres, const st
 
 void cylinder_virtuals(const Container& c, const std::vector<Vec3>& centres, const std::vector<double>* radii,
                        const VirtualVertexOptions& o, std::vector<Vec3>& out, std::vector<std::int64_t>& src) {
-  const double R = c.radius, cx = c.axis_xy.x, cy = c.axis_xy.y;
-  const int nt = std::max(8, divisions(2 * std::numbers::pi * R, o.spacing));
+  const double cx = c.axis_xy.x, cy = c.axis_xy.y;
+  const int nt = std::max(8, divisions(2 * std::numbers::pi * c.radius, o.spacing));
+  const double R = c.radius;
   const int nz = divisions(c.height(), o.spacing);
   // Lateral surface (rims included: they are the discs' edges too).
   SurfacePoints lat;

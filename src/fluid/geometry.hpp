@@ -1,6 +1,6 @@
 #pragma once
 // Cell and face geometry of a TetMesh (SPEC §5.2): volumes, centroids, solid
-// angles, the coarse solid volume in each cell (spherical sectors, clipped),
+// angles, the coarse solid volume in each cell (exact sphere parts),
 // face areas (full and open), centroids and normals. Pure functions of the
 // vertex positions and radii; recomputed every fluid step as vertices move.
 #include <array>
@@ -17,7 +17,16 @@ struct CellGeometry {
   std::vector<double> solid_volume;               // vertex spheres inside the cell, clipped [m^3]
   std::vector<double> solid_surface;              // sum Omega_k r_k^2 [m^2] (for the Sauter diameter)
   std::vector<std::array<double, 4>> vertex_surface;  // each local vertex sphere's surface inside the cell [m^2]
-  std::vector<std::uint8_t> clipped;              // 1 where the sectors had to be clipped
+  // Vertex spheres reaching into cells that do not have them as a vertex
+  // (past the face opposite their vertex): the cell, the vertex and the
+  // sphere's area inside that cell [m^2] (included in solid_surface).
+  struct Foreign {
+    int cell, vertex;
+    double surface;
+  };
+  std::vector<Foreign> foreign;
+  std::vector<std::array<double, 4>> overflow_surface;  // scratch of cell_geometry (empty after it)
+  std::vector<std::uint8_t> clipped;              // 1 where a ball reached past its opposite face, or capped
   int clipped_count = 0;                          // number of clipped cells
   int inverted_count = 0;                         // cells with V_tet <= 0
 };
@@ -39,12 +48,15 @@ double corner_angle(const Vec3& a, const Vec3& b, const Vec3& c);
 // Local vertex ids of local face i of a cell, in the cyclic order used everywhere.
 inline std::array<int, 3> face_locals(int i) { return {(i + 1) % 4, (i + 2) % 4, (i + 3) % 4}; }
 
-// Computes the cell geometry. Clipping (cell counted in clipped_count):
-// where a sphere reaches past the face opposite to it (r_k > h_k, the height
-// of vertex k over that face), the cap beyond the plane, pi (r-h)^2 (2r+h)/3
-// times min(1, face area / cap base area), is taken off its sector; and the
-// solid volume is capped at (1 - porosity_min) V_tet, so the pore volume is
-// never below porosity_min V_tet (porosity_min < 0: no cap, for tests).
+// Computes the cell geometry. The solid of a cell is the exact part of each
+// vertex ball inside it (vertex_ball_in_tet; the spherical sector Omega r^3/3
+// when the ball stays below the opposite face), plus the exact parts of the
+// balls of other vertices that reach into it past the faces opposite their
+// vertices (ball_in_tet; listed in foreign), so that the solids of a mesh add
+// up to its spheres' volumes inside the hull. Then the solid is capped at (1 - porosity_min) V_tet, so
+// the pore volume is never below porosity_min V_tet (porosity_min < 0: no
+// cap, for tests). Cells where a ball crossed the opposite face or the cap
+// applied count in clipped_count.
 CellGeometry cell_geometry(const TetMesh& m, double porosity_min);
 
 // open_area_min_fraction: the open area is floored at this fraction of the area.

@@ -47,6 +47,22 @@ Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooki
     ss_all += cg.solid_surface[c] + (fines ? fines->surface[c] : 0.0);
   }
   const double d_fallback = o.fines_diameter > 0 ? o.fines_diameter : (ss_all > 0 ? 6 * vs_all / ss_all : 1e-3);
+  // A cell inside a grain holds solid without (much) sphere surface: its
+  // Sauter diameter is bounded by the largest vertex sphere's diameter.
+  double d_max = 0;
+  for (int v = 0; v < m.vertex_count(); ++v) d_max = std::max(d_max, 2.0 * m.radius[v]);
+  if (fines) d_max = std::max(d_max, d_fallback);
+  // Side-wall area of each cell (its hull faces on Surface::Side) [m^2].
+  std::vector<double> wall(o.wall_surface ? nc : 0, 0.0);
+  if (o.wall_surface) {
+    for (int f = m.interior_faces; f < m.face_count(); ++f) {
+      if (m.faces[f].surface != Surface::Side) continue;
+      const int c = m.faces[f].cell[0];
+      const auto loc = face_locals(m.faces[f].local[0]);
+      const Vec3 &a = m.x[m.cells[c][loc[0]]], &b = m.x[m.cells[c][loc[1]]], &d = m.x[m.cells[c][loc[2]]];
+      wall[c] += 0.5 * norm(cross(b - a, d - a));
+    }
+  }
   for (int c = 0; c < nc; ++c) {
     const double vt = std::max(cg.volume[c], 0.0);
     const double vf = fines ? fines->volume[c] : 0.0;
@@ -62,12 +78,16 @@ Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooki
     double d = d_fallback;
     if (o.grain_diameter == GrainDiameter::Sauter) {
       const double vs = cg.solid_volume[c] + vf, ss = cg.solid_surface[c] + (fines ? fines->surface[c] : 0.0);
-      if (vs > 0 && ss > 0) d = 6.0 * vs / ss;
+      if (vs > 0 && ss > 0) d = std::min(6.0 * vs / ss, d_max > 0 ? d_max : 6.0 * vs / ss);
     }
     md.grain_diameter[c] = d;
     const double phi_kc = std::min(phi, o.porosity_max_kc);
-    md.permeability[c] = kozeny_carman(d, phi_kc);
-    md.inertial[c] = ergun_inertial(o.ergun_inertial, o.density, d, phi_kc);
+    // Mehta & Hawley's wall factor: the solid surface that d and phi_kc
+    // imply, 6 (1 - phi_kc) V / d, plus the wall's area.
+    double wall_factor = 1.0;
+    if (!wall.empty() && wall[c] > 0 && vt > 0) wall_factor = 1.0 + wall[c] * d / (6.0 * (1.0 - phi_kc) * vt);
+    md.permeability[c] = kozeny_carman(d, phi_kc) / (wall_factor * wall_factor);
+    md.inertial[c] = ergun_inertial(o.ergun_inertial, o.density, d, phi_kc) * wall_factor;
   }
   return md;
 }

@@ -18,6 +18,7 @@ FluidOptions fluid_preset(std::string_view model) {
     o.virtual_radius_factor = 1.1;  // "slightly larger than a particle's"
     o.transfer = TransferRule::NearestCentroid;
     o.flow_law = FlowLaw::Darcy;  // the thesis' linear law
+    o.wall_surface = false;       // the thesis' walls: the virtual radius
     return o;
   }
   throw std::invalid_argument("fluid model '" + std::string(model) + "' is not one of \"dfmdem\", \"thesis\"");

@@ -38,6 +38,10 @@ struct FluidOptions {
   // loose-packing porosity; docs/theory/fluid.md §3 for the cylinder skin).
   double porosity_max_kc = 0.6;
   GrainDiameter grain_diameter = GrainDiameter::Sauter;
+  // The side walls' area in a cell counts as wetted surface of its hydraulic
+  // radius (Mehta & Hawley 1969): K / M^2 and B M with M = 1 + S_wall / S_solid
+  // (docs/theory/fluid.md §3). Off in the thesis preset.
+  bool wall_surface = true;
   double fines_diameter = 0.0;               // mean fines diameter [m] (FinesMean; also the Sauter fallback)
   FaceArea face_area = FaceArea::Full;
   double open_area_min_fraction = 0.02;      // open area floor, fraction of the triangle area

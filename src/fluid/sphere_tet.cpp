@@ -133,4 +133,28 @@ VertexBallPart vertex_ball_in_tet(const Vec3& a, const Vec3& b, const Vec3& c, c
   return {std::clamp(vol, 0.0, std::min(vtet, omega * r3 / 3.0)), r2 * omega_rem};
 }
 
+VertexBallPart ball_in_tet(const Vec3& a, double r, const Vec3& p0, const Vec3& p1, const Vec3& p2,
+                           const Vec3& p3) {
+  const Vec3 p[4] = {p0, p1, p2, p3};
+  const auto orient = [](const Vec3& x, const Vec3& y, const Vec3& z, const Vec3& w) {
+    return dot(y - x, cross(z - x, w - x));
+  };
+  const double vol6 = std::abs(orient(p0, p1, p2, p3));
+  if (!(r > 0) || !(vol6 > 0)) return {};
+  VertexBallPart out;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 &x = p[(i + 1) % 4], &y = p[(i + 2) % 4], &z = p[(i + 3) % 4];
+    const double side_a = orient(x, y, z, a), side_in = orient(x, y, z, p[i]);
+    if (side_a == 0.0) continue;  // a on the face's plane: a flat cone
+    const double sign = (side_a > 0) == (side_in > 0) ? 1.0 : -1.0;
+    const VertexBallPart cone = vertex_ball_in_tet(a, x, y, z, r);
+    out.volume += sign * cone.volume;
+    out.surface += sign * cone.surface;
+  }
+  out.volume = std::clamp(out.volume, 0.0, vol6 / 6.0);
+  out.surface = std::clamp(out.surface, 0.0, 4.0 * 3.141592653589793 * r * r);
+  return out;
+}
+
 }  // namespace dfmdem::fluid
+

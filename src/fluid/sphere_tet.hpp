@@ -23,4 +23,13 @@ struct VertexBallPart {
 VertexBallPart vertex_ball_in_tet(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
                                   double r);
 
+// The part of the ball of radius r centred at any point a (inside or outside)
+// that lies in the tetrahedron (p0, p1, p2, p3), volume and sphere area: exact, from the signed decomposition of the
+// tetrahedron into the four cones from a to its faces (each face's cone
+// counts +1 where a lies on the tetrahedron's side of that face's plane,
+// -1 where beyond it; their indicator functions add up to the tetrahedron's),
+// each a vertex_ball_in_tet. Clamped to [0, V_tet] and [0, 4 pi r^2].
+VertexBallPart ball_in_tet(const Vec3& a, double r, const Vec3& p0, const Vec3& p1, const Vec3& p2,
+                           const Vec3& p3);
+
 }  // namespace dfmdem::fluid

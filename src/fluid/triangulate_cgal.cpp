@@ -55,7 +55,16 @@ void mesh_vertices(const MeshInput& in, TetMesh& m, std::vector<std::int64_t>* s
     if (vo.min_projected_radius <= 0) vo.min_projected_radius = 0.5 * ref_r;
     const std::vector<Vec3> virt = virtual_vertices(in.container, centres, &m.radius, vo, sources);
     m.x.insert(m.x.end(), virt.begin(), virt.end());
-    m.radius.insert(m.radius.end(), virt.size(), in.virtual_radius);
+    // Virtual solid fills the gaps along the walls and nothing else: a
+    // virtual sphere's radius is at most its distance from the nearest
+    // particle sphere (no grain is counted twice) and from the inlet and
+    // outlet planes (open water: their own vertices carry none, and no
+    // virtual solid floors the cells the flow enters by).
+    for (const Vec3& q : virt) {
+      double r = std::min({in.virtual_radius, q.z - in.container.lo.z, in.container.hi.z - q.z});
+      for (std::size_t i = 0; i < n && r > 0; ++i) r = std::min(r, norm(q - m.x[i]) - m.radius[i]);
+      m.radius.push_back(std::max(r, 0.0));
+    }
     m.particle.insert(m.particle.end(), virt.size(), -1);
   }
 }

@@ -255,9 +255,10 @@ TEST(FluidVelocity, UniformFluxExactInEveryCellOfTheSharedPackingIncludingSliver
 
 TEST(FluidVelocity, SteadyFlowOnSharedPackingHasNoSliverOutliers) {
   // ch3, steady 10 kPa: the cell speeds stay within the range the face fluxes
-  // themselves span. Measured: median 2.48 m/s, max 53.4 m/s (a phi = 1 cell
-  // of the corner channel, where the face speeds reach 33.8 m/s); the plain
-  // divergence formula gave 2.6e3 m/s in a flat corner cell.
+  // themselves span. Measured: median 1.38 m/s, max 10.4 m/s, face speeds up
+  // to 7.8 m/s (with sector volumes and no wall surface: median 2.48 m/s, max
+  // 53.4 m/s in a phi = 1 cell of the corner channel); the plain divergence
+  // formula gave 2.6e3 m/s in a flat corner cell.
   const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
   DfmSetup setup;
   setup.container = pk.box;

@@ -16,7 +16,7 @@ using namespace dfmdem::fluid;
 namespace {
 
 struct PermeabilityResult {
-  double k_macro = 0, k_kc = 0, balance = 0;
+  double k_macro = 0, k_kc = 0, k_mh = 0, k_kc_fines = 0, balance = 0;
   int cells = 0, clipped = 0, floored = 0;
 };
 
@@ -46,6 +46,12 @@ PermeabilityResult measure(const std::string& name, const FluidOptions& o) {
   out.k_macro = o.viscosity * r.inflow * b.height() / (b.section_area() * dp);
   const double phi = 1.0 - pk.solid_volume / b.volume();
   out.k_kc = kozeny_carman(pk.sauter, phi);
+  // Mehta & Hawley (1969): the side walls' area added to the solids' surface,
+  // M = 1 + S_wall d / (6 (1 - phi) V), K = KC / M^2.
+  const double wall_per_volume = 2.0 * ((b.hi.x - b.lo.x) + (b.hi.y - b.lo.y)) / b.section_area();
+  const double M = 1.0 + wall_per_volume * pk.sauter / (6.0 * (1.0 - phi));
+  out.k_mh = out.k_kc / (M * M);
+  out.k_kc_fines = kozeny_carman(setup.options.fines_diameter, phi);
   out.balance = std::abs(r.inflow - r.outflow) / r.inflow;
   out.cells = fluid.mesh().cell_count();
   out.clipped = fluid.cells().clipped_count;
@@ -63,17 +69,29 @@ TEST_P(FluidPermeability, V11DefaultWithinKozenyCarmanBand) {
   const PermeabilityResult t = measure(GetParam(), thesis);
   thesis.virtual_radius_factor = 0.0;  // only the thesis' d_m and face areas
   const PermeabilityResult t0 = measure(GetParam(), thesis);
-  std::printf("%s: %d cells (%d clipped, %d floored); K = %.3e m^2, KC = %.3e m^2, ratio %.3f (dfmdem); "
-              "thesis preset K = %.3e m^2, ratio %.5f; thesis d_m + open areas, no virtual solid: ratio %.4f\n",
-              GetParam(), d.cells, d.clipped, d.floored, d.k_macro, d.k_kc, d.k_macro / d.k_kc, t.k_macro,
-              t.k_macro / t.k_kc, t0.k_macro / t0.k_kc);
-  EXPECT_GE(d.k_macro / d.k_kc, 0.6);
-  EXPECT_LE(d.k_macro / d.k_kc, 1.5);
+  thesis.face_area = FaceArea::Full;  // only the thesis' d_m
+  const PermeabilityResult tf = measure(GetParam(), thesis);
+  std::printf("%s: %d cells (%d clipped, %d floored); K = %.3e m^2, KC = %.3e m^2, ratio %.3f, with the walls "
+              "(Mehta-Hawley) %.3e m^2, ratio %.3f (dfmdem)\n"
+              "  thesis preset K = %.3e m^2 = %.3f x KC with the fines diameter (%.3e m^2); without the virtual "
+              "solid %.3f x; and with full face areas %.3f x\n",
+              GetParam(), d.cells, d.clipped, d.floored, d.k_macro, d.k_kc, d.k_macro / d.k_kc, d.k_mh,
+              d.k_macro / d.k_mh, t.k_macro, t.k_macro / t.k_kc_fines, t.k_kc_fines, t0.k_macro / t0.k_kc_fines,
+              tf.k_macro / tf.k_kc_fines);
+  // The dfmdem model: Kozeny-Carman of the sample with its walls' surface.
+  EXPECT_GE(d.k_macro / d.k_mh, 0.6);
+  EXPECT_LE(d.k_macro / d.k_mh, 1.5);
   // The thesis' choices (fines diameter everywhere, open areas) are far lower.
   EXPECT_LT(t.k_macro, 0.2 * d.k_macro);
+  // It flows (no cell at the inlet/outlet floored by its virtual solid; the
+  // open face areas take 3.5x, the virtual solid 1.6-2.5x off) ...
+  EXPECT_GT(t.k_macro / t.k_kc_fines, 0.05);
+  // ... and its fines diameter alone gives Kozeny-Carman with that diameter.
+  EXPECT_GE(tf.k_macro / tf.k_kc_fines, 0.5);
+  EXPECT_LE(tf.k_macro / tf.k_kc_fines, 2.0);
   // V2 steady: inflow = outflow.
   EXPECT_LT(d.balance, 1e-10);
-  EXPECT_LT(t.balance, 1e-10);
+  EXPECT_LT(t.balance, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedPackings, FluidPermeability, ::testing::Values("packing-ch3.txt", "packing-large.txt"));

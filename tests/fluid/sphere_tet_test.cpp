@@ -516,3 +516,35 @@ TEST(SphereTet, FourSubTetsAddUpToTheBall) {
     worst.report("4 sub-tets");
   }
 }
+
+// ball_in_tet: a ball about any point, inside or outside the tetrahedron
+// (the signed sum of the cones from it to the four faces), against the
+// reference integration; the cases of the mesh's walk (centre beyond one
+// face, beyond an edge, beyond a vertex; ball meeting the tet or missing it).
+TEST(SphereTet, BallAboutAnyPointMatchesIntegration) {
+  const std::array<Vec3, 4> t = {Vec3{0, 0, 0}, Vec3{2.1, 0.1, 0}, Vec3{0.3, 1.9, 0.2}, Vec3{0.4, 0.5, 2.2}};
+  const RefTet ref(t[0], t[1], t[2], t[3]);
+  const Vec3 inside{0.6, 0.55, 0.6};
+  const Vec3 beyond_face{0.8, 0.7, -0.4}, beyond_edge{1.4, 1.4, -0.3}, beyond_vertex{-0.4, -0.3, -0.3};
+  Worst worst;
+  for (const Vec3& a : {inside, beyond_face, beyond_edge, beyond_vertex}) {
+    for (int i = 1; i <= 10; ++i) {
+      const double r = 0.3 * i;
+      const VertexBallPart got = ball_in_tet(a, r, t[0], t[1], t[2], t[3]);
+      const double vref = ref.ball_volume(a, r), sref = ref.sphere_area(a, r);
+      // The metric of compare(), the natural scales being the whole ball and
+      // sphere (the four cones' round-off where the ball barely meets the tet).
+      const double ev = std::abs(got.volume - vref) / std::max(vref, kRefFloor * 4.0 / 3.0 * kPi * r * r * r);
+      const double es = std::abs(got.surface - sref) / std::max(sref, kRefFloor * 4.0 * kPi * r * r);
+      worst.vol = std::max(worst.vol, ev);
+      worst.surf = std::max(worst.surf, es);
+      EXPECT_LE(ev, kRefRel) << "centre (" << a.x << ", " << a.y << ", " << a.z << ") r " << r;
+      EXPECT_LE(es, kRefRel) << "centre (" << a.x << ", " << a.y << ", " << a.z << ") r " << r;
+    }
+  }
+  worst.report("any centre");
+  // A ball that misses the tetrahedron: nothing (to round-off).
+  const VertexBallPart miss = ball_in_tet(Vec3{5, 5, 5}, 1.0, t[0], t[1], t[2], t[3]);
+  EXPECT_LT(miss.volume, 1e-14);
+  EXPECT_LT(miss.surface, 1e-14);
+}
