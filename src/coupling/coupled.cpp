@@ -91,15 +91,35 @@ void CoupledModel::fluid_update(bool rebuild) {
       rest[c] = D[c] - (k * (1.0 + b * sp)) * v;
     }
     const auto& vs = dfm_.cells().vertex_surface;
+    // A coarse grain spans many cells: its velocity-dependent part,
+    // sum_c s_c kappa_c (1 + b_c |w_c|) (v_c - v), is linearized about its
+    // velocity now into A (U - v), A = sum_c s_c kappa_c (1 + b_c |w_c|),
+    // U = sum_c s_c kappa_c (1 + b_c |w_c|) v_c / A, and evaluated at every
+    // DEM step with the grain's current velocity, capped like the fines' at
+    // m / dt (a velocity-proportional force held for a whole fluid step is
+    // unstable where A dt_f > 2 m: grains against the walls, in cells of
+    // small permeability); the rest of the exchange is held.
+    const std::size_t nv = coarse.size();
+    std::vector<double> a_coarse(nv, 0.0);
+    std::vector<Vec3> au_coarse(nv);
     const auto take = [&](int c, int v, double surface) {
       if (v >= m.particle_vertices || !(surface > 0) || !(res.surface[c] > 0)) return;
       const double share = surface / res.surface[c];
       const Vec3 w = cv.interstitial[c] - P.v[coarse[v].second];
-      fp[v] += share * ((kappa[c] * (1.0 + res.inertial[c] * norm(w))) * w + rest[c]);
+      const double a = share * kappa[c] * (1.0 + res.inertial[c] * norm(w));
+      a_coarse[v] += a;
+      au_coarse[v] += a * cv.interstitial[c];
+      fp[v] += share * rest[c];
     };
     for (int c = 0; c < nc; ++c)
       for (int k = 0; k < 4; ++k) take(c, m.cells[c][k], vs[c][k]);  // the cell's own vertex spheres
     for (const auto& f : dfm_.cells().foreign) take(f.cell, f.vertex, f.surface);  // spheres reaching in
+    for (std::size_t v = 0; v < nv; ++v) {
+      const auto id = static_cast<std::size_t>(coarse[v].first);
+      a_by_id_[id] = a_coarse[v];
+      b_by_id_[id] = 0.0;  // the inertial factor is in a
+      if (a_coarse[v] > 0) u_by_id_[id] = au_coarse[v] / a_coarse[v];
+    }
     fine_rest_.assign(nid, Vec3{});
     for (std::size_t k = 0; k < fines.size(); ++k) {
       const int c = cell[k];
@@ -147,7 +167,9 @@ void CoupledModel::refresh_particle_terms() {
     if (id >= nid) continue;
     const double r = P.r[i];
     Vec3 f = opt_.buoyancy ? buoyancy(opt_.fluid.density, 4.0 / 3.0 * std::numbers::pi * r * r * r, g) : Vec3{};
-    if (P.kind[i] == Kind::Fine) {
+    const bool coarse_resistance = P.kind[i] != Kind::Fine && opt_.drag == DragModel::Resistance &&
+                                   id < a_by_id_.size() && a_by_id_[id] > 0;
+    if (P.kind[i] == Kind::Fine || coarse_resistance) {
       f += fp_by_id_[id];  // pressure-gradient force (0 unless fines_pressure_force)
       const DragModel law = opt_.drag == DragModel::Resistance ? DragModel::DiFelice : opt_.drag;
       const DragCoefficients c = drag_coefficients(law, opt_.fluid, 2 * r, phi_by_id_[id]);
@@ -163,6 +185,7 @@ void CoupledModel::refresh_particle_terms() {
       F.uz.push_back(u_by_id_[id].z);
       F.a.push_back(id < a_by_id_.size() ? a_by_id_[id] : 0.0);
       F.b.push_back(id < b_by_id_.size() ? b_by_id_[id] : 0.0);
+      F.coarse.push_back(coarse_resistance ? 1 : 0);
     } else {
       f += fp_by_id_[id];
     }
@@ -184,6 +207,7 @@ void CoupledModel::map_slots() {
     if (i < 0) continue;
     for (auto* v : {&F.k, &F.c0, &F.coef, &F.ln_phi, &F.phi_37, &F.s_max, &F.ux, &F.uy, &F.uz, &F.a, &F.b})
       (*v)[kept] = (*v)[j];
+    F.coarse[kept] = F.coarse[j];
     F.id[kept] = F.id[j];
     F.slot[kept] = static_cast<std::uint32_t>(i);
     ++kept;
@@ -193,9 +217,18 @@ void CoupledModel::map_slots() {
     v->resize(kept);
   F.id.resize(kept);
   F.slot.resize(kept);
+  F.coarse.resize(kept);
   fines_pressure_sum_ = Vec3{};
-  for (std::int64_t id : F.id)
-    if (static_cast<std::size_t>(id) < fp_by_id_.size()) fines_pressure_sum_ += fp_by_id_[id];
+  for (std::size_t j = 0; j < F.id.size(); ++j) {
+    const auto id = static_cast<std::size_t>(F.id[j]);
+    if (!F.coarse[j] && id < fp_by_id_.size()) fines_pressure_sum_ += fp_by_id_[id];
+  }
+  // The coarse grains' held forces (pressure and the held part of the exchange).
+  coarse_held_sum_ = Vec3{};
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const auto id = static_cast<std::size_t>(P.id[i]);
+    if (P.kind[i] != Kind::Fine && id < fp_by_id_.size()) coarse_held_sum_ += fp_by_id_[id];
+  }
   f_base_slot_.assign(P.size(), Vec3{});
   for (std::size_t i = 0; i < P.size(); ++i) {
     const auto id = static_cast<std::size_t>(P.id[i]);
@@ -228,17 +261,24 @@ void CoupledModel::apply_fluid_forces() {
                 F.fx.data(), F.fy.data(), F.fz.data(), F.re.data());
   }
   double re_max = 0, re_sum = 0;
-  Vec3 drag_sum{};
+  Vec3 drag_sum{}, coarse_sum{};
+  std::size_t n_fines = 0;
   for (std::size_t j = 0; j < n; ++j) {
     const Vec3 fd{F.fx[j], F.fy[j], F.fz[j]};
     P.f_ext[F.slot[j]] += fd;
+    if (F.coarse[j]) {
+      coarse_sum += fd;
+      continue;
+    }
     drag_sum += fd;
     re_max = std::max(re_max, F.re[j]);
     re_sum += F.re[j];
+    ++n_fines;
   }
   stats_.force_fines = drag_sum + fines_pressure_sum_;
+  stats_.force_coarse = coarse_held_sum_ + coarse_sum;
   stats_.re_max = re_max;
-  stats_.re_mean = n ? re_sum / n : 0.0;
+  stats_.re_mean = n_fines ? re_sum / n_fines : 0.0;
   stats_.drag_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -119,7 +119,9 @@ class CoupledModel {
     std::vector<std::uint32_t> slot;
     std::vector<double> k, c0, coef, ln_phi, phi_37, s_max, ux, uy, uz, a, b;
     std::vector<double> wx, wy, wz, fx, fy, fz, re;
+    std::vector<std::uint8_t> coarse;  // 1: a coarse grain's resistance (drag = "resistance")
   } fines_;
+  Vec3 coarse_held_sum_;           // held fluid force on the mapped coarse grains [N]
   std::vector<Vec3> f_base_slot_;  // f_base_by_id_ in slot order
   Vec3 fines_pressure_sum_;        // pressure-gradient force on the mapped fines [N]
   std::uint64_t mapped_permutations_ = ~std::uint64_t{0};

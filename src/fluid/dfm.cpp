@@ -296,9 +296,9 @@ StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
   auto t0 = std::chrono::steady_clock::now();
   StepResult r;
   // Forchheimer faces: the conductances of the current pressure (the last
-  // step's, or the one transferred to a new mesh) start the step's Kacanov
-  // iterations; the implicit and steady schemes iterate (below), the explicit
-  // one keeps this lag for the whole step.
+  // step's, or the one transferred to a new mesh); the implicit and steady
+  // schemes iterate from there (nonlinear_solve), the explicit one keeps
+  // this lag for the whole step.
   if (net_.nonlinear()) apply_flow_law(net_, bc, p_);
   if (o.scheme == Scheme::Steady) {
     r = nonlinear_solve(bc, [&](std::vector<double>& p, const std::vector<double>* source) {
@@ -349,30 +349,29 @@ constexpr double kNewtonBelow = 0.3;
 }  // namespace
 
 StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc, const SolveOnce& solve_once) {
-  StepResult r = solve_once(p_, nullptr);
-  if (!net_.nonlinear()) return r;
-  // The step's first solve used the conductances of the pressure it started
-  // from. Then: Kacanov steps (each solve with the secant conductances of
-  // the last iterate's pressure drops) while the fluxes are far from the face
-  // law, Newton steps (tangent conductances, plus the face source that makes
-  // the linear fluxes exact at the last iterate) once they are close, and a
-  // last Kacanov solve with the converged conductances, whose fluxes balance
-  // every cell to round-off. Kacanov's iteration converges monotonically for
-  // this face law (the flux grows with |dp| while its conductance falls;
-  // Kacanov 1959; Zeidler 1990, §25.12); Newton's quadratically near the
-  // solution. Convergence: the relative distance between the fluxes the last
+  if (!net_.nonlinear()) return solve_once(p_, nullptr);
+  // Newton's method on the face law from the pressure the step starts from
+  // (the last step's, or the one transferred to a new mesh): tangent
+  // conductances plus the face source that makes the linear fluxes exact
+  // there; in a flow that changes little per step one solve meets the
+  // tolerance. Where the fluxes are far from the face law (the flow's first
+  // steps), Kacanov steps instead: each solve with the secant conductances of
+  // the last iterate's pressure drops, globally convergent (the flux grows
+  // with |dp| while its conductance falls; Kacanov 1959; Zeidler 1990,
+  // §25.12). Convergence: the relative distance between the fluxes the last
   // solve balanced and the face law at its pressure, sum_f |Q_law - Q_used| /
-  // sum_f |Q_used| (FluidOptions::forchheimer_tolerance).
+  // sum_f |Q_used| (FluidOptions::forchheimer_tolerance). The network keeps
+  // the conductances Q_used / dp of the last solve's own fluxes, which
+  // balance every cell to round-off.
   const FluidOptions& o = setup_.options;
   const int max_it = std::max(1, o.forchheimer_max_iterations);
   const int nf = net_.interior_faces(), nb = net_.boundary_faces();
   std::vector<double> g_used = net_.g, bg_used = net_.bg;  // conductances of the last solve
   std::vector<double> s_used(nf, 0.0), bs_used(nb, 0.0);   // its face sources (Newton) [m^3/s]
   std::vector<double> g_law(nf), bg_law(nb), source(net_.cells);
-  int it = 1;
-  double change = 0;
-  bool newton = false;
-  for (;; ++it) {
+  // The face law's secant conductances at p_; returns the relative distance
+  // of the last solve's fluxes from it.
+  const auto law_at_p = [&]() {
     double dev = 0, total = 0;
     for (int f = 0; f < nf; ++f) {
       const double dp = p_[net_.face_a[f]] - p_[net_.face_b[f]];
@@ -392,28 +391,10 @@ StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc, const SolveOnce
       dev += std::abs(bg_law[b] * dp - used);
       total += std::abs(used);
     }
-    change = total > 0 ? dev / total : 0.0;
-    if (!newton && (change <= o.forchheimer_tolerance || it >= max_it)) break;
-    if (change <= o.forchheimer_tolerance || change > kNewtonBelow || it >= max_it) {
-      // Kacanov: the secant conductances of this iterate (after Newton: the
-      // closing solve whose fluxes balance to round-off).
-      net_.g = g_law;
-      net_.bg = bg_law;
-      std::fill(s_used.begin(), s_used.end(), 0.0);
-      std::fill(bs_used.begin(), bs_used.end(), 0.0);
-      const bool closing = newton;
-      newton = false;
-      r = solve_once(p_, nullptr);
-      g_used = net_.g;
-      bg_used = net_.bg;
-      if (closing) {
-        ++it;
-        break;
-      }
-      continue;
-    }
-    // Newton: Q ~ Q_law(dp_k) + g_t (dp - dp_k) = g_t dp + (g_law - g_t) dp_k.
-    newton = true;
+    return total > 0 ? dev / total : 0.0;
+  };
+  // Newton: Q ~ Q_law(dp_k) + g_t (dp - dp_k) = g_t dp + (g_law - g_t) dp_k.
+  const auto newton_solve = [&]() {
     std::fill(source.begin(), source.end(), 0.0);
     for (int f = 0; f < nf; ++f) {
       const int a = net_.face_a[f], b = net_.face_b[f];
@@ -426,6 +407,7 @@ StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc, const SolveOnce
       source[b] -= sf;
     }
     for (int b = 0; b < nb; ++b) {
+      bs_used[b] = 0.0;
       if (!bc.is_prescribed(net_.bsurface[b])) continue;
       const int c = net_.bcell[b];
       const double dp = p_[c] - bc.at(net_.bsurface[b]);
@@ -435,9 +417,56 @@ StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc, const SolveOnce
       bs_used[b] = sb;
       source[c] += sb;
     }
-    r = solve_once(p_, &source);
+    StepResult out = solve_once(p_, &source);
     g_used = net_.g;
     bg_used = net_.bg;
+    return out;
+  };
+  law_at_p();
+  bool newton = true;
+  StepResult r = newton_solve();
+  int it = 1;
+  double change = 0;
+  for (;; ++it) {
+    change = law_at_p();
+    if (change <= o.forchheimer_tolerance || it >= max_it) break;
+    if (change > kNewtonBelow) {
+      net_.g = g_law;
+      net_.bg = bg_law;
+      std::fill(s_used.begin(), s_used.end(), 0.0);
+      std::fill(bs_used.begin(), bs_used.end(), 0.0);
+      newton = false;
+      r = solve_once(p_, nullptr);
+      g_used = net_.g;
+      bg_used = net_.bg;
+    } else {
+      newton = true;
+      r = newton_solve();
+    }
+  }
+  if (newton) {
+    // The Newton fluxes g_t dp + s as conductances of the new drops (a face
+    // without a drop keeps the law's).
+    for (int f = 0; f < nf; ++f) {
+      const double dp = p_[net_.face_a[f]] - p_[net_.face_b[f]];
+      g_used[f] = dp != 0.0 ? (g_used[f] * dp + s_used[f]) / dp : g_law[f];
+    }
+    // The solve counted the boundary faces' sources as storage: they are
+    // flow across the boundary.
+    double in = 0, out = 0, sources = 0;
+    for (int b = 0; b < nb; ++b) {
+      if (!bc.is_prescribed(net_.bsurface[b])) continue;
+      const double dp = p_[net_.bcell[b]] - bc.at(net_.bsurface[b]);
+      sources += bs_used[b];
+      const double q = bg_used[b] * dp + bs_used[b];
+      bg_used[b] = dp != 0.0 ? q / dp : bg_law[b];
+      if (q > 0) out += q; else in -= q;
+    }
+    r.inflow = in;
+    r.outflow = out;
+    r.storage_rate -= sources;
+    const double scale = std::max({std::abs(in), std::abs(out), std::abs(r.storage_rate), 1e-300});
+    r.balance_error = std::abs(in - out - r.storage_rate) / scale;
   }
   net_.g = std::move(g_used);
   net_.bg = std::move(bg_used);

@@ -9,6 +9,16 @@
 
 namespace dfmdem::fluid {
 
+namespace {
+// Mehta & Hawley's wall factor is bounded per cell (K >= KC / 4): in the
+// flat cells along a wall S_wall / V diverges, and their vanishing
+// conductance turned the pore-volume change of a grain moving there into
+// squeeze pressures that the coupling, explicit over a fluid step, cannot
+// follow (the S3 specimen blew apart within 0.5 ms of settling; with the
+// bound 2 it settles as without the wall surface).
+constexpr double kMaxWallFactor = 2.0;
+}  // namespace
+
 FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, const std::vector<double>& radii,
                         std::vector<int>& hint) {
   FinesBooking b;
@@ -53,8 +63,9 @@ Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooki
   for (int v = 0; v < m.vertex_count(); ++v) d_max = std::max(d_max, 2.0 * m.radius[v]);
   if (fines) d_max = std::max(d_max, d_fallback);
   // Side-wall area of each cell (its hull faces on Surface::Side) [m^2].
-  std::vector<double> wall(o.wall_surface ? nc : 0, 0.0);
-  if (o.wall_surface) {
+  const bool wall_on = o.wall_surface;
+  std::vector<double> wall(wall_on ? nc : 0, 0.0);
+  if (wall_on) {
     for (int f = m.interior_faces; f < m.face_count(); ++f) {
       if (m.faces[f].surface != Surface::Side) continue;
       const int c = m.faces[f].cell[0];
@@ -85,7 +96,8 @@ Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooki
     // Mehta & Hawley's wall factor: the solid surface that d and phi_kc
     // imply, 6 (1 - phi_kc) V / d, plus the wall's area.
     double wall_factor = 1.0;
-    if (!wall.empty() && wall[c] > 0 && vt > 0) wall_factor = 1.0 + wall[c] * d / (6.0 * (1.0 - phi_kc) * vt);
+    if (!wall.empty() && wall[c] > 0 && vt > 0)
+      wall_factor = std::min(1.0 + wall[c] * d / (6.0 * (1.0 - phi_kc) * vt), kMaxWallFactor);
     md.permeability[c] = kozeny_carman(d, phi_kc) / (wall_factor * wall_factor);
     md.inertial[c] = ergun_inertial(o.ergun_inertial, o.density, d, phi_kc) * wall_factor;
   }

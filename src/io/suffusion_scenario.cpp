@@ -44,6 +44,9 @@ void read_fluid(Section f, const SpecimenScenario& sc, FluidRunSpec& out) {
   o.porosity_min = f.number("porosity_min", o.porosity_min, "-", 1e-4, 0.5, "porosity floor of a cell");
   o.porosity_max_kc = f.number("porosity_max_kc", o.porosity_max_kc, "-", 0.3, 0.99,
                                "Kozeny-Carman is evaluated at min(phi, this) (it diverges at phi -> 1)");
+  o.wall_surface = f.boolean("wall_surface", o.wall_surface,
+                             "the side walls' area counts as wetted surface in the hydraulic radius of the cells along "
+                             "them (Mehta and Hawley 1969: K / M^2, B M, M = 1 + S_wall / S_solid); off in the thesis");
   o.virtual_radius_factor =
       f.number("virtual_radius", o.virtual_radius_factor, "-", 0, 3,
                "solid radius of the virtual boundary vertices / mean coarse radius (0: none; thesis preset 1.1)");
