@@ -339,137 +339,97 @@ StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {
   return r;
 }
 
-namespace {
-// Tangent conductance dQ/d(dp) of a Forchheimer face at the secant g (Q = g dp):
-// dp = Q / g0 (1 + c |Q|) gives d(dp)/dQ = (1 + 2 c |Q|) / g0.
-double tangent_conductance(double g0, double c, double q_abs) { return g0 / (1.0 + 2.0 * c * q_abs); }
-// Newton steps once the fluxes are within this of the face law (relative);
-// farther away, Kacanov steps (globally convergent).
-constexpr double kNewtonBelow = 0.3;
-}  // namespace
-
 StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc, const SolveOnce& solve_once) {
   if (!net_.nonlinear()) return solve_once(p_, nullptr);
-  // Newton's method on the face law from the pressure the step starts from
-  // (the last step's, or the one transferred to a new mesh): tangent
-  // conductances plus the face source that makes the linear fluxes exact
-  // there; in a flow that changes little per step one solve meets the
-  // tolerance. Where the fluxes are far from the face law (the flow's first
-  // steps), Kacanov steps instead: each solve with the secant conductances of
-  // the last iterate's pressure drops, globally convergent (the flux grows
-  // with |dp| while its conductance falls; Kacanov 1959; Zeidler 1990,
-  // §25.12). Convergence: the relative distance between the fluxes the last
-  // solve balanced and the face law at its pressure, sum_f |Q_law - Q_used| /
-  // sum_f |Q_used| (FluidOptions::forchheimer_tolerance). The network keeps
-  // the conductances Q_used / dp of the last solve's own fluxes, which
-  // balance every cell to round-off.
+  // Newton's method on the face fluxes (Todini & Pilati 1988, the "global
+  // gradient algorithm" of pipe networks). Each face's law, written as the
+  // pressure drop it needs, dp = (Q + c |Q| Q) / g0, is convex and smooth in
+  // Q; linearized about the flux iterate Q_k it gives
+  //   Q = g_t dp + s,  g_t = g0 / (1 + 2 c |Q_k|),  s = c |Q_k| Q_k / (1 + 2 c |Q_k|),
+  // and one pressure solve with these conductances and face sources yields
+  // the next iterate Q_{k+1} = g_t dp_{k+1} + s, which balances every cell.
+  // (Newton on the pressures instead linearizes Q(dp) ~ sqrt|dp|, whose
+  // tangent swings from g0 to 0, and took 13-47 solves per step on S4.) From
+  // the fluxes of the pressure the step starts from (the last step's, or the
+  // one transferred to a new mesh) one or two solves meet the tolerance in a
+  // flow that changes little per step; from rest, the first solve is
+  // Darcy's and the error about halves per solve while the inertial term
+  // dominates, then falls quadratically. Convergence: the relative distance
+  // between the last solve's fluxes and the face law at its pressure,
+  // sum_f |Q_law(dp) - Q| / sum_f |Q| (FluidOptions::forchheimer_tolerance).
+  // The network keeps the conductances Q / dp of the last solve's fluxes.
   const FluidOptions& o = setup_.options;
   const int max_it = std::max(1, o.forchheimer_max_iterations);
   const int nf = net_.interior_faces(), nb = net_.boundary_faces();
-  std::vector<double> g_used = net_.g, bg_used = net_.bg;  // conductances of the last solve
-  std::vector<double> s_used(nf, 0.0), bs_used(nb, 0.0);   // its face sources (Newton) [m^3/s]
-  std::vector<double> g_law(nf), bg_law(nb), source(net_.cells);
-  // The face law's secant conductances at p_; returns the relative distance
-  // of the last solve's fluxes from it.
-  const auto law_at_p = [&]() {
+  std::vector<double> q(nf), bq(nb, 0.0), s_face(nf), bs_face(nb, 0.0), source(net_.cells);
+  for (int f = 0; f < nf; ++f) q[f] = net_.g[f] * (p_[net_.face_a[f]] - p_[net_.face_b[f]]);
+  for (int b = 0; b < nb; ++b)
+    if (bc.is_prescribed(net_.bsurface[b])) bq[b] = net_.bg[b] * (p_[net_.bcell[b]] - bc.at(net_.bsurface[b]));
+  StepResult r;
+  int it = 0;
+  double change = 0, sources = 0;
+  // Every Newton solve has new conductances: the CG preconditioned by the
+  // last factor (PressureSolver::stale_factor_iterations) rarely meets the
+  // round-off balance then, and its failed tries cost more than factorizing
+  // (S4 window: fluid 8.3 s with it, 5.4 s without).
+  const int stale = solver_.stale_factor_iterations;
+  solver_.stale_factor_iterations = 0;
+  while (true) {
+    std::fill(source.begin(), source.end(), 0.0);
+    for (int f = 0; f < nf; ++f) {
+      const double cq = net_.inertia[f] * std::abs(q[f]);
+      net_.g[f] = net_.g_darcy[f] / (1.0 + 2.0 * cq);
+      s_face[f] = cq * q[f] / (1.0 + 2.0 * cq);  // from face_a to face_b
+      source[net_.face_a[f]] += s_face[f];
+      source[net_.face_b[f]] -= s_face[f];
+    }
+    sources = 0;
+    for (int b = 0; b < nb; ++b) {
+      if (!bc.is_prescribed(net_.bsurface[b])) continue;
+      const double cq = net_.binertia[b] * std::abs(bq[b]);
+      net_.bg[b] = net_.bg_darcy[b] / (1.0 + 2.0 * cq);
+      bs_face[b] = cq * bq[b] / (1.0 + 2.0 * cq);  // out of the domain
+      source[net_.bcell[b]] += bs_face[b];
+      sources += bs_face[b];
+    }
+    r = solve_once(p_, &source);
+    ++it;
     double dev = 0, total = 0;
     for (int f = 0; f < nf; ++f) {
       const double dp = p_[net_.face_a[f]] - p_[net_.face_b[f]];
-      g_law[f] = secant_conductance(net_.g_darcy[f], net_.inertia[f], std::abs(dp));
-      const double used = g_used[f] * dp + s_used[f];
-      dev += std::abs(g_law[f] * dp - used);
-      total += std::abs(used);
+      q[f] = net_.g[f] * dp + s_face[f];
+      dev += std::abs(secant_conductance(net_.g_darcy[f], net_.inertia[f], std::abs(dp)) * dp - q[f]);
+      total += std::abs(q[f]);
     }
     for (int b = 0; b < nb; ++b) {
-      if (!bc.is_prescribed(net_.bsurface[b])) {
-        bg_law[b] = bg_used[b];
-        continue;
-      }
-      const double dp = p_[net_.bcell[b]] - bc.at(net_.bsurface[b]);
-      bg_law[b] = secant_conductance(net_.bg_darcy[b], net_.binertia[b], std::abs(dp));
-      const double used = bg_used[b] * dp + bs_used[b];
-      dev += std::abs(bg_law[b] * dp - used);
-      total += std::abs(used);
-    }
-    return total > 0 ? dev / total : 0.0;
-  };
-  // Newton: Q ~ Q_law(dp_k) + g_t (dp - dp_k) = g_t dp + (g_law - g_t) dp_k.
-  const auto newton_solve = [&]() {
-    std::fill(source.begin(), source.end(), 0.0);
-    for (int f = 0; f < nf; ++f) {
-      const int a = net_.face_a[f], b = net_.face_b[f];
-      const double dp = p_[a] - p_[b];
-      const double gt = tangent_conductance(net_.g_darcy[f], net_.inertia[f], std::abs(g_law[f] * dp));
-      const double sf = (g_law[f] - gt) * dp;  // from a to b
-      net_.g[f] = gt;
-      s_used[f] = sf;
-      source[a] += sf;
-      source[b] -= sf;
-    }
-    for (int b = 0; b < nb; ++b) {
-      bs_used[b] = 0.0;
       if (!bc.is_prescribed(net_.bsurface[b])) continue;
-      const int c = net_.bcell[b];
-      const double dp = p_[c] - bc.at(net_.bsurface[b]);
-      const double gt = tangent_conductance(net_.bg_darcy[b], net_.binertia[b], std::abs(bg_law[b] * dp));
-      const double sb = (bg_law[b] - gt) * dp;  // out of the domain
-      net_.bg[b] = gt;
-      bs_used[b] = sb;
-      source[c] += sb;
+      const double dp = p_[net_.bcell[b]] - bc.at(net_.bsurface[b]);
+      bq[b] = net_.bg[b] * dp + bs_face[b];
+      dev += std::abs(secant_conductance(net_.bg_darcy[b], net_.binertia[b], std::abs(dp)) * dp - bq[b]);
+      total += std::abs(bq[b]);
     }
-    StepResult out = solve_once(p_, &source);
-    g_used = net_.g;
-    bg_used = net_.bg;
-    return out;
-  };
-  law_at_p();
-  bool newton = true;
-  StepResult r = newton_solve();
-  int it = 1;
-  double change = 0;
-  for (;; ++it) {
-    change = law_at_p();
+    change = total > 0 ? dev / total : 0.0;
     if (change <= o.forchheimer_tolerance || it >= max_it) break;
-    if (change > kNewtonBelow) {
-      net_.g = g_law;
-      net_.bg = bg_law;
-      std::fill(s_used.begin(), s_used.end(), 0.0);
-      std::fill(bs_used.begin(), bs_used.end(), 0.0);
-      newton = false;
-      r = solve_once(p_, nullptr);
-      g_used = net_.g;
-      bg_used = net_.bg;
-    } else {
-      newton = true;
-      r = newton_solve();
-    }
   }
-  if (newton) {
-    // The Newton fluxes g_t dp + s as conductances of the new drops (a face
-    // without a drop keeps the law's).
-    for (int f = 0; f < nf; ++f) {
-      const double dp = p_[net_.face_a[f]] - p_[net_.face_b[f]];
-      g_used[f] = dp != 0.0 ? (g_used[f] * dp + s_used[f]) / dp : g_law[f];
-    }
-    // The solve counted the boundary faces' sources as storage: they are
-    // flow across the boundary.
-    double in = 0, out = 0, sources = 0;
-    for (int b = 0; b < nb; ++b) {
-      if (!bc.is_prescribed(net_.bsurface[b])) continue;
-      const double dp = p_[net_.bcell[b]] - bc.at(net_.bsurface[b]);
-      sources += bs_used[b];
-      const double q = bg_used[b] * dp + bs_used[b];
-      bg_used[b] = dp != 0.0 ? q / dp : bg_law[b];
-      if (q > 0) out += q; else in -= q;
-    }
-    r.inflow = in;
-    r.outflow = out;
-    r.storage_rate -= sources;
-    const double scale = std::max({std::abs(in), std::abs(out), std::abs(r.storage_rate), 1e-300});
-    r.balance_error = std::abs(in - out - r.storage_rate) / scale;
+  solver_.stale_factor_iterations = stale;
+  // The last solve's fluxes as conductances of its drops (a face without a
+  // drop keeps the law's), and its boundary sources counted as boundary flow.
+  double in = 0, out = 0;
+  for (int f = 0; f < nf; ++f) {
+    const double dp = p_[net_.face_a[f]] - p_[net_.face_b[f]];
+    net_.g[f] = dp != 0.0 ? q[f] / dp : secant_conductance(net_.g_darcy[f], net_.inertia[f], 0.0);
   }
-  net_.g = std::move(g_used);
-  net_.bg = std::move(bg_used);
+  for (int b = 0; b < nb; ++b) {
+    if (!bc.is_prescribed(net_.bsurface[b])) continue;
+    const double dp = p_[net_.bcell[b]] - bc.at(net_.bsurface[b]);
+    net_.bg[b] = dp != 0.0 ? bq[b] / dp : net_.bg_darcy[b];
+    if (bq[b] > 0) out += bq[b]; else in -= bq[b];
+  }
+  r.inflow = in;
+  r.outflow = out;
+  r.storage_rate -= sources;
+  const double scale = std::max({std::abs(in), std::abs(out), std::abs(r.storage_rate), 1e-300});
+  r.balance_error = std::abs(in - out - r.storage_rate) / scale;
   r.flow_iterations = it;
   r.flow_change = change;
   return r;
