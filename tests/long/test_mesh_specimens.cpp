@@ -4,9 +4,13 @@
 // the inlet or outlet is floored, and the share of the flux carried by the
 // layer along the cylinder wall is printed with the porosities of that layer
 // and of the core (a grown specimen is looser along its wall: that part of
-// the share is the specimen's, not the mesh's).
+// the share is the specimen's, not the mesh's). And the steady flow through
+// the specimen, grains held, at the scenario's gradient: the Darcy velocity
+// of the Forchheimer law within 1.5x Ergun's with the specimen's porosity and
+// Sauter diameter (the Darcy law's printed beside it).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 
@@ -59,6 +63,35 @@ TEST_P(MeshSpecimen, PorosityByVolumeAndWallLayer) {
                 w.layer_flux_share / w.layer_volume_share, w.layer_porosity, w.core_porosity);
     EXPECT_NEAR(w.mesh_porosity_particles, n, 0.005) << model;
     EXPECT_EQ(w.floored_end, 0) << model;
+  }
+  double d3 = 0, d2 = 0;
+  for (double r : P.r) {
+    d3 += r * r * r;
+    d2 += r * r;
+  }
+  const double d = 2 * d3 / d2, i = std::string(GetParam()).rfind("s4", 0) == 0 ? 10.0 : 2.0;
+  for (const fluid::FlowLaw law : {fluid::FlowLaw::Forchheimer, fluid::FlowLaw::Darcy}) {
+    fluid::FluidOptions o = fluid::fluid_preset("dfmdem");
+    o.fines_diameter = fines_d / static_cast<double>(fr.size());
+    o.scheme = fluid::Scheme::Steady;
+    o.flow_law = law;
+    fluid::DfmFluid fluid({box, o, {}});
+    fluid.rebuild(cx, cr, fx, fr);
+    const double G = i * o.density * o.gravity;
+    const fluid::StepResult r = fluid.solve(fluid::BoundaryPressure::top_bottom(G * box.height(), 0.0), 0.0);
+    const double q = r.inflow / box.section_area();
+    const double A = 150.0 * o.viscosity * (1 - n) * (1 - n) / (n * n * n * d * d);
+    const double B = 1.75 * o.density * (1 - n) / (n * n * n * d);
+    const double q_ergun = 2.0 * G / (A + std::sqrt(A * A + 4.0 * B * G));
+    const bool forch = law == fluid::FlowLaw::Forchheimer;
+    std::printf("RESULT %s steady at i = %.0f, %s law: q = %.4f m/s, Ergun (n %.4f, Sauter d %.3e m) %.4f m/s, "
+                "ratio %.2f, Re_p %.0f, %d solves\n",
+                GetParam(), i, forch ? "Forchheimer" : "Darcy", q, n, d, q_ergun, q / q_ergun,
+                o.density * q * d / o.viscosity, r.flow_iterations);
+    if (forch) {
+      EXPECT_GT(q / q_ergun, 1.0 / 1.5);
+      EXPECT_LT(q / q_ergun, 1.5);
+    }
   }
 }
 
