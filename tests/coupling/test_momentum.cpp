@@ -8,42 +8,10 @@
 #include <cstdio>
 #include <numbers>
 
-#include "coupling/coupled.hpp"
-#include "dem/benchmark_setup.hpp"
+#include "momentum_fixture.hpp"
 
 namespace dfmdem {
 namespace {
-
-struct Balance {
-  double coarse = 0, fines = 0, seepage = 0;  // along the flow [N]
-  double total() const { return coarse + fines; }
-};
-
-// The shared packing held in its box (steady flow top -> bottom at i), one
-// fluid update and one DEM step (the fines' per-step drag); forces along -z.
-Balance fixed_bed(const char* packing, const Vec3& box, DragModel drag, bool fines_pressure, double i) {
-  ProtocolOptions p;
-  p.box = box;
-  DemEngine e = make_protocol_engine(std::string(DFMDEM_SHARED_DIR) + "/bench/" + packing, p);
-  for (std::size_t k = 0; k < e.particles.size(); ++k) e.particles.set_flags(k, kFixed | kNoRotate);
-  fluid::DfmSetup setup;
-  setup.container = fluid::Container::box({0, 0, 0}, box);
-  setup.options = fluid::fluid_preset("dfmdem");
-  setup.options.scheme = fluid::Scheme::Steady;
-  CouplingOptions co;
-  co.drag = drag;
-  co.fines_pressure_force = fines_pressure;
-  CoupledModel model(e, setup, co);
-  const double dp = i * 999.75 * 9.81 * box.z;
-  model.set_boundary(fluid::BoundaryPressure::top_bottom(dp, 0.0));
-  model.fluid_update(true);
-  model.step();  // apply_fluid_forces: the fines' drag at their (zero) velocity
-  Balance b;
-  b.coarse = -model.stats().force_coarse.z;
-  b.fines = -model.stats().force_fines.z;
-  b.seepage = dp * box.x * box.y;
-  return b;
-}
 
 struct Case {
   const char* packing;
@@ -68,7 +36,8 @@ TEST_P(MomentumBalance, FluidForceOnAFixedBedEqualsTheSeepageForce) {
 }
 
 // The large packing (~3 min on this machine: its whole DEM engine and two
-// 42,000-cell meshes per gradient) is not in the default run yet.
+// 42,000-cell meshes per gradient) runs in the long tests
+// (tests/long/test_momentum_large.cpp).
 INSTANTIATE_TEST_SUITE_P(SharedPackings, MomentumBalance,
                          ::testing::Values(Case{"packing-ch3.txt", Vec3{0.01, 0.01, 0.02}}));
 
