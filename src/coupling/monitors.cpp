@@ -27,7 +27,8 @@ std::vector<ContactSample> collect_contacts(const DemEngine& e) {
   return out;
 }
 
-ContactStats engine_contact_stats(const DemEngine& e) {
+ContactStats engine_contact_stats(DemEngine& e) {
+  e.refresh_lists();  // after removals in this step
   return contact_stats(collect_contacts(e), e.particles.kind);
 }
 

@@ -9,7 +9,7 @@ namespace dfmdem {
 
 // Every touching contact of the engine as a ContactSample.
 std::vector<ContactSample> collect_contacts(const DemEngine& e);
-ContactStats engine_contact_stats(const DemEngine& e);
+ContactStats engine_contact_stats(DemEngine& e);
 
 // Prints "label: t = ... s / ... s (..%), ... steps/s, ETA ..." to stderr at
 // most every `every_s` wall seconds (and always when forced).

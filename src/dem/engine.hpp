@@ -151,6 +151,13 @@ class DemEngine {
   void restore(DemRestartState s);
 
   // Analysis over touching contacts (pairs and walls).
+  // Rebuilds the neighbour lists now (history carried) when particles or
+  // walls were added or removed since they were built, so that
+  // for_each_contact sees every contact; the next step would do the same.
+  void refresh_lists();
+  // The contacts at the current positions: every listed pair or wall entry
+  // that overlaps, or holds an intact bond; nothing while the lists are stale
+  // (see refresh_lists).
   void for_each_contact(const std::function<void(const ContactView&)>& f) const;
   std::size_t pair_contacts() const;
   std::size_t wall_contacts() const;

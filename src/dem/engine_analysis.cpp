@@ -14,25 +14,35 @@ namespace dfmdem {
 
 // ---------------------------------------------------------------- analysis
 
+void DemEngine::refresh_lists() {
+  if (!prepared_) prepare();
+  if (particles.size() != build_ids_.size() || walls.size() != walls_build_.size() ||
+      pairs_.start.size() != particles.size() + 1)
+    rebuild();
+}
+
 void DemEngine::for_each_contact(const std::function<void(const ContactView&)>& f) const {
   if (pairs_.start.size() != particles.size() + 1) return;  // list stale (particles added/removed)
   for (std::size_t i = 0; i < particles.size(); ++i)
     for (std::uint32_t e = pairs_.start[i]; e < pairs_.start[i + 1]; ++e) {
-      if (!(state_[e] & kTouching)) continue;
       const std::uint32_t j = pairs_.j[e];
       const Vec3 d = particles.x[j] - particles.x[i];
       const double dist = norm(d);
       const ContactParams& p = table_(particles.mat[i], particles.mat[j]);
       const double delta = particles.r[i] + particles.r[j] - dist;
+      // Geometric: an overlap, or a bond in tension (the flags are the last
+      // force evaluation's, absent before the first step and stale after a
+      // move, a resize or a wall swap).
+      if (!(delta > 0) && !(state_[e] & kBonded)) continue;
       f({static_cast<std::uint32_t>(i), j, d / dist, delta, p.kn * delta, ft_[e], &p});
     }
   for (std::size_t e = 0; e < wl_i_.size(); ++e) {
-    if (!(wstate_[e] & kTouching)) continue;
     const std::uint32_t i = wl_i_[e];
     const Wall& w = walls[wl_w_[e]];
     const WallPoint p = wall_closest(w, particles.x[i]);
     const ContactParams& cp = table_(particles.mat[i], w.material);
     const double delta = particles.r[i] - p.dist;
+    if (!(delta > 0) && !(wstate_[e] & kBonded)) continue;  // e.g. a grain over a plate's hole
     f({i, -1 - static_cast<std::int64_t>(wl_w_[e]), p.n, delta, cp.kn * delta, wft_[e], &cp});
   }
 }
