@@ -31,6 +31,12 @@ double dashpot_ratio(double e) {
   return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
 }
 
+double restitution_of_ratio(double zeta) {
+  if (!(zeta >= 0.0 && zeta < 1.0))
+    throw std::invalid_argument(fmt::format("dashpot damping ratio {}: must be in [0, 1)", zeta));
+  return std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta));
+}
+
 static double series(double a, double b) {
   return (a > 0 && b > 0) ? a * b / (a + b) : 0.0;
 }

@@ -39,6 +39,9 @@ struct ContactParams {
 
 // Damping ratio of a normal dashpot with restitution e: -ln e / sqrt(pi^2 + ln^2 e).
 double dashpot_ratio(double restitution);
+// Its inverse: the restitution of a normal dashpot of damping ratio zeta in
+// [0, 1), exp(-pi zeta / sqrt(1 - zeta^2)).
+double restitution_of_ratio(double zeta);
 
 // n x n table of ContactParams, one per ordered material pair, symmetric.
 class ContactTable {

@@ -57,6 +57,8 @@ struct SettlingCase {
   fluid::Scheme scheme = fluid::Scheme::Implicit;
   int remesh_every = 1;                 // fluid steps per mesh rebuild
   bool fines_in_storage_change = true;  // FluidOptions: fines hopping cells count in dV_p/dt
+  double damping = 0;           // [dem] damping: global damping fraction zeta_g [-]
+  bool contact_damping = true;  // ... as the coupled runs use it (use_contact_damping), else global
 };
 
 struct Settled {
@@ -92,6 +94,8 @@ Settled settle(const SettlingCase& c) {
   const std::size_t fi = e.particles.add({0.02, 0.02, 0.07}, 0.5 * c.d, mat.density, 0, Kind::Fine);
   const std::int64_t fid = e.particles.id[fi];
   e.settings.dt = c.dt;
+  e.settings.damping_fraction = c.damping;
+  if (c.contact_damping) use_contact_damping(e);
   e.prepare();
 
   fluid::DfmSetup setup;
@@ -188,6 +192,23 @@ TEST(TerminalVelocity, DiFeliceReachesTheDragBalance) {
   const Settled s = settle(c);
   check_settled(c, s, "Di Felice");
   EXPECT_GT(s.re_max, 50.0);  // the inertial regime, where chi and C_d's 0.63 matter
+}
+
+// The scenarios' 1 % damping on (issue 13): in a coupled run it becomes a
+// contact dashpot, and a grain settling in still water, touching nothing,
+// reaches the drag balance as without damping. Global viscous damping of the
+// same fraction would hold it back (printed).
+TEST(TerminalVelocity, DampingOnStillReachesTheDragBalance) {
+  SettlingCase c;
+  c.damping = 0.01;
+  const Settled s = settle(c);
+  const double err = check_settled(c, s, "Di Felice, [dem] damping = 0.01 (contact dashpots)");
+  EXPECT_LT(std::abs(err), 0.02);
+  c.contact_damping = false;
+  const Settled g = settle(c);
+  std::printf("  with global viscous damping 0.01 instead: v = %.6g m/s (%.3f of the dashpot run's)\n", g.speed,
+              g.speed / s.speed);
+  EXPECT_LT(g.speed, s.speed);
 }
 
 TEST(TerminalVelocity, ThesisVariantReachesTheDragBalance) {
