@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -89,12 +90,15 @@ class Generator {
   }
   void insert_fines(std::vector<PackingRecord> fines);
   void relax(const std::string& phase, std::uint64_t min_steps, bool quenched = false);
-  std::size_t set_damping_touching(double zeta);  // returns the free particles without contact
+  // returns the free particles without contact; free_fall: those carry no damping
+  std::size_t set_damping_touching(double zeta, bool free_fall = kFreeFall);
   void quench();
   static constexpr std::uint64_t kQuench = 20;
   static constexpr bool kFreeFall = false;  // no global damping on particles without contact
   std::string balance_breakdown() const;
   void to_true_masses();
+  void settle_at_rest();
+  std::optional<Material> plate_material_;  // set by settle_at_rest when the plate replaced the base
   void finish_engine();
   Specimen grow_method();
   Specimen deposit_method();
@@ -184,7 +188,7 @@ void Generator::set_damping(double zeta) {
 // for a 0.8 mm fine at 0.5 % of its contact's critical damping that is
 // g sqrt(m/kn) / (2 zeta) ~ 0.4 mm/s, so a fine floating in a pore after the
 // growth would need ~1 s (5e6 steps) to sink 0.4 mm onto the coarse.
-std::size_t Generator::set_damping_touching(double zeta) {
+std::size_t Generator::set_damping_touching(double zeta, bool free_fall) {
   auto& P = e_.particles;
   std::vector<std::uint8_t> touching(P.size(), 0);
   e_.for_each_contact([&](const ContactView& c) {
@@ -193,7 +197,7 @@ std::size_t Generator::set_damping_touching(double zeta) {
   });
   std::size_t loose = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
-    P.eta[i] = (touching[i] || !kFreeFall) ? 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn) : 0.0;
+    P.eta[i] = (touching[i] || !free_fall) ? 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn) : 0.0;
     if (!touching[i] && P.inv_m[i] != 0) ++loose;
   }
   return loose;
@@ -344,9 +348,137 @@ void Generator::to_true_masses() {
   std::fill(rho_factor_.begin(), rho_factor_.end(), 1.0);
 }
 
+// Rest state: the specimen settles on the base the run will have (the
+// outlet plate where the scenario has one) with the top wall off, so that
+// the growth's locked-in stresses leave upward and the fines floating in the
+// pores land on the skeleton; buoyant weight in suffusion scenarios. Loose
+// particles fall freely (no damping), touching ones are damped and quenched
+// as in the relaxation. Particles that fall through the base are removed
+// and counted. Stops when the unbalanced force ratio is below its limit and
+// no fine has landed (or left) over the last five checks of 200 steps, or at
+// rest_max_steps.
+void Generator::settle_at_rest() {
+  auto& P = e_.particles;
+  std::vector<Wall> walls;
+  double top = sc_.container.hi().z;
+  for (const Wall& w : e_.walls) {
+    if (w.name == "zmax") continue;
+    walls.push_back(w);
+  }
+  if (sc_.plate.enabled) {
+    double d_max = 0;
+    for (const auto& c : sc_.grading.classes) d_max = std::max(d_max, 0.5 * (c.d_min + c.d_max));
+    Material pm = sc_.materials.at(sc_.plate.material).resolve(d_max);
+    pm.name += " (plate)";
+    e_.materials.push_back(pm);
+    plate_material_ = pm;
+    const auto mat = static_cast<std::uint16_t>(e_.materials.size() - 1);
+    for (auto& w : walls)
+      if (w.name == "zmin")
+        w = make_plate_z("plate", sc_.container.lo().z, sc_.plate.offset_x, sc_.plate.offset_y, sc_.plate.hole,
+                         sc_.plate.pitch, mat);
+  }
+  e_.walls = walls;
+  const double rho_f = sc_.simulation.kind == "suffusion" ? 999.75 : 0.0;  // water at 20 C
+  const Vec3 g = e_.settings.gravity;
+  P.external_forces_active = rho_f > 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.f_ext[i] = (-rho_f * 4.0 / 3.0 * std::numbers::pi * P.r[i] * P.r[i] * P.r[i]) * g;
+  e_.invalidate_neighbors();
+  const std::uint64_t kCheck = 200;
+  const auto free_fines = [&]() {
+    std::vector<std::uint8_t> touch(P.size(), 0);
+    e_.for_each_contact([&](const ContactView& c) {
+      touch[c.i] = 1;
+      if (c.j >= 0) touch[static_cast<std::size_t>(c.j)] = 1;
+    });
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) n += P.kind[i] == Kind::Fine && !touch[i];
+    return n;
+  };
+  const double z_base = sc_.container.lo().z;
+  // Fines floating in the pores first drop straight down onto what lies
+  // below them (the first sphere their path meets, or the base), lowest
+  // first so that they can land on each other: a free fall of up to a pore
+  // size takes ~sqrt(2 d / g') (40 ms in S4, ~4e5 steps) of dynamics.
+  {
+    std::vector<std::uint8_t> touch(P.size(), 0);
+    e_.for_each_contact([&](const ContactView& c) {
+      touch[c.i] = 1;
+      if (c.j >= 0) touch[static_cast<std::size_t>(c.j)] = 1;
+    });
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.kind[i] == Kind::Fine && !touch[i] && P.inv_m[i] != 0) order.push_back(i);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return P.x[a].z < P.x[b].z; });
+    std::size_t dropped = 0;
+    for (const std::size_t i : order) {
+      const Vec3 xi = P.x[i];
+      double fall = xi.z - P.r[i] - z_base;  // to the base
+      for (std::size_t j = 0; j < P.size(); ++j) {
+        if (j == i || P.x[j].z >= xi.z) continue;
+        const double R = P.r[i] + P.r[j], dx = xi.x - P.x[j].x, dy = xi.y - P.x[j].y, h2 = dx * dx + dy * dy;
+        if (h2 >= R * R) continue;
+        fall = std::min(fall, xi.z - P.x[j].z - std::sqrt(R * R - h2));
+      }
+      if (fall > 0) {
+        P.x[i].z -= fall;
+        ++dropped;
+      }
+    }
+    st_.rest_dropped = dropped;
+    say(fmt::format("specimen: {} of {} loose fines dropped onto what lies below them", dropped, order.size()));
+  }
+  std::vector<std::size_t> history;
+  while (st_.steps_rest < sp_.rest_max_steps) {
+    set_damping_touching(sp_.damping, true);  // loose fines fall freely onto the skeleton
+    for (std::uint64_t k = 0; k < kCheck; k += kQuench) {
+      step(kQuench);
+      quench();
+    }
+    st_.steps_rest += kCheck;
+    for (std::size_t i = P.size(); i-- > 0;) {
+      if (P.x[i].z + P.r[i] < z_base) {
+        e_.remove_particle(i);
+        ++st_.rest_fell_through;
+      }
+    }
+    e_.refresh_lists();
+    const std::size_t loose = free_fines();
+    history.push_back(loose + st_.rest_fell_through);
+    const double ufr = e_.unbalanced_force_ratio();
+    const bool landed = history.size() > 5 && history[history.size() - 6] == history.back();
+    maybe_progress("settling at rest", fmt::format("fines without contact {}, fell through {}, unbalanced force "
+                                                   "ratio {:.3e}, kinetic energy {:.3e} J",
+                                                   loose, st_.rest_fell_through, ufr, e_.kinetic_energy()));
+    if (landed && ufr < sp_.ufr_limit) {
+      st_.at_rest = true;
+      break;
+    }
+  }
+  // The top wall back, above the highest sphere if the specimen rose.
+  for (std::size_t i = 0; i < P.size(); ++i) top = std::max(top, P.x[i].z + P.r[i]);
+  const std::vector<Wall> full = sc_.container.walls(mats_.wall);
+  for (const Wall& w : full)
+    if (w.name == "zmax") {
+      Wall t = w;
+      if (auto* pl = std::get_if<PlaneGeom>(&t.geom)) pl->point.z = top;
+      e_.walls.push_back(t);
+    }
+  for (auto& f : P.f_ext) f = Vec3{};
+  P.external_forces_active = false;
+  for (std::size_t i = 0; i < P.size(); ++i) P.v[i] = P.w[i] = Vec3{};
+  e_.invalidate_neighbors();
+}
+
 // The engine a run starts from: scenario materials and [dem] settings.
 void Generator::finish_engine() {
   e_.materials = mats_.materials;
+  if (plate_material_) {  // the rest stage's outlet plate stays the base
+    e_.materials.push_back(*plate_material_);
+    for (auto& w : e_.walls)
+      if (w.name == "plate") w.material = static_cast<std::uint16_t>(e_.materials.size() - 1);
+  }
   const double skin = e_.settings.skin;
   e_.settings = sc_.dem;
   e_.settings.threads = sc_.simulation.threads;
@@ -559,6 +691,7 @@ Specimen Generator::grow_method() {
   prepare_generation(sp_.damping);
   st_.dt_relax = e_.settings.dt;
   relax("relaxation", 2000, true);
+  if (sp_.rest) settle_at_rest();
   finish_engine();
   return result();
 }

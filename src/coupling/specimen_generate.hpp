@@ -60,6 +60,10 @@ struct GenerationStats {
   double dt_generation = 0;  // step while the radii grow (scaled masses) [s]
   double dt_relax = 0;       // step of the relaxation (true masses) [s]
   bool equilibrium = false;        // ufr below the limit at the end
+  std::uint64_t steps_rest = 0;    // rest stage ([specimen] rest)
+  std::size_t rest_fell_through = 0;  // particles that fell through the base while settling (removed)
+  std::size_t rest_dropped = 0;       // loose fines dropped onto what lay below them
+  bool at_rest = false;            // the rest criterion held within the budget
   double wall_time = 0;            // [s]
 };
 

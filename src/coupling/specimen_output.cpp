@@ -6,10 +6,18 @@
 #include <fmt/format.h>
 
 #include "dfmdem/version.hpp"
+#include "fluid/options.hpp"
 #include "io/atomic_file.hpp"
 #include "io/packing.hpp"
 
 namespace dfmdem {
+
+namespace {
+// A suffusion scenario's specimen lies in water: its geostatic stress is
+// that of the buoyant weight (water at 20 C).
+bool submerged(const SpecimenScenario& sc) { return sc.simulation.kind == "suffusion"; }
+double fluid_density_of(const SpecimenScenario& sc) { return submerged(sc) ? fluid::kWaterDensity0 : 0.0; }
+}  // namespace
 
 double sampled_diameter_at(const ParticleStore& P, double p) {
   std::vector<std::size_t> order(P.size());
@@ -57,6 +65,15 @@ JsonObject specimen_summary(const SpecimenScenario& sc, const Specimen& s, const
       {"overlap_max_rel", r.overlap.max_rel},
       {"overlap_mean_rel", r.overlap.mean_rel},
       {"unbalanced_force_ratio", r.unbalanced_force_ratio},
+      {"fines_no_contact_share", r.fines_no_contact_share},
+      {"fines_under_two_contacts_share", r.fines_under_two_contacts_share},
+      {"mean_stress_mid_Pa", r.mean_stress_mid},
+      {"vertical_stress_mid_Pa", r.vertical_stress_mid},
+      {"geostatic_stress_mid_Pa", r.geostatic_stress_mid},
+      {"earth_pressure_coefficient_mid", r.earth_pressure_mid},
+      {"rest_steps", static_cast<std::int64_t>(st.steps_rest)},
+      {"rest_fell_through", static_cast<std::int64_t>(st.rest_fell_through)},
+      {"at_rest", st.at_rest},
       {"kinetic_energy", r.kinetic_energy},
       {"d10", sampled_diameter_at(P, 0.1)},
       {"d30", sampled_diameter_at(P, 0.3)},
@@ -96,7 +113,7 @@ SpecimenReport write_specimen(const std::string& dir, const SpecimenScenario& sc
     r.material = P.mat[i];
     recs.push_back(r);
   }
-  const SpecimenReport rep = measure_specimen(s.engine, sc.container, sc.specimen.layers);
+  const SpecimenReport rep = measure_specimen(s.engine, sc.container, sc.specimen.layers, fluid_density_of(sc));
   write_packing(dir + "/specimen.txt", recs,
                 fmt::format("dfmdem {} specimen of {} (seed {}, method {}); material = grading class index",
                             kVersion, sc.file, sc.simulation.seed, s.stats.method));
@@ -138,11 +155,16 @@ std::string format_report(const SpecimenScenario& sc, const Specimen& s, const S
       "  fines content {:.4f} (target {:.4f}); {} coarse + {} fines\n"
       "  fines share per layer, bottom up:{}\n"
       "  coordination {:.3f} (coarse-coarse {:.3f}); overlap max {:.3e}, mean {:.3e} of the smaller radius\n"
-      "  unbalanced force ratio {:.3e}{}\n",
+      "  unbalanced force ratio {:.3e}{}\n"
+      "  fines without contact {:.3f}, with fewer than two {:.3f}\n"
+      "  middle layer: mean stress {:.4g} Pa, vertical {:.4g} Pa against the weight above {:.4g} Pa{}, "
+      "K = {:.3f}\n",
       s.stats.method, sc.simulation.seed, sc.simulation.threads, s.stats.wall_time, r.porosity,
       s.stats.porosity_target, requested, r.porosity_below_top, r.height, r.fines_content, grading_fines_content(sc.grading),
       r.count_coarse, r.count_fine, layers, r.coordination, r.coordination_coarse, r.overlap.max_rel,
-      r.overlap.mean_rel, r.unbalanced_force_ratio, s.stats.equilibrium ? "" : " (NOT in equilibrium)");
+      r.overlap.mean_rel, r.unbalanced_force_ratio, s.stats.equilibrium ? "" : " (NOT in equilibrium)",
+      r.fines_no_contact_share, r.fines_under_two_contacts_share, r.mean_stress_mid, r.vertical_stress_mid,
+      r.geostatic_stress_mid, submerged(sc) ? " (buoyant)" : "", r.earth_pressure_mid);
 }
 
 }  // namespace dfmdem

@@ -32,11 +32,23 @@ struct SpecimenReport {
   OverlapStats overlap;
   double unbalanced_force_ratio = 0;  // [-]
   double kinetic_energy = 0;  // [J]
+  // Fines by their number of contacts (particles and walls) [-].
+  double fines_no_contact_share = 0, fines_under_two_contacts_share = 0;
+  // Stress of the middle layer (centres within the middle fifth of the
+  // specimen height), from the normal contact forces: sum over its particles
+  // and their contacts of f_n (r - delta/2) n n^T / layer volume [Pa],
+  // compression positive; and the weight above its mid-plane (buoyant when
+  // submerged) over the section, the geostatic vertical stress [Pa].
+  double mean_stress_mid = 0, vertical_stress_mid = 0, lateral_stress_mid = 0;
+  double geostatic_stress_mid = 0;
+  double earth_pressure_mid = 0;  // lateral / vertical stress of the middle layer [-]
 };
 
 // Measures the engine's current state. Layers are `layers` equal slices of
 // the container height (z = 0 .. H), by particle centre. Masses are the
 // engine's (call with the true densities in place).
-SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int layers);
+// fluid_density: the specimen is submerged in that fluid (geostatic stress
+// from the buoyant weight) [kg/m^3]; 0: dry.
+SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int layers, double fluid_density = 0);
 
 }  // namespace dfmdem

@@ -140,6 +140,12 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
       "global viscous damping while the radii grow, as a share of one contact's critical damping");
   p.gravity = s.boolean("gravity", p.gravity, "relax to equilibrium under the [dem] gravity");
   p.ufr_limit = s.number("ufr", p.ufr_limit, "-", 1e-6, 1, "unbalanced force ratio that counts as equilibrium");
+  p.rest = s.boolean("rest", p.rest,
+                     "method a: after the generation, settle on the run's base (the outlet plate where there is one) with the "
+                     "top wall off and buoyancy in suffusion scenarios, until the fines stop landing (docs/specimen.md)");
+  p.rest_max_steps = static_cast<std::uint64_t>(
+      s.integer("rest_max_steps", static_cast<std::int64_t>(p.rest_max_steps), 1000, 100000000,
+                "step budget of the rest stage"));
   p.overlap_limit = s.number("overlap_limit", p.overlap_limit, "-", 1e-6, 0.5,
       "largest accepted overlap as a share of the smaller radius");
   p.max_steps = static_cast<std::uint64_t>(s.integer("max_steps", static_cast<std::int64_t>(p.max_steps), 1, std::int64_t(1) << 40,

@@ -65,6 +65,11 @@ struct SpecimenSpec {
   double grow_damping = 0.1;    // the same while the radii grow (no gravity) [-]
   bool gravity = true;          // relax to equilibrium under [dem] gravity
   double ufr_limit = 0.01;      // unbalanced force ratio at equilibrium [-]
+  // Rest state (issue 13): after the generation, settle on the run's base
+  // (the outlet plate where there is one), top wall off, with buoyancy when
+  // the scenario is a suffusion run, until the fines stop landing.
+  bool rest = false;
+  std::uint64_t rest_max_steps = 400000;  // settling budget [steps]
   double overlap_limit = 0.01;  // largest overlap / smaller radius accepted [-]
   std::uint64_t max_steps = 2000000;  // step budget of the whole generation
   double progress_s = 10;       // wall-clock seconds between progress lines (0: none)

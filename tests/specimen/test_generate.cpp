@@ -354,3 +354,39 @@ TEST(Generate, FileMethodLoadsAPackingUnchanged) {
 
 }  // namespace
 }  // namespace dfmdem
+
+namespace dfmdem {
+
+// [specimen] rest = true (issue 13, in progress): the specimen settles on the
+// outlet plate with the top wall off and buoyancy (a suffusion scenario);
+// its locked-in stress falls and fines land, porosity and fines content stay
+// within the issue-3 tolerances (fines that fall through the plate are
+// counted). Printed beside the specimen without the rest stage.
+TEST(Generate, RestStageReleasesStressAndLandsFines) {
+  std::string text = kSmallCylinder;
+  text = replaced(text, "[simulation]\n", "[simulation]\nkind = \"suffusion\"\n");
+  const SpecimenScenario plain = test::scenario_from(text);
+  const SpecimenScenario rest = test::scenario_from(replaced(text, "progress = 0", "progress = 0\nrest = true\nrest_max_steps = 150000"));
+  const Specimen a = generate_specimen(plain), b = generate_specimen(rest);
+  const SpecimenReport ra = measure_specimen(a.engine, plain.container, 5, 999.75);
+  const SpecimenReport rb = measure_specimen(b.engine, rest.container, 5, 999.75);
+  for (const auto* r : {&ra, &rb})
+    std::printf("%s: porosity %.4f, FC %.4f, fines without contact %.3f (< 2: %.3f), middle layer mean stress %.4g Pa, "
+                "vertical %.4g Pa, geostatic %.4g Pa, K %.3f\n",
+                r == &ra ? "as grown" : "at rest", r->porosity, r->fines_content, r->fines_no_contact_share,
+                r->fines_under_two_contacts_share, r->mean_stress_mid, r->vertical_stress_mid,
+                r->geostatic_stress_mid, r->earth_pressure_mid);
+  std::printf("rest stage: %llu steps, %zu fines dropped, %zu fell through the plate, at rest: %d\n",
+              static_cast<unsigned long long>(b.stats.steps_rest), b.stats.rest_dropped, b.stats.rest_fell_through,
+              b.stats.at_rest ? 1 : 0);
+  EXPECT_GT(b.stats.steps_rest, 0u);
+  EXPECT_LT(rb.mean_stress_mid, ra.mean_stress_mid);
+  EXPECT_LT(rb.fines_no_contact_share, ra.fines_no_contact_share);
+  EXPECT_NEAR(rb.porosity, 0.42, 0.005);
+  EXPECT_NEAR(rb.fines_content, 0.15, 0.003);
+  bool plate = false;
+  for (const Wall& w : b.engine.walls) plate = plate || w.name == "plate";
+  EXPECT_TRUE(plate) << "the specimen rests on the run's outlet plate";
+}
+
+}  // namespace dfmdem
