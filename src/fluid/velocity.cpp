@@ -125,6 +125,34 @@ CellVelocities velocities_from_fluxes(const TetMesh& m, const CellGeometry& cg, 
     v.darcy[c] = qc;
     v.interstitial[c] = porosity[c] > 0 ? qc / porosity[c] : Vec3{};
   }
+  // Bound: a cell's Darcy speed is at most kMaxOverFaceFlux times the
+  // largest flux density through the faces of the cell and of its face
+  // neighbours (a uniform q puts at least |q| / sqrt(3) through one face of a
+  // well-shaped tetrahedron; a flat cell's own faces may all lie along q,
+  // its neighbours' do not). Degenerate cells of running meshes, whose tiny
+  // volume divides the flux errors, reached pore Reynolds numbers of 9e8 in
+  // S3 and dragged their fines at 49 m/s.
+  std::vector<double> face_max(nc, 0.0);
+  for (int c = 0; c < nc; ++c) {
+    for (int i = 0; i < 4; ++i) {
+      const int f = m.cell_face[c][i];
+      const int b = f - m.interior_faces;
+      const double flux = b < 0 ? q[f] : (b < static_cast<int>(qb.size()) ? qb[b] : 0.0);
+      if (fg.area[f] > 0) face_max[c] = std::max(face_max[c], std::abs(flux) / fg.area[f]);
+    }
+  }
+  for (int c = 0; c < nc; ++c) {
+    double around = face_max[c];
+    for (int i = 0; i < 4; ++i)
+      if (m.neighbour[c][i] >= 0) around = std::max(around, face_max[m.neighbour[c][i]]);
+    const double speed = norm(v.darcy[c]), cap = kMaxOverFaceFlux * around;
+    if (speed > cap) {
+      const double k = cap / speed;
+      v.darcy[c] *= k;
+      v.interstitial[c] *= k;
+      ++v.capped;
+    }
+  }
   return v;
 }
 

@@ -16,7 +16,13 @@ struct CellVelocities {
   std::vector<Vec3> interstitial;  // v [m/s]
   std::vector<Vec3> darcy;         // q = phi v [m/s]
   int degenerate = 0;              // cells with a direction taken from the neighbours
+  int capped = 0;                  // cells whose speed was bounded (kMaxOverFaceFlux)
 };
+
+// A cell's Darcy speed is at most this many times the largest flux density
+// |Q_f| / A_f through the faces of the cell and of its face neighbours
+// (velocities_from_fluxes).
+inline constexpr double kMaxOverFaceFlux = 3.0;
 
 // Eigenvalue ratio of M = sum_f (A_f n_f)(A_f n_f)^T below which a direction of
 // a cell counts as unresolved by its own faces: the divergence formula's error

@@ -255,8 +255,8 @@ TEST(FluidVelocity, UniformFluxExactInEveryCellOfTheSharedPackingIncludingSliver
 
 TEST(FluidVelocity, SteadyFlowOnSharedPackingHasNoSliverOutliers) {
   // ch3, steady 10 kPa: the cell speeds stay within the range the face fluxes
-  // themselves span. Measured: median 1.38 m/s, max 10.4 m/s, face speeds up
-  // to 7.8 m/s (with sector volumes and no wall surface: median 2.48 m/s, max
+  // themselves span. Measured: median 1.54 m/s, max 10.6 m/s, face speeds up
+  // to 8.9 m/s (with sector volumes and no wall surface: median 2.48 m/s, max
   // 53.4 m/s in a phi = 1 cell of the corner channel); the plain divergence
   // formula gave 2.6e3 m/s in a flat corner cell.
   const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
