@@ -147,8 +147,8 @@ class DfmFluid {
   void reset_solver();
 
  private:
-  // solve_once with the network's conductances, then, for Forchheimer
-  // faces, Kacanov and Newton iterations until the fluxes obey the face law
+  // solve_once with the network's conductances; for Forchheimer faces,
+  // Newton iterations on the face fluxes until they obey the face law
   // (FluidOptions::forchheimer_tolerance).
   // solve_once(p, source): one linear solve from warm start p (the result),
   // source a per-cell outflow added to the balance [m^3/s] (null: none).

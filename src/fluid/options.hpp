@@ -47,9 +47,9 @@ struct FluidOptions {
   double open_area_min_fraction = 0.02;      // open area floor, fraction of the triangle area
   FaceDistance face_distance = FaceDistance::Centroids;
   FlowLaw flow_law = FlowLaw::Forchheimer;
-  // Forchheimer: Kacanov (secant) iterations per fluid step, each a solve with
-  // the conductances of the last iterate's pressure, until the face fluxes
-  // change by less than this (relative, summed over the faces) [-] ...
+  // Forchheimer: Newton iterations on the face fluxes per fluid step (each a
+  // pressure solve, DfmFluid::nonlinear_solve), until the fluxes differ from
+  // the face law by less than this (relative, summed over the faces) [-] ...
   double forchheimer_tolerance = 1e-3;
   int forchheimer_max_iterations = 50;  // ... or this many solves
   double ergun_inertial = 1.75;         // Ergun's inertial constant (B = this rho (1-phi)/(phi^3 d)) [-]
