@@ -27,9 +27,9 @@ namespace dfmdem {
 // damping fraction zeta_g into a normal contact dashpot of damping ratio
 // zeta_g on every material (restitution exp(-pi zeta / sqrt(1 - zeta^2)),
 // unless the material's own restitution damps more) and switches global
-// damping off: motion through the water is damped by the water alone,
-// collisions and contact vibrations by the dashpots (docs/theory/dem.md).
-// Call before DemEngine::prepare(); returns the dashpot ratio used (0: none).
+// damping off. Not yet used by the suffusion runs: with it the full S3 blew
+// apart 4 ms after its flow started (docs/theory/dem.md). Call before
+// DemEngine::prepare(); returns the dashpot ratio used (0: none).
 double use_contact_damping(DemEngine& e);
 
 struct CouplingOptions {

@@ -81,7 +81,6 @@ void configure_engine(DemEngine& e, const SpecimenScenario& sc) {
         w = make_plate_z("plate", sc.container.lo().z, sc.plate.offset_x, sc.plate.offset_y, sc.plate.hole,
                          sc.plate.pitch, mat);
   }
-  use_contact_damping(e);  // [dem] damping as contact dashpots: the water damps the free motion
   e.prepare();
 }
 

@@ -129,9 +129,7 @@ DemSettings read_dem_settings(Section s, int threads) {
   }
   d.damping_fraction =
       s.number("damping", 0.01, "-", 0, 10,
-               "global viscous damping as a fraction of optimal damping (SPEC §3.5); in suffusion runs a normal "
-               "contact dashpot of this damping ratio instead (at most 0.99: global damping would drag the grains "
-               "through the water; docs/theory/dem.md)");
+               "global viscous damping as a fraction of optimal damping (SPEC §3.5)");
   d.skin = s.number("skin", 0, "m", 0, 1, "Verlet distance; 0: 20 % of the smallest radius");
   const auto g = s.numbers("gravity", "m/s^2", -1e4, 1e4, "gravity vector [gx, gy, gz]");
   if (!g.empty()) {

@@ -194,10 +194,11 @@ TEST(TerminalVelocity, DiFeliceReachesTheDragBalance) {
   EXPECT_GT(s.re_max, 50.0);  // the inertial regime, where chi and C_d's 0.63 matter
 }
 
-// The scenarios' 1 % damping on (issue 13): in a coupled run it becomes a
-// contact dashpot, and a grain settling in still water, touching nothing,
-// reaches the drag balance as without damping. Global viscous damping of the
-// same fraction would hold it back (printed).
+// The scenarios' 1 % damping on (issue 13) as a contact dashpot
+// (use_contact_damping, not yet the suffusion runs' default): a grain
+// settling in still water, touching nothing, reaches the drag balance as
+// without damping. Global viscous damping of the same fraction holds it back
+// (printed).
 TEST(TerminalVelocity, DampingOnStillReachesTheDragBalance) {
   SettlingCase c;
   c.damping = 0.01;
