@@ -365,19 +365,7 @@ void Generator::settle_at_rest() {
     if (w.name == "zmax") continue;
     walls.push_back(w);
   }
-  if (sc_.plate.enabled) {
-    double d_max = 0;
-    for (const auto& c : sc_.grading.classes) d_max = std::max(d_max, 0.5 * (c.d_min + c.d_max));
-    Material pm = sc_.materials.at(sc_.plate.material).resolve(d_max);
-    pm.name += " (plate)";
-    e_.materials.push_back(pm);
-    plate_material_ = pm;
-    const auto mat = static_cast<std::uint16_t>(e_.materials.size() - 1);
-    for (auto& w : walls)
-      if (w.name == "zmin")
-        w = make_plate_z("plate", sc_.container.lo().z, sc_.plate.offset_x, sc_.plate.offset_y, sc_.plate.hole,
-                         sc_.plate.pitch, mat);
-  }
+  if (sc_.plate.enabled) plate_material_ = install_outlet_plate(sc_, walls, e_.materials);
   e_.walls = walls;
   const double rho_f = sc_.simulation.kind == "suffusion" ? 999.75 : 0.0;  // water at 20 C
   const Vec3 g = e_.settings.gravity;
@@ -816,6 +804,20 @@ Specimen Generator::run() {
 }
 
 }  // namespace
+
+Material install_outlet_plate(const SpecimenScenario& sc, std::vector<Wall>& walls, std::vector<Material>& materials) {
+  double d_max = 0;
+  for (const auto& c : sc.grading.classes) d_max = std::max(d_max, 0.5 * (c.d_min + c.d_max));
+  Material pm = sc.materials.at(sc.plate.material).resolve(d_max);
+  pm.name += " (plate)";
+  materials.push_back(pm);
+  const auto mat = static_cast<std::uint16_t>(materials.size() - 1);
+  for (auto& w : walls)
+    if (w.name == "zmin")
+      w = make_plate_z("plate", sc.container.lo().z, sc.plate.offset_x, sc.plate.offset_y, sc.plate.hole,
+                       sc.plate.pitch, mat);
+  return pm;
+}
 
 Specimen generate_specimen(const SpecimenScenario& sc, const ProgressFn& progress) {
   Generator g(sc, progress);

@@ -69,6 +69,11 @@ struct GenerationStats {
 
 using ProgressFn = std::function<void(const std::string&)>;
 
+// The scenario's outlet plate ([plate]) in place of the wall named "zmin",
+// its material (resolved at the largest class's mean diameter) appended to
+// `materials`; returns that material. Call only when sc.plate.enabled.
+Material install_outlet_plate(const SpecimenScenario& sc, std::vector<Wall>& walls, std::vector<Material>& materials);
+
 struct Specimen {
   DemEngine engine;  // true masses, scenario materials per class, container walls
   GenerationStats stats;

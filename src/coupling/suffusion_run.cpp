@@ -69,18 +69,7 @@ void configure_engine(DemEngine& e, const SpecimenScenario& sc) {
   if (e.settings.skin <= 0) e.settings.skin = skin;
   e.settings.model_volume = sc.container.volume();
   e.walls = sc.container.walls(sm.wall);
-  if (sc.plate.enabled) {
-    double d_max = 0;
-    for (const auto& c : sc.grading.classes) d_max = std::max(d_max, 0.5 * (c.d_min + c.d_max));
-    Material pm = sc.materials.at(sc.plate.material).resolve(d_max);
-    pm.name += " (plate)";
-    e.materials.push_back(pm);
-    const auto mat = static_cast<std::uint16_t>(e.materials.size() - 1);
-    for (auto& w : e.walls)
-      if (w.name == "zmin")
-        w = make_plate_z("plate", sc.container.lo().z, sc.plate.offset_x, sc.plate.offset_y, sc.plate.hole,
-                         sc.plate.pitch, mat);
-  }
+  if (sc.plate.enabled) install_outlet_plate(sc, e.walls, e.materials);
   e.prepare();
 }
 

@@ -31,13 +31,12 @@ CellGeometry cell_geometry(const TetMesh& m, double porosity_min) {
   g.solid_volume.assign(nc, 0.0);
   g.solid_surface.assign(nc, 0.0);
   g.vertex_surface.assign(nc, {0.0, 0.0, 0.0, 0.0});
-  g.overflow_surface.assign(nc, {0.0, 0.0, 0.0, 0.0});  // pass 1 scratch: beyond face k of vertex k
   g.clipped.assign(nc, 0);
   // Pass 1: each vertex ball's part inside each of its cells, exact. Where
   // the ball reaches past the face opposite the vertex, the rest of its
   // sector (Omega r^3 / 3 minus the part inside) lies beyond that face and
   // is booked to the cell across it (pass 2).
-  std::vector<std::array<double, 4>> beyond_volume(nc, {0.0, 0.0, 0.0, 0.0});
+  std::vector<std::array<double, 4>> beyond_volume(nc, {0.0, 0.0, 0.0, 0.0}), beyond_surface = beyond_volume;
   for (int c = 0; c < nc; ++c) {
     const auto& v = m.cells[c];
     const Vec3 p[4] = {m.x[v[0]], m.x[v[1]], m.x[v[2]], m.x[v[3]]};
@@ -62,7 +61,7 @@ CellGeometry cell_geometry(const TetMesh& m, double porosity_min) {
         in_volume = std::min(part.volume, sector);
         in_surface = std::min(part.surface, cap_surface);
         beyond_volume[c][k] = sector - in_volume;
-        g.overflow_surface[c][k] = cap_surface - in_surface;
+        beyond_surface[c][k] = cap_surface - in_surface;
         g.clipped[c] = 1;
       }
       g.solid_volume[c] += in_volume;
@@ -82,12 +81,11 @@ CellGeometry cell_geometry(const TetMesh& m, double porosity_min) {
   std::vector<double> beyond_total(m.vertex_count(), 0.0);
   for (int c = 0; c < nc; ++c) {
     for (int k = 0; k < 4; ++k) {
-      if (!(beyond_volume[c][k] > 0) && !(g.overflow_surface[c][k] > 0)) continue;
+      if (!(beyond_volume[c][k] > 0) && !(beyond_surface[c][k] > 0)) continue;
       beyond_total[m.cells[c][k]] += beyond_volume[c][k];
       if (m.neighbour[c][k] >= 0) starts.push_back({m.cells[c][k], m.neighbour[c][k]});
     }
   }
-  g.overflow_surface.clear();
   std::sort(starts.begin(), starts.end(),
             [](const Reach& x, const Reach& y) { return x.vertex != y.vertex ? x.vertex < y.vertex : x.cell < y.cell; });
   std::vector<int> queue, seen;

@@ -25,7 +25,6 @@ struct CellGeometry {
     double surface;
   };
   std::vector<Foreign> foreign;
-  std::vector<std::array<double, 4>> overflow_surface;  // scratch of cell_geometry (empty after it)
   std::vector<std::uint8_t> clipped;              // 1 where a ball reached past its opposite face, or capped
   int clipped_count = 0;                          // number of clipped cells
   int inverted_count = 0;                         // cells with V_tet <= 0
