@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <limits>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 #include "specimen/grading.hpp"
 #include "specimen/force_biased.hpp"
 #include "specimen/placement.hpp"
+#include "coupling/specimen_landing.hpp"
 #include "coupling/specimen_report.hpp"
 
 namespace dfmdem {
@@ -42,7 +44,9 @@ constexpr double kVolumeFactor = 4.0 / 3.0 * std::numbers::pi;
 constexpr double kDtFactor = 0.25;  // generation step: this share of the stability limit
 constexpr double kFullSize = 0.999;  // a growth jammed above this radius scale completes
 constexpr double kFinesPlacedScale = 0.8;  // skeleton-first: fines placed at this share of their radius
-constexpr double kForceBiasedHandover = 0.99;  // force-biased: the DEM growth takes over at this radius scale
+constexpr double kForceBiasedHandover = 0.99;
+constexpr double kMaxRestShrink = 0.01;
+constexpr double kRestLoadTolerance = 0.1;  // rest stage: the walls carry the buoyant weight within 10 %  // rest stage: the radii shrink by at most 1 %  // force-biased: the DEM growth takes over at this radius scale
 
 class Generator {
  public:
@@ -94,10 +98,12 @@ class Generator {
   std::size_t set_damping_touching(double zeta, bool free_fall = kFreeFall);
   void quench();
   static constexpr std::uint64_t kQuench = 20;
+  static constexpr std::uint64_t kRelandChecks = 10;  // rest stage: loose fines land again every 10 checks
   static constexpr bool kFreeFall = false;  // no global damping on particles without contact
   std::string balance_breakdown() const;
   void to_true_masses();
   void settle_at_rest();
+  std::vector<double> z_lowest_;  // rest stage: lowest centre height of a landing, by id [m]
   std::optional<Material> plate_material_;  // set by settle_at_rest when the plate replaced the base
   void finish_engine();
   Specimen grow_method();
@@ -348,14 +354,17 @@ void Generator::to_true_masses() {
   std::fill(rho_factor_.begin(), rho_factor_.end(), 1.0);
 }
 
-// Rest state: the specimen settles on the base the run will have (the
-// outlet plate where the scenario has one) with the top wall off, so that
-// the growth's locked-in stresses leave upward and the fines floating in the
-// pores land on the skeleton; buoyant weight in suffusion scenarios. Loose
-// particles fall freely (no damping), touching ones are damped and quenched
-// as in the relaxation. Particles that fall through the base are removed
-// and counted. Stops when the unbalanced force ratio is below its limit and
-// no fine has landed (or left) over the last five checks of 200 steps, or at
+// Rest state (issue 13; docs/specimen.md "Rest stage"): the specimen
+// settles on the base the run will have (the outlet plate where the
+// scenario has one) with the top wall off, under gravity and, in suffusion
+// scenarios, buoyancy. Three parts: the growth overlaps are released, every
+// grain lands geometrically in a pocket that carries its weight, then the
+// dynamics close the contacts (all grains damped, quenched) while fines
+// shaken loose land again every kRelandChecks checks. Particles that fall
+// through the base are removed and counted. Stops when the unbalanced force
+// ratio is below rest_ufr, the share of fines without contact below
+// rest_free_fines and the count of those (plus the fallen) has changed by at
+// most 0.2 % of the fines over the last five checks of 200 steps, or at
 // rest_max_steps.
 void Generator::settle_at_rest() {
   auto& P = e_.particles;
@@ -370,56 +379,84 @@ void Generator::settle_at_rest() {
   const double rho_f = sc_.simulation.kind == "suffusion" ? 999.75 : 0.0;  // water at 20 C
   const Vec3 g = e_.settings.gravity;
   P.external_forces_active = rho_f > 0;
-  for (std::size_t i = 0; i < P.size(); ++i)
-    P.f_ext[i] = (-rho_f * 4.0 / 3.0 * std::numbers::pi * P.r[i] * P.r[i] * P.r[i]) * g;
   e_.invalidate_neighbors();
   const std::uint64_t kCheck = 200;
-  const auto free_fines = [&]() {
-    std::vector<std::uint8_t> touch(P.size(), 0);
-    e_.for_each_contact([&](const ContactView& c) {
-      touch[c.i] = 1;
-      if (c.j >= 0) touch[static_cast<std::size_t>(c.j)] = 1;
-    });
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < P.size(); ++i) n += P.kind[i] == Kind::Fine && !touch[i];
-    return n;
-  };
   const double z_base = sc_.container.lo().z;
-  // Fines floating in the pores first drop straight down onto what lies
-  // below them (the first sphere their path meets, or the base), lowest
-  // first so that they can land on each other: a free fall of up to a pore
-  // size takes ~sqrt(2 d / g') (40 ms in S4, ~4e5 steps) of dynamics.
+  // Release: the growth's overlaps hold the locked-in stresses (their
+  // contact forces are ~1e3 grain weights, also against the side walls, so
+  // friction keeps them when the top wall goes). All radii shrink by the
+  // largest relative overlap, which opens every contact: ~1e-4 of a radius,
+  // a porosity change of ~1e-4 (reported). Then every grain lands, lowest
+  // first, in a pocket where its weight is carried (specimen_landing.hpp):
+  // the floating fines come to rest on the skeleton, and the skeleton on
+  // the base, without tens of milliseconds of free fall and rolling.
   {
+    double eps = 0;
+    e_.refresh_lists();
+    e_.for_each_contact([&](const ContactView& c) {
+      const double rs = c.j >= 0 ? P.r[c.i] + P.r[static_cast<std::size_t>(c.j)] : P.r[c.i];
+      eps = std::max(eps, std::max(c.delta, 0.0) / rs);
+    });
+    const double V = sc_.container.volume();
+    double vs0 = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) vs0 += kVolumeFactor * std::pow(P.r[i], 3);
+    st_.rest_radius_shrink = std::min(1.01 * eps, kMaxRestShrink);
+    if (st_.rest_radius_shrink > 0) e_.scale_radii(1.0 - st_.rest_radius_shrink);
+    double vs1 = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) vs1 += kVolumeFactor * std::pow(P.r[i], 3);
+    st_.rest_porosity_change = (vs0 - vs1) / V;
+    std::vector<std::size_t> all;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.inv_m[i] != 0) all.push_back(i);
+    // rest_max_drop > 0: the fines land within their pore, at most that many
+    // mean coarse diameters below where the growth left them (a deeper fall
+    // passes a constriction: sifting under gravity alone); a fine without a
+    // floor there stays unsupported.
+    double d_coarse = 0;
+    std::size_t n_coarse = 0;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.kind[i] == Kind::Coarse) {
+        d_coarse += 2 * P.r[i];
+        ++n_coarse;
+      }
+    d_coarse = n_coarse ? d_coarse / static_cast<double>(n_coarse) : 0.0;
+    z_lowest_.assign(static_cast<std::size_t>(P.next_id()), -std::numeric_limits<double>::infinity());
+    if (n_coarse && sp_.rest_max_drop > 0)
+      for (std::size_t i = 0; i < P.size(); ++i)
+        if (P.kind[i] == Kind::Fine) z_lowest_[static_cast<std::size_t>(P.id[i])] = P.x[i].z - sp_.rest_max_drop * d_coarse;
+    LandingOptions lo;
+    lo.z_lowest_by_id = &z_lowest_;
+    const LandingResult land = land_grains(P, walls, all, z_base, lo);
+    st_.rest_held = land.held;
+    for (auto it = land.fell.rbegin(); it != land.fell.rend(); ++it) e_.remove_particle(*it);
+    st_.rest_fell_through += land.fell_through;
+    st_.rest_dropped = land.moved;
+    e_.invalidate_neighbors();
+    say(fmt::format("specimen: radii shrunk by {:.2e} (porosity +{:.1e}) to release the growth stresses; {} of {} "
+                    "grains landed (mean drop {:.3g} mm, largest {:.3g} mm, {} unfinished, {} fines held within their pore "
+                    "unsupported), {} fell through the base",
+                    st_.rest_radius_shrink, st_.rest_porosity_change, land.moved, all.size(), 1e3 * land.drop_mean,
+                    1e3 * land.drop_max, land.not_converged, land.held, land.fell_through));
+  }
+  // Buoyancy with the final radii.
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.f_ext[i] = (-rho_f * kVolumeFactor * P.r[i] * P.r[i] * P.r[i]) * g;
+  std::size_t n_fines = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) n_fines += P.kind[i] == Kind::Fine;
+  const auto loose_fines = [&]() {
     std::vector<std::uint8_t> touch(P.size(), 0);
     e_.for_each_contact([&](const ContactView& c) {
       touch[c.i] = 1;
       if (c.j >= 0) touch[static_cast<std::size_t>(c.j)] = 1;
     });
-    std::vector<std::size_t> order;
+    std::vector<std::size_t> out;
     for (std::size_t i = 0; i < P.size(); ++i)
-      if (P.kind[i] == Kind::Fine && !touch[i] && P.inv_m[i] != 0) order.push_back(i);
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return P.x[a].z < P.x[b].z; });
-    std::size_t dropped = 0;
-    for (const std::size_t i : order) {
-      const Vec3 xi = P.x[i];
-      double fall = xi.z - P.r[i] - z_base;  // to the base
-      for (std::size_t j = 0; j < P.size(); ++j) {
-        if (j == i || P.x[j].z >= xi.z) continue;
-        const double R = P.r[i] + P.r[j], dx = xi.x - P.x[j].x, dy = xi.y - P.x[j].y, h2 = dx * dx + dy * dy;
-        if (h2 >= R * R) continue;
-        fall = std::min(fall, xi.z - P.x[j].z - std::sqrt(R * R - h2));
-      }
-      if (fall > 0) {
-        P.x[i].z -= fall;
-        ++dropped;
-      }
-    }
-    st_.rest_dropped = dropped;
-    say(fmt::format("specimen: {} of {} loose fines dropped onto what lies below them", dropped, order.size()));
-  }
+      if (P.kind[i] == Kind::Fine && !touch[i] && P.inv_m[i] != 0) out.push_back(i);
+    return out;
+  };
   std::vector<std::size_t> history;
+  set_damping_touching(sp_.damping, false);  // every grain damped: the falls left are ~1e-9 of a radius
   while (st_.steps_rest < sp_.rest_max_steps) {
-    set_damping_touching(sp_.damping, true);  // loose fines fall freely onto the skeleton
     for (std::uint64_t k = 0; k < kCheck; k += kQuench) {
       step(kQuench);
       quench();
@@ -432,14 +469,42 @@ void Generator::settle_at_rest() {
       }
     }
     e_.refresh_lists();
-    const std::size_t loose = free_fines();
-    history.push_back(loose + st_.rest_fell_through);
+    std::vector<std::size_t> loose = loose_fines();
+    // Fines the dynamics shook off their pockets land again geometrically
+    // (a pore-scale fall takes ~1e4-1e5 steps of dynamics); a fine that
+    // another grain rests on stays, or that grain would drop in turn.
+    if (!loose.empty() && (st_.steps_rest / kCheck) % kRelandChecks == 0) {
+      LandingOptions lo;
+      lo.keep_loaded = true;
+      lo.z_lowest_by_id = &z_lowest_;
+      const LandingResult again = land_grains(P, e_.walls, loose, z_base, lo);
+      for (const std::size_t i : loose) P.v[i] = P.w[i] = Vec3{};
+      for (auto it = again.fell.rbegin(); it != again.fell.rend(); ++it) e_.remove_particle(*it);
+      st_.rest_fell_through += again.fell_through;
+      n_fines -= again.fell_through;
+      st_.rest_relanded += again.moved;
+      e_.invalidate_neighbors();
+      e_.refresh_lists();
+      loose = loose_fines();
+    }
+    history.push_back(loose.size() + st_.rest_fell_through);
     const double ufr = e_.unbalanced_force_ratio();
-    const bool landed = history.size() > 5 && history[history.size() - 6] == history.back();
-    maybe_progress("settling at rest", fmt::format("fines without contact {}, fell through {}, unbalanced force "
-                                                   "ratio {:.3e}, kinetic energy {:.3e} J",
-                                                   loose, st_.rest_fell_through, ufr, e_.kinetic_energy()));
-    if (landed && ufr < sp_.ufr_limit) {
+    const double loose_share = n_fines ? static_cast<double>(loose.size()) / static_cast<double>(n_fines) : 0.0;
+    const bool steady = history.size() > 5 &&
+                        std::abs(static_cast<double>(history.back()) - static_cast<double>(history[history.size() - 6])) <=
+                            std::max(2.0, 0.002 * static_cast<double>(n_fines));
+    // The walls carry the buoyant weight once the contacts have loaded (the
+    // damped grains creep into them): the specimen's own force balance.
+    double weight = 0, carried = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) weight -= (P.m[i] * g + P.f_ext[i]).z;
+    for (const Wall& w : e_.walls) carried -= w.force.z;
+    st_.rest_load_ratio = weight > 0 ? carried / weight : 1.0;
+    maybe_progress("settling at rest", fmt::format("fines without contact {:.3f}, fell through {}, unbalanced force "
+                                                   "ratio {:.3e}, walls carry {:.4f} of the weight, kinetic energy {:.3e} J",
+                                                   loose_share, st_.rest_fell_through, ufr, st_.rest_load_ratio,
+                                                   e_.kinetic_energy()));
+    if (steady && ufr < sp_.rest_ufr && loose_share < sp_.rest_free_fines &&
+        std::abs(st_.rest_load_ratio - 1.0) < kRestLoadTolerance) {
       st_.at_rest = true;
       break;
     }

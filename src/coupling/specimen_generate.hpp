@@ -62,7 +62,12 @@ struct GenerationStats {
   bool equilibrium = false;        // ufr below the limit at the end
   std::uint64_t steps_rest = 0;    // rest stage ([specimen] rest)
   std::size_t rest_fell_through = 0;  // particles that fell through the base while settling (removed)
-  std::size_t rest_dropped = 0;       // loose fines dropped onto what lay below them
+  std::size_t rest_dropped = 0;       // grains the landing moved down
+  std::size_t rest_held = 0;          // fines the landing held within their pore, unsupported
+  std::size_t rest_relanded = 0;      // landings of fines the dynamics shook loose
+  double rest_load_ratio = 0;         // share of the buoyant weight the walls carried at the end [-]
+  double rest_radius_shrink = 0;      // relative radius reduction that released the growth overlaps [-]
+  double rest_porosity_change = 0;    // porosity increase it made [-]
   bool at_rest = false;            // the rest criterion held within the budget
   double wall_time = 0;            // [s]
 };

@@ -146,6 +146,14 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
   p.rest_max_steps = static_cast<std::uint64_t>(
       s.integer("rest_max_steps", static_cast<std::int64_t>(p.rest_max_steps), 1000, 100000000,
                 "step budget of the rest stage"));
+  p.rest_ufr = s.number("rest_ufr", p.rest_ufr, "-", 1e-6, 1,
+                        "rest stage: unbalanced force ratio below which the specimen is at rest (gravity-level "
+                        "contact forces: a fine rocking in its pocket weighs as much as the mean contact force)");
+  p.rest_max_drop = s.number("rest_max_drop", p.rest_max_drop, "-", 0, 1000,
+                             "rest stage: deepest landing of a fine below where the growth left it, in mean coarse "
+                             "diameters (0: no limit; 0.5 keeps it within its pore, unsupported where that has no floor)");
+  p.rest_free_fines = s.number("rest_free_fines", p.rest_free_fines, "-", 0, 1,
+                               "rest stage: share of fines without contact below which the fines rest");
   p.overlap_limit = s.number("overlap_limit", p.overlap_limit, "-", 1e-6, 0.5,
       "largest accepted overlap as a share of the smaller radius");
   p.max_steps = static_cast<std::uint64_t>(s.integer("max_steps", static_cast<std::int64_t>(p.max_steps), 1, std::int64_t(1) << 40,

@@ -69,7 +69,10 @@ struct SpecimenSpec {
   // (the outlet plate where there is one), top wall off, with buoyancy when
   // the scenario is a suffusion run, until the fines stop landing.
   bool rest = false;
-  std::uint64_t rest_max_steps = 400000;  // settling budget [steps]
+  std::uint64_t rest_max_steps = 100000;  // settling budget [steps]
+  double rest_ufr = 0.1;           // rest stage: unbalanced force ratio at rest [-]
+  double rest_max_drop = 0;        // rest stage: deepest landing of a fine, in mean coarse diameters (0: no limit) [-]
+  double rest_free_fines = 0.05;   // rest stage: largest share of fines without contact at rest [-]
   double overlap_limit = 0.01;  // largest overlap / smaller radius accepted [-]
   std::uint64_t max_steps = 2000000;  // step budget of the whole generation
   double progress_s = 10;       // wall-clock seconds between progress lines (0: none)

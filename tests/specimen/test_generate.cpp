@@ -357,17 +357,23 @@ TEST(Generate, FileMethodLoadsAPackingUnchanged) {
 
 namespace dfmdem {
 
-// [specimen] rest = true (issue 13, in progress): the specimen settles on the
-// outlet plate with the top wall off and buoyancy (a suffusion scenario);
-// its locked-in stress falls and fines land, porosity and fines content stay
-// within the issue-3 tolerances (fines that fall through the plate are
-// counted). Printed beside the specimen without the rest stage.
+// [specimen] rest = true (issue 13): the specimen settles on the outlet
+// plate with the top wall off and buoyancy (a suffusion scenario). Checks
+// of issue 13: the middle-layer mean stress within 0.5-2x the weight above
+// (it is ~100x before), fewer than 20 % of the fines without contact (83 %
+// before), porosity and fines content within the issue-3 tolerances, on the
+// base wall. On the outlet plate (holes 1.5 mm; the fines, 0.5 mm, must pass
+// them) the fines that fall through while the specimen settles are counted
+// and removed. Printed beside the specimen without the rest stage.
 TEST(Generate, RestStageReleasesStressAndLandsFines) {
   std::string text = kSmallCylinder;
   text = replaced(text, "[simulation]\n", "[simulation]\nkind = \"suffusion\"\n");
+  const std::string with_plate = text;
+  text = replaced(text, "[plate]\nhole = \"1.5 mm\"\npitch = \"2 mm\"\n", "");  // the base wall
   const SpecimenScenario plain = test::scenario_from(text);
   const SpecimenScenario rest = test::scenario_from(replaced(text, "progress = 0", "progress = 0\nrest = true\nrest_max_steps = 150000"));
-  const Specimen a = generate_specimen(plain), b = generate_specimen(rest);
+  const Specimen a = generate_specimen(plain);
+  const Specimen b = generate_specimen(rest, [](const std::string& s) { std::printf("%s\n", s.c_str()); });
   const SpecimenReport ra = measure_specimen(a.engine, plain.container, 5, 999.75);
   const SpecimenReport rb = measure_specimen(b.engine, rest.container, 5, 999.75);
   for (const auto* r : {&ra, &rb})
@@ -376,17 +382,33 @@ TEST(Generate, RestStageReleasesStressAndLandsFines) {
                 r == &ra ? "as grown" : "at rest", r->porosity, r->fines_content, r->fines_no_contact_share,
                 r->fines_under_two_contacts_share, r->mean_stress_mid, r->vertical_stress_mid,
                 r->geostatic_stress_mid, r->earth_pressure_mid);
-  std::printf("rest stage: %llu steps, %zu fines dropped, %zu fell through the plate, at rest: %d\n",
+  std::printf("rest stage: %llu steps, %zu grains landed, %zu fell through the plate, walls carry %.4f of the weight, "
+              "at rest: %d\n",
               static_cast<unsigned long long>(b.stats.steps_rest), b.stats.rest_dropped, b.stats.rest_fell_through,
-              b.stats.at_rest ? 1 : 0);
+              b.stats.rest_load_ratio, b.stats.at_rest ? 1 : 0);
   EXPECT_GT(b.stats.steps_rest, 0u);
-  EXPECT_LT(rb.mean_stress_mid, ra.mean_stress_mid);
-  EXPECT_LT(rb.fines_no_contact_share, ra.fines_no_contact_share);
+  EXPECT_TRUE(b.stats.at_rest);
+  EXPECT_GT(ra.mean_stress_mid, 20 * ra.geostatic_stress_mid) << "the grown specimen holds locked-in stresses";
+  EXPECT_GT(rb.mean_stress_mid, 0.5 * rb.geostatic_stress_mid);
+  EXPECT_LT(rb.mean_stress_mid, 2.0 * rb.geostatic_stress_mid);
+  EXPECT_LT(rb.fines_no_contact_share, 0.2);
+  EXPECT_EQ(b.stats.rest_fell_through, 0u);
   EXPECT_NEAR(rb.porosity, 0.42, 0.005);
   EXPECT_NEAR(rb.fines_content, 0.15, 0.003);
+  // On the plate.
+  const SpecimenScenario on_plate =
+      test::scenario_from(replaced(with_plate, "progress = 0", "progress = 0\nrest = true\nrest_max_steps = 150000"));
+  const Specimen c = generate_specimen(on_plate);
+  const SpecimenReport rc = measure_specimen(c.engine, on_plate.container, 5, 999.75);
+  std::printf("on the plate: %zu fines fell through, fines without contact %.3f, mean stress %.4g Pa, geostatic %.4g Pa\n",
+              c.stats.rest_fell_through, rc.fines_no_contact_share, rc.mean_stress_mid, rc.geostatic_stress_mid);
   bool plate = false;
-  for (const Wall& w : b.engine.walls) plate = plate || w.name == "plate";
+  for (const Wall& w : c.engine.walls) plate = plate || w.name == "plate";
   EXPECT_TRUE(plate) << "the specimen rests on the run's outlet plate";
+  EXPECT_GT(c.stats.rest_fell_through, 0u);
+  EXPECT_EQ(ra.count_fine - rc.count_fine, c.stats.rest_fell_through) << "every fine lost is counted";
+  EXPECT_EQ(ra.count_coarse, rc.count_coarse);
+  EXPECT_LT(rc.fines_no_contact_share, 0.2);
 }
 
 }  // namespace dfmdem
