@@ -34,8 +34,11 @@ void register_specimen(CLI::App& app, int* exit_code) {
       fmt::print("{}", format_report(sc, s, r));
       fmt::print("wrote {}/specimen.txt and {}/summary.json\n", out, out);
       if (!s.stats.equilibrium) {
-        fmt::print(stderr, "dfmdem specimen: the specimen is not in equilibrium (unbalanced force ratio {:.3e} >= {})\n",
-                   r.unbalanced_force_ratio, sc.specimen.ufr_limit);
+        const bool rest = sc.specimen.rest && s.stats.method == "grow";
+        fmt::print(stderr, "dfmdem specimen: the specimen is not in equilibrium (unbalanced force ratio {:.3e} >= {}, "
+                           "[specimen] {})\n",
+                   r.unbalanced_force_ratio, rest ? sc.specimen.rest_ufr : sc.specimen.ufr_limit,
+                   rest ? "rest_ufr" : "ufr");
         *exit_code = kExitRuntime;
         return;
       }

@@ -538,7 +538,8 @@ void Generator::finish_engine() {
   if (e_.settings.skin <= 0) e_.settings.skin = skin;
   if (!sp_.gravity) e_.settings.gravity = {0, 0, 0};
   e_.prepare();
-  st_.equilibrium = e_.unbalanced_force_ratio() < sp_.ufr_limit;
+  // After the rest stage the contact forces are gravity-level: its own limit applies (see settle_at_rest).
+  st_.equilibrium = e_.unbalanced_force_ratio() < (sp_.rest && st_.method == "grow" ? sp_.rest_ufr : sp_.ufr_limit);
 }
 
 Specimen Generator::result() {
