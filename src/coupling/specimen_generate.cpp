@@ -46,7 +46,7 @@ constexpr double kFullSize = 0.999;  // a growth jammed above this radius scale 
 constexpr double kFinesPlacedScale = 0.8;  // skeleton-first: fines placed at this share of their radius
 constexpr double kForceBiasedHandover = 0.99;
 constexpr double kMaxRestShrink = 0.01;
-constexpr double kRestLoadTolerance = 0.1;  // rest stage: the walls carry the buoyant weight within 10 %  // rest stage: the radii shrink by at most 1 %  // force-biased: the DEM growth takes over at this radius scale
+constexpr double kRestLoadTolerance = 0.03;  // rest stage: the walls carry the buoyant weight within 3 %  // rest stage: the radii shrink by at most 1 %  // force-biased: the DEM growth takes over at this radius scale
 
 class Generator {
  public:
@@ -376,6 +376,9 @@ void Generator::settle_at_rest() {
   }
   if (sc_.plate.enabled) plate_material_ = install_outlet_plate(sc_, walls, e_.materials);
   e_.walls = walls;
+  // The plate's material joins the contact tables, and the step follows
+  // the stiffest pair it brings.
+  prepare_generation(sp_.damping);
   const double rho_f = sc_.simulation.kind == "suffusion" ? 999.75 : 0.0;  // water at 20 C
   const Vec3 g = e_.settings.gravity;
   P.external_forces_active = rho_f > 0;
@@ -384,27 +387,40 @@ void Generator::settle_at_rest() {
   const double z_base = sc_.container.lo().z;
   // Release: the growth's overlaps hold the locked-in stresses (their
   // contact forces are ~1e3 grain weights, also against the side walls, so
-  // friction keeps them when the top wall goes). All radii shrink by the
-  // largest relative overlap, which opens every contact: ~1e-4 of a radius,
-  // a porosity change of ~1e-4 (reported). Then every grain lands, lowest
+  // friction keeps them when the top wall goes). The radii shrink just
+  // enough to open every contact (a porosity change of ~1e-4, reported). Then every grain lands, lowest
   // first, in a pocket where its weight is carried (specimen_landing.hpp):
   // the floating fines come to rest on the skeleton, and the skeleton on
   // the base, without tens of milliseconds of free fall and rolling.
   {
-    double eps = 0;
+    // Each particle shrinks by the largest overlap share of its own
+    // contacts, delta / (r_i + r_j) (delta / r_i for a wall): then
+    // s_i r_i + s_j r_j >= delta on every contact, for far less porosity
+    // than one shrink by the largest overlap of all (S3: 2.3e-3).
+    std::vector<double> shrink(P.size(), 0.0);
     e_.refresh_lists();
     e_.for_each_contact([&](const ContactView& c) {
-      const double rs = c.j >= 0 ? P.r[c.i] + P.r[static_cast<std::size_t>(c.j)] : P.r[c.i];
-      eps = std::max(eps, std::max(c.delta, 0.0) / rs);
+      const double d = std::max(c.delta, 0.0);
+      if (c.j >= 0) {
+        const auto j = static_cast<std::size_t>(c.j);
+        const double s_ij = d / (P.r[c.i] + P.r[j]);
+        shrink[c.i] = std::max(shrink[c.i], s_ij);
+        shrink[j] = std::max(shrink[j], s_ij);
+      } else {
+        shrink[c.i] = std::max(shrink[c.i], d / P.r[c.i]);
+      }
     });
     const double V = sc_.container.volume();
-    double vs0 = 0;
-    for (std::size_t i = 0; i < P.size(); ++i) vs0 += kVolumeFactor * std::pow(P.r[i], 3);
-    st_.rest_radius_shrink = std::min(1.01 * eps, kMaxRestShrink);
-    if (st_.rest_radius_shrink > 0) e_.scale_radii(1.0 - st_.rest_radius_shrink);
-    double vs1 = 0;
-    for (std::size_t i = 0; i < P.size(); ++i) vs1 += kVolumeFactor * std::pow(P.r[i], 3);
-    st_.rest_porosity_change = (vs0 - vs1) / V;
+    double dvs = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const double f = std::min(1.01 * shrink[i], kMaxRestShrink);
+      if (f <= 0) continue;
+      const double r0 = P.r[i];
+      P.set_radius(i, r0 * (1.0 - f));
+      dvs += kVolumeFactor * (r0 * r0 * r0 - std::pow(P.r[i], 3));
+      st_.rest_radius_shrink = std::max(st_.rest_radius_shrink, f);
+    }
+    st_.rest_porosity_change = dvs / V;
     std::vector<std::size_t> all;
     for (std::size_t i = 0; i < P.size(); ++i)
       if (P.inv_m[i] != 0) all.push_back(i);
@@ -432,7 +448,7 @@ void Generator::settle_at_rest() {
     st_.rest_fell_through += land.fell_through;
     st_.rest_dropped = land.moved;
     e_.invalidate_neighbors();
-    say(fmt::format("specimen: radii shrunk by {:.2e} (porosity +{:.1e}) to release the growth stresses; {} of {} "
+    say(fmt::format("specimen: radii shrunk by up to {:.2e} (porosity +{:.1e}) to release the growth stresses; {} of {} "
                     "grains landed (mean drop {:.3g} mm, largest {:.3g} mm, {} unfinished, {} fines held within their pore "
                     "unsupported), {} fell through the base",
                     st_.rest_radius_shrink, st_.rest_porosity_change, land.moved, all.size(), 1e3 * land.drop_mean,

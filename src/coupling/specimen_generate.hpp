@@ -66,7 +66,7 @@ struct GenerationStats {
   std::size_t rest_held = 0;          // fines the landing held within their pore, unsupported
   std::size_t rest_relanded = 0;      // landings of fines the dynamics shook loose
   double rest_load_ratio = 0;         // share of the buoyant weight the walls carried at the end [-]
-  double rest_radius_shrink = 0;      // relative radius reduction that released the growth overlaps [-]
+  double rest_radius_shrink = 0;      // largest relative radius reduction that released the growth overlaps [-]
   double rest_porosity_change = 0;    // porosity increase it made [-]
   bool at_rest = false;            // the rest criterion held within the budget
   double wall_time = 0;            // [s]

@@ -102,7 +102,7 @@ LandingResult land_grains(ParticleStore& P, const std::vector<Wall>& walls, cons
   std::vector<Vec3> normals;
   double drop_sum = 0;
   for (const std::size_t i : order) {
-    const double r = P.r[i], gap = opt.gap, reach = r + grid.r_max() + gap;
+    const double r = P.r[i], gap = opt.gap * r, reach = r + grid.r_max() + gap;
     const Vec3 start = P.x[i];
     if (opt.keep_loaded) {  // a grain that carries another stays: moving it would drop that one
       bool loaded = false;

@@ -23,7 +23,11 @@
 namespace dfmdem {
 
 struct LandingOptions {
-  double gap = 0;                // clearance left to each partner [m]
+  // Clearance left to each partner, share of the grain radius: twice the
+  // last projection tolerance (1e-9 r), so that no overlap is left (with
+  // stiff springs, kn = 4.5e8 N/m in S2, an overlap of 1e-9 r already
+  // pushes with several grain weights).
+  double gap = 2e-9;
   double first_step = 0.25;      // first descent step, share of the grain radius [-]
   std::size_t max_iterations = 20000;  // per grain
   // Leave a grain where it is when another rests on it (within 1e-3 of its
