@@ -48,11 +48,37 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     // flip a cell): keep the cell order, so that the pressure solver sees the
     // same pattern (its analysis and factor stay usable) and no pressure has
     // to be transferred. The result equals the fresh mesh's up to cell order.
+    // The virtual vertices that project coarse centres on the container
+    // follow those centres along the walls. That redistributes volume among
+    // the boundary cells (and, on a cylinder, changes the inscribed hull),
+    // which no grain caused: measured first with the particle vertices moved
+    // alone (as move() does), the pore volumes' baseline of dV_p/dt is
+    // shifted by what the re-placed virtual vertices change. Without it, a
+    // specimen at rest in still water fed ~1e-15 m^3 per cell and fluid step
+    // into poorly drained wall cells: kPa pressures that shook it apart.
+    bool virtual_moved = false;
+    for (int v = mesh_.particle_vertices; v < mesh_.vertex_count() && !virtual_moved; ++v)
+      virtual_moved = !(fresh.x[v] == mesh_.x[v]) || fresh.radius[v] != mesh_.radius[v];
+    std::vector<double> vp_moved, vc_moved;
+    kept_hints = fine_hint_;  // the fines walk from their cells of the last step
+    if (virtual_moved && vp_previous_.size() == static_cast<std::size_t>(mesh_.cell_count())) {
+      for (int i = 0; i < mesh_.particle_vertices && i < static_cast<int>(vx.size()); ++i) mesh_.x[i] = vx[i];
+      refresh_medium(fx, fr, false);
+      vp_moved = medium_.pore_volume;
+      vc_moved = coarse_pore_volume();
+      fine_hint_ = kept_hints;
+    }
     t0 = std::chrono::steady_clock::now();
     keep_topology(std::move(fresh));
-    timings_.geometry = seconds_since(t0);
-    kept_hints = fine_hint_;  // the fines walk from their cells of the last step
+    timings_.geometry += seconds_since(t0);
     refresh_medium(fx, fr, true, true);
+    if (!vp_moved.empty()) {
+      const std::vector<double> vc_now = coarse_pore_volume();
+      for (std::size_t c = 0; c < vp_moved.size(); ++c) {
+        vp_previous_[c] += medium_.pore_volume[c] - vp_moved[c];
+        if (c < vc_previous_.size()) vc_previous_[c] += vc_now[c] - vc_moved[c];
+      }
+    }
     // Nothing transferred: the report is of the mass at the new geometry, unchanged.
     transfer_ = transfer_report(medium_.pore_volume, p_, medium_.pore_volume, p_, setup_.options.compressibility);
     order_kept_ = true;

@@ -67,3 +67,56 @@ TEST(FluidStorage, SqueezeRaisesThePressureAlikeOnMovedAndRebuiltMeshes) {
   // The moved mesh's closed balance: beta V_p dp = -dV_p (storage only).
   EXPECT_NEAR(moved.dp_mean, -moved.dv / moved.beta_vp, 0.02 * std::abs(moved.dp_mean));
 }
+
+// A rebuild that keeps the topology re-places the virtual vertices that
+// project coarse centres on the walls, and with them the boundary cells'
+// volumes; no grain caused that change, so it must not feed dV_p/dt. With
+// every grain jittered by 1e-10 m (a specimen at rest), the pressures after
+// a kept rebuild equal those after a move of the same grains within 1e-4 of
+// their largest (measured 5e-6: the re-placed wall vertices change the
+// boundary conductances a little; without the correction 0.62 here, and
+// 2.0e3 Pa against 12.6 Pa on the rested S4 cylinder, whose wall cells
+// drain poorly).
+TEST(FluidStorage, KeptRebuildBooksOnlyTheGrainsMotion) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmSetup setup;
+  setup.container = pk.box;
+  const BoundaryPressure open = BoundaryPressure::top_bottom(0.0, 0.0);
+  std::vector<Vec3> cx = pk.coarse_x;
+  unsigned state = 12345;
+  const auto jitter = [&]() {  // deterministic, in (-1, 1)
+    state = state * 1664525u + 1013904223u;
+    return (static_cast<double>(state) / 4294967296.0) * 2.0 - 1.0;
+  };
+  for (auto& x : cx) x += Vec3{jitter(), jitter(), jitter()} * 1e-10;
+  std::vector<double> p_move, p_kept;
+  for (int path = 0; path < 2; ++path) {
+    DfmFluid fluid(setup);
+    fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+    fluid.solve(open, 2e-5);
+    const std::vector<Vec3> virtual_before(fluid.mesh().x.begin() + fluid.mesh().particle_vertices, fluid.mesh().x.end());
+    if (path == 0) {
+      fluid.move(cx, pk.fine_x, pk.fine_r);
+    } else {
+      fluid.rebuild(cx, pk.coarse_r, pk.fine_x, pk.fine_r);
+      ASSERT_EQ(fluid.rebuilds_kept(), 1) << "the jitter must keep the topology";
+      double moved = 0;
+      for (std::size_t v = 0; v < virtual_before.size(); ++v)
+        moved = std::max(moved, norm(fluid.mesh().x[fluid.mesh().particle_vertices + v] - virtual_before[v]));
+      EXPECT_GT(moved, 0.0) << "no virtual vertex moved: the test would not test anything";
+      std::printf("virtual vertices moved by up to %.3e m\n", moved);
+    }
+    fluid.solve(open, 2e-5);
+    (path == 0 ? p_move : p_kept) = fluid.pressure();
+  }
+  ASSERT_EQ(p_move.size(), p_kept.size());
+  double p_max = 0, diff = 0;
+  for (std::size_t i = 0; i < p_move.size(); ++i) {
+    p_max = std::max(p_max, std::abs(p_move[i]));
+    diff = std::max(diff, std::abs(p_kept[i] - p_move[i]));
+  }
+  std::printf("jitter 1e-10 m: largest pressure %.4e Pa after a move, largest difference after a kept rebuild %.3e Pa\n",
+              p_max, diff);
+  EXPECT_GT(p_max, 0.0);
+  EXPECT_LT(diff, 1e-4 * p_max);
+}
