@@ -359,7 +359,7 @@ void Generator::to_true_masses() {
 // scenario has one) with the top wall off, under gravity and, in suffusion
 // scenarios, buoyancy. Three parts: the growth overlaps are released, every
 // grain lands geometrically in a pocket that carries its weight, then the
-// dynamics close the contacts (all grains damped, quenched) while fines
+// dynamics close the contacts (all grains damped, no quench) while fines
 // shaken loose land again every kRelandChecks checks. Particles that fall
 // through the base are removed and counted. Stops when the unbalanced force
 // ratio is below rest_ufr, the share of fines without contact below
@@ -471,12 +471,14 @@ void Generator::settle_at_rest() {
     return out;
   };
   std::vector<std::size_t> history;
-  set_damping_touching(sp_.damping, false);  // every grain damped: the falls left are ~1e-9 of a radius
+  // Every grain damped (the falls left are ~1e-9 of a radius), and no
+  // quench: it zeroes a grain's velocity as soon as its net force opposes
+  // it, i.e. while the grain decelerates into the contacts it is loading,
+  // and so halts the loading halfway (with it the walls of S4 carried 0.94
+  // of the weight after 1e5 steps; without it 0.97 after 69,200).
+  set_damping_touching(sp_.damping, false);
   while (st_.steps_rest < sp_.rest_max_steps) {
-    for (std::uint64_t k = 0; k < kCheck; k += kQuench) {
-      step(kQuench);
-      quench();
-    }
+    step(kCheck);
     st_.steps_rest += kCheck;
     for (std::size_t i = P.size(); i-- > 0;) {
       if (P.x[i].z + P.r[i] < z_base) {
