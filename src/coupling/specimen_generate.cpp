@@ -3,14 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "fluid/options.hpp"
 #include "io/packing.hpp"
 #include "specimen/grading.hpp"
 #include "specimen/force_biased.hpp"
@@ -44,9 +45,9 @@ constexpr double kVolumeFactor = 4.0 / 3.0 * std::numbers::pi;
 constexpr double kDtFactor = 0.25;  // generation step: this share of the stability limit
 constexpr double kFullSize = 0.999;  // a growth jammed above this radius scale completes
 constexpr double kFinesPlacedScale = 0.8;  // skeleton-first: fines placed at this share of their radius
-constexpr double kForceBiasedHandover = 0.99;
-constexpr double kMaxRestShrink = 0.01;
-constexpr double kRestLoadTolerance = 0.03;  // rest stage: the walls carry the buoyant weight within 3 %  // rest stage: the radii shrink by at most 1 %  // force-biased: the DEM growth takes over at this radius scale
+constexpr double kForceBiasedHandover = 0.99;  // force-biased: the DEM growth takes over at this radius scale
+constexpr double kMaxRestShrink = 0.01;        // rest stage: the radii shrink by at most 1 %
+constexpr double kRestLoadTolerance = 0.03;    // rest stage: the walls carry the buoyant weight within 3 %
 
 class Generator {
  public:
@@ -96,6 +97,7 @@ class Generator {
   void relax(const std::string& phase, std::uint64_t min_steps, bool quenched = false);
   // returns the free particles without contact; free_fall: those carry no damping
   std::size_t set_damping_touching(double zeta, bool free_fall = kFreeFall);
+  std::vector<std::uint8_t> touching() const;  // by particle: 1 if it touches a particle or wall
   void quench();
   static constexpr std::uint64_t kQuench = 20;
   static constexpr std::uint64_t kRelandChecks = 10;  // rest stage: loose fines land again every 10 checks
@@ -194,13 +196,18 @@ void Generator::set_damping(double zeta) {
 // for a 0.8 mm fine at 0.5 % of its contact's critical damping that is
 // g sqrt(m/kn) / (2 zeta) ~ 0.4 mm/s, so a fine floating in a pore after the
 // growth would need ~1 s (5e6 steps) to sink 0.4 mm onto the coarse.
+std::vector<std::uint8_t> Generator::touching() const {
+  std::vector<std::uint8_t> t(e_.particles.size(), 0);
+  e_.for_each_contact([&](const ContactView& c) {
+    t[c.i] = 1;
+    if (c.j >= 0) t[static_cast<std::size_t>(c.j)] = 1;
+  });
+  return t;
+}
+
 std::size_t Generator::set_damping_touching(double zeta, bool free_fall) {
   auto& P = e_.particles;
-  std::vector<std::uint8_t> touching(P.size(), 0);
-  e_.for_each_contact([&](const ContactView& c) {
-    touching[c.i] = 1;
-    if (c.j >= 0) touching[static_cast<std::size_t>(c.j)] = 1;
-  });
+  const std::vector<std::uint8_t> touching = this->touching();
   std::size_t loose = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
     P.eta[i] = (touching[i] || !free_fall) ? 2.0 * zeta * std::sqrt(P.m[i] * e_.materials[P.mat[i]].kn) : 0.0;
@@ -379,7 +386,7 @@ void Generator::settle_at_rest() {
   // The plate's material joins the contact tables, and the step follows
   // the stiffest pair it brings.
   prepare_generation(sp_.damping);
-  const double rho_f = sc_.simulation.kind == "suffusion" ? 999.75 : 0.0;  // water at 20 C
+  const double rho_f = specimen_fluid_density(sc_);
   const Vec3 g = e_.settings.gravity;
   P.external_forces_active = rho_f > 0;
   e_.invalidate_neighbors();
@@ -388,8 +395,9 @@ void Generator::settle_at_rest() {
   // Release: the growth's overlaps hold the locked-in stresses (their
   // contact forces are ~1e3 grain weights, also against the side walls, so
   // friction keeps them when the top wall goes). The radii shrink just
-  // enough to open every contact (a porosity change of ~1e-4, reported). Then every grain lands, lowest
-  // first, in a pocket where its weight is carried (specimen_landing.hpp):
+  // enough to open every contact (a porosity change of ~1e-4, reported).
+  // Then every grain lands, lowest first, in a pocket where its weight is
+  // carried (specimen_landing.hpp):
   // the floating fines come to rest on the skeleton, and the skeleton on
   // the base, without tens of milliseconds of free fall and rolling.
   {
@@ -460,11 +468,7 @@ void Generator::settle_at_rest() {
   std::size_t n_fines = 0;
   for (std::size_t i = 0; i < P.size(); ++i) n_fines += P.kind[i] == Kind::Fine;
   const auto loose_fines = [&]() {
-    std::vector<std::uint8_t> touch(P.size(), 0);
-    e_.for_each_contact([&](const ContactView& c) {
-      touch[c.i] = 1;
-      if (c.j >= 0) touch[static_cast<std::size_t>(c.j)] = 1;
-    });
+    const std::vector<std::uint8_t> touch = touching();
     std::vector<std::size_t> out;
     for (std::size_t i = 0; i < P.size(); ++i)
       if (P.kind[i] == Kind::Fine && !touch[i] && P.inv_m[i] != 0) out.push_back(i);
@@ -888,6 +892,10 @@ Specimen Generator::run() {
 }
 
 }  // namespace
+
+double specimen_fluid_density(const SpecimenScenario& sc) {
+  return sc.simulation.kind == "suffusion" ? fluid::kWaterDensity0 : 0.0;
+}
 
 Material install_outlet_plate(const SpecimenScenario& sc, std::vector<Wall>& walls, std::vector<Material>& materials) {
   double d_max = 0;

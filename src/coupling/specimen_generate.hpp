@@ -74,6 +74,10 @@ struct GenerationStats {
 
 using ProgressFn = std::function<void(const std::string&)>;
 
+// Density of the water a specimen lies in: water at 20 C for a suffusion
+// scenario, 0 (dry) otherwise [kg/m^3].
+double specimen_fluid_density(const SpecimenScenario& sc);
+
 // The scenario's outlet plate ([plate]) in place of the wall named "zmin",
 // its material (resolved at the largest class's mean diameter) appended to
 // `materials`; returns that material. Call only when sc.plate.enabled.

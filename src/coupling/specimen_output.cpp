@@ -6,18 +6,11 @@
 #include <fmt/format.h>
 
 #include "dfmdem/version.hpp"
-#include "fluid/options.hpp"
 #include "io/atomic_file.hpp"
 #include "io/packing.hpp"
 
 namespace dfmdem {
 
-namespace {
-// A suffusion scenario's specimen lies in water: its geostatic stress is
-// that of the buoyant weight (water at 20 C).
-bool submerged(const SpecimenScenario& sc) { return sc.simulation.kind == "suffusion"; }
-double fluid_density_of(const SpecimenScenario& sc) { return submerged(sc) ? fluid::kWaterDensity0 : 0.0; }
-}  // namespace
 
 double sampled_diameter_at(const ParticleStore& P, double p) {
   std::vector<std::size_t> order(P.size());
@@ -119,7 +112,7 @@ SpecimenReport write_specimen(const std::string& dir, const SpecimenScenario& sc
     r.material = P.mat[i];
     recs.push_back(r);
   }
-  const SpecimenReport rep = measure_specimen(s.engine, sc.container, sc.specimen.layers, fluid_density_of(sc));
+  const SpecimenReport rep = measure_specimen(s.engine, sc.container, sc.specimen.layers, specimen_fluid_density(sc));
   write_packing(dir + "/specimen.txt", recs,
                 fmt::format("dfmdem {} specimen of {} (seed {}, method {}); material = grading class index",
                             kVersion, sc.file, sc.simulation.seed, s.stats.method));
@@ -170,7 +163,7 @@ std::string format_report(const SpecimenScenario& sc, const Specimen& s, const S
       r.count_coarse, r.count_fine, layers, r.coordination, r.coordination_coarse, r.overlap.max_rel,
       r.overlap.mean_rel, r.unbalanced_force_ratio, s.stats.equilibrium ? "" : " (NOT in equilibrium)",
       r.fines_no_contact_share, r.fines_under_two_contacts_share, r.mean_stress_mid, r.vertical_stress_mid,
-      r.geostatic_stress_mid, submerged(sc) ? " (buoyant)" : "", r.earth_pressure_mid);
+      r.geostatic_stress_mid, specimen_fluid_density(sc) > 0 ? " (buoyant)" : "", r.earth_pressure_mid);
 }
 
 }  // namespace dfmdem

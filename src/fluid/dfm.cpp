@@ -14,6 +14,15 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+// max(V_tet - V_coarse, porosity_min V_tet) per cell [m^3].
+std::vector<double> coarse_pores(const CellGeometry& cg, double porosity_min) {
+  std::vector<double> v(cg.volume.size());
+  for (std::size_t c = 0; c < v.size(); ++c) {
+    const double vt = std::max(cg.volume[c], 0.0);
+    v[c] = std::max(vt - cg.solid_volume[c], porosity_min * vt);
+  }
+  return v;
+}
 }  // namespace
 
 DfmFluid::DfmFluid(DfmSetup setup) : setup_(std::move(setup)), solver_(setup_.options.backend) {
@@ -62,11 +71,13 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     std::vector<double> vp_moved, vc_moved;
     kept_hints = fine_hint_;  // the fines walk from their cells of the last step
     if (virtual_moved && vp_previous_.size() == static_cast<std::size_t>(mesh_.cell_count())) {
+      // Pore volumes only (no faces, no network): the cells' solids and fines.
       for (int i = 0; i < mesh_.particle_vertices && i < static_cast<int>(vx.size()); ++i) mesh_.x[i] = vx[i];
-      refresh_medium(fx, fr, false);
-      vp_moved = medium_.pore_volume;
-      vc_moved = coarse_pore_volume();
-      fine_hint_ = kept_hints;
+      const CellGeometry cg = cell_geometry(mesh_, setup_.options.porosity_min);
+      std::vector<int> hints = kept_hints;
+      const FinesBooking fb = fx.empty() ? FinesBooking{} : book_fines(mesh_, fx, fr, hints);
+      vp_moved = compute_medium(mesh_, cg, fx.empty() ? nullptr : &fb, setup_.options).pore_volume;
+      vc_moved = coarse_pores(cg, setup_.options.porosity_min);
     }
     t0 = std::chrono::steady_clock::now();
     keep_topology(std::move(fresh));
@@ -183,14 +194,7 @@ void DfmFluid::keep_topology(TetMesh&& fresh) {
   build_faces(mesh_, setup_.container);
 }
 
-std::vector<double> DfmFluid::coarse_pore_volume() const {
-  std::vector<double> v(cells_.volume.size());
-  for (std::size_t c = 0; c < v.size(); ++c) {
-    const double vt = std::max(cells_.volume[c], 0.0);
-    v[c] = std::max(vt - cells_.solid_volume[c], setup_.options.porosity_min * vt);
-  }
-  return v;
-}
+std::vector<double> DfmFluid::coarse_pore_volume() const { return coarse_pores(cells_, setup_.options.porosity_min); }
 
 void DfmFluid::move(const std::vector<Vec3>& vx, const std::vector<Vec3>& fx, const std::vector<double>& fr) {
   timings_ = {};
