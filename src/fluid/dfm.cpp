@@ -69,15 +69,27 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     for (int v = mesh_.particle_vertices; v < mesh_.vertex_count() && !virtual_moved; ++v)
       virtual_moved = !(fresh.x[v] == mesh_.x[v]) || fresh.radius[v] != mesh_.radius[v];
     std::vector<double> vp_moved, vc_moved;
+    bool fines_shift_coarse_only = false;  // vp_moved without the fines: shift by the coarse pores' change
     kept_hints = fine_hint_;  // the fines walk from their cells of the last step
     if (virtual_moved && vp_previous_.size() == static_cast<std::size_t>(mesh_.cell_count())) {
       // Pore volumes only (no faces, no network): the cells' solids and fines.
       for (int i = 0; i < mesh_.particle_vertices && i < static_cast<int>(vx.size()); ++i) mesh_.x[i] = vx[i];
       const CellGeometry cg = cell_geometry(mesh_, setup_.options.porosity_min);
-      std::vector<int> hints = kept_hints;
-      const FinesBooking fb = fx.empty() ? FinesBooking{} : book_fines(mesh_, fx, fr, hints);
-      vp_moved = compute_medium(mesh_, cg, fx.empty() ? nullptr : &fb, setup_.options).pore_volume;
       vc_moved = coarse_pores(cg, setup_.options.porosity_min);
+      // Fines booked by overlap shift with the cells continuously and little
+      // (the re-placed vertices move as far as the grains they follow): the
+      // coarse pores' shift stands for the whole. (Booking the fines next to
+      // the re-placed vertices on both meshes cost 60 % more fluid time on
+      // S4 and changed nothing measurable: docs/theory/coupling.md §5.) By
+      // centre a fine may jump cells, so they are booked again.
+      if (setup_.options.fines_booking == FinesBookingRule::Centre && !fx.empty()) {
+        std::vector<int> hints = kept_hints;
+        const FinesBooking fb = book_fines(mesh_, fx, fr, hints, FinesBookingRule::Centre);
+        vp_moved = compute_medium(mesh_, cg, &fb, setup_.options).pore_volume;
+      } else {
+        vp_moved = vc_moved;
+        fines_shift_coarse_only = true;
+      }
     }
     t0 = std::chrono::steady_clock::now();
     keep_topology(std::move(fresh));
@@ -86,7 +98,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     if (!vp_moved.empty()) {
       const std::vector<double> vc_now = coarse_pore_volume();
       for (std::size_t c = 0; c < vp_moved.size(); ++c) {
-        vp_previous_[c] += medium_.pore_volume[c] - vp_moved[c];
+        vp_previous_[c] += fines_shift_coarse_only ? vc_now[c] - vc_moved[c] : medium_.pore_volume[c] - vp_moved[c];
         if (c < vc_previous_.size()) vc_previous_[c] += vc_now[c] - vc_moved[c];
       }
     }
@@ -308,7 +320,7 @@ void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<dou
   t0 = std::chrono::steady_clock::now();
   if (new_topology && !keep_hints) fine_hint_.assign(fx.size(), -1);
   if (!fx.empty()) {
-    fines_ = book_fines(mesh_, fx, fr, fine_hint_);
+    fines_ = book_fines(mesh_, fx, fr, fine_hint_, setup_.options.fines_booking);
   } else {
     fines_ = {};
   }

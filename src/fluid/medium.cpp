@@ -2,10 +2,14 @@
 #include "fluid/medium.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "fluid/locate.hpp"
+#include "fluid/sphere_tet.hpp"
+#include "fluid/sphere_tet.hpp"
 
 namespace dfmdem::fluid {
 
@@ -19,16 +23,164 @@ namespace {
 constexpr double kMaxWallFactor = 2.0;
 }  // namespace
 
+namespace {
+
+struct BallPart {
+  double volume = 0, surface = 0;
+};
+
+// Squared distance from x to the triangle (a, b, c) (Ericson, Real-Time
+// Collision Detection, 2005, §5.1.5: the Voronoi regions of the triangle).
+double triangle_distance2(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ax = x - a;
+  const double d1 = dot(ab, ax), d2 = dot(ac, ax);
+  if (d1 <= 0 && d2 <= 0) return norm2(ax);
+  const Vec3 bx = x - b;
+  const double d3 = dot(ab, bx), d4 = dot(ac, bx);
+  if (d3 >= 0 && d4 <= d3) return norm2(bx);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return norm2(ax - ab * (d1 / (d1 - d3)));
+  const Vec3 cx = x - c;
+  const double d5 = dot(ab, cx), d6 = dot(ac, cx);
+  if (d6 >= 0 && d5 <= d6) return norm2(cx);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return norm2(ax - ac * (d2 / (d2 - d6)));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return norm2(bx - (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))));
+  const double denom = 1.0 / (va + vb + vc);
+  return norm2(ax - ab * (vb * denom) - ac * (vc * denom));
+}
+
+// Whether no two of the regions beyond the planes (unit normals n, pointing
+// inside; x at signed distances h) that a ball of radius r about x crosses
+// meet inside the ball. The distance from x to the wedge beyond planes j and
+// l: 0 if x lies in it, else that to its projection on one plane where this
+// lies beyond the other, or that to the planes' common line (the edge).
+bool caps_disjoint(const std::array<Vec3, 4>& n, const std::array<double, 4>& h, double r) {
+  for (int j = 0; j < 4; ++j) {
+    if (h[j] >= r) continue;
+    for (int l = j + 1; l < 4; ++l) {
+      if (h[l] >= r) continue;
+      if (h[j] < 0 && h[l] < 0) return false;
+      const double cjl = dot(n[j], n[l]);
+      double d2 = std::numeric_limits<double>::infinity();
+      if (h[l] - h[j] * cjl <= 0) d2 = std::min(d2, h[j] * h[j]);
+      if (h[j] - h[l] * cjl <= 0) d2 = std::min(d2, h[l] * h[l]);
+      const double s2 = 1.0 - cjl * cjl;
+      if (s2 > 1e-12) d2 = std::min(d2, (h[j] * h[j] + h[l] * h[l] - 2.0 * h[j] * h[l] * cjl) / s2);
+      if (d2 < r * r) return false;
+    }
+  }
+  return true;
+}
+
+// The part of ball(x, r) in cell c of m, exact. The ball meets the cell's
+// face planes at signed distances h_j (positive inside); where no two of the
+// regions beyond the planes it crosses meet inside the ball, the part is the
+// ball less its caps beyond those planes (volume pi t^2 (3 r - t) / 3, sphere
+// area 2 pi r t, t = r - h_j; inclusion-exclusion with empty pairs), else
+// the closed form of ball_in_tet (solid angles, ~10x the cost).
+BallPart ball_part(const TetMesh& m, int c, const Vec3& x, double r) {
+  const auto& cv = m.cells[c];
+  std::array<Vec3, 4> n;
+  std::array<double, 4> h;
+  for (int k = 0; k < 4; ++k) {
+    const auto loc = face_locals(k);
+    const Vec3& a = m.x[cv[loc[0]]];
+    Vec3 nk = cross(m.x[cv[loc[1]]] - a, m.x[cv[loc[2]]] - a);
+    const double len = norm(nk);
+    if (!(len > 0)) {  // a flat cell: no volume
+      return {};
+    }
+    nk = nk * (1.0 / len);
+    if (dot(m.x[cv[k]] - a, nk) < 0) nk = nk * -1.0;
+    n[k] = nk;
+    h[k] = dot(x - a, nk);
+    if (h[k] <= -r) return {};  // the ball lies beyond this face
+  }
+  const double pi = std::numbers::pi;
+  if (!caps_disjoint(n, h, r)) {
+    // The ball may miss the cell although it crosses its planes: then the
+    // nearest point of the cell (on a face whose plane x lies beyond) is at
+    // least r away.
+    double d2 = std::numeric_limits<double>::infinity();
+    bool outside = false;
+    for (int k = 0; k < 4; ++k) {
+      if (h[k] >= 0) continue;
+      outside = true;
+      const auto loc = face_locals(k);
+      d2 = std::min(d2, triangle_distance2(x, m.x[cv[loc[0]]], m.x[cv[loc[1]]], m.x[cv[loc[2]]]));
+    }
+    if (outside && d2 >= r * r) return {};
+    const VertexBallPart e = ball_in_tet(x, r, m.x[cv[0]], m.x[cv[1]], m.x[cv[2]], m.x[cv[3]]);
+    return {e.volume, e.surface};
+  }
+  BallPart part{4.0 / 3.0 * pi * r * r * r, 4.0 * pi * r * r};
+  for (int j = 0; j < 4; ++j) {
+    if (h[j] >= r) continue;
+    const double t = r - h[j];
+    part.volume -= pi * t * t * (3.0 * r - t) / 3.0;
+    part.surface -= 2.0 * pi * r * t;
+  }
+  part.volume = std::max(part.volume, 0.0);
+  part.surface = std::max(part.surface, 0.0);
+  return part;
+}
+
+}  // namespace
+
 FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, const std::vector<double>& radii,
-                        std::vector<int>& hint) {
+                        std::vector<int>& hint, FinesBookingRule rule) {
   FinesBooking b;
   b.volume.assign(m.cell_count(), 0.0);
   b.surface.assign(m.cell_count(), 0.0);
   b.outside = locate_all(m, centres, hint);
+  std::vector<int> cells;
+  std::vector<BallPart> parts;
   for (std::size_t i = 0; i < centres.size(); ++i) {
     const double r = radii[i];
-    b.volume[hint[i]] += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    b.surface[hint[i]] += 4.0 * std::numbers::pi * r * r;
+    const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double s = 4.0 * std::numbers::pi * r * r;
+    const Vec3& x = centres[i];
+    const int c = hint[i];
+    if (rule == FinesBookingRule::Centre) {
+      b.volume[c] += v;
+      b.surface[c] += s;
+      continue;
+    }
+    // By overlap: the cells reached from the centre's across faces whose
+    // planes the ball crosses, each with its exact part; the parts scaled to
+    // the whole sphere (the part beyond the hull, an inscribed polygon,
+    // stays with the fine; a centre outside the hull books to its cell).
+    cells.assign(1, c);
+    parts.clear();
+    double vsum = 0, ssum = 0;
+    for (std::size_t q = 0; q < cells.size(); ++q) {
+      const int cell = cells[q];
+      const BallPart part = ball_part(m, cell, x, r);
+      parts.push_back(part);
+      vsum += part.volume;
+      ssum += part.surface;
+      if (part.volume <= 0 && q > 0) continue;
+      const auto& cv = m.cells[cell];
+      for (int k = 0; k < 4; ++k) {
+        const int nb = m.neighbour[cell][k];
+        if (nb < 0 || std::find(cells.begin(), cells.end(), nb) != cells.end()) continue;
+        const auto loc = face_locals(k);
+        const Vec3& a = m.x[cv[loc[0]]];
+        const Vec3 nk = cross(m.x[cv[loc[1]]] - a, m.x[cv[loc[2]]] - a);
+        if (std::abs(dot(x - a, nk)) < r * norm(nk) || !(norm(nk) > 0)) cells.push_back(nb);
+      }
+    }
+    if (!(vsum > 0)) {
+      b.volume[c] += v;
+      b.surface[c] += s;
+      continue;
+    }
+    for (std::size_t q = 0; q < cells.size(); ++q) {
+      b.volume[cells[q]] += v * parts[q].volume / vsum;
+      b.surface[cells[q]] += ssum > 0 ? s * parts[q].surface / ssum : s * parts[q].volume / vsum;
+    }
   }
   return b;
 }

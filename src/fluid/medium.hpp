@@ -9,8 +9,12 @@
 
 namespace dfmdem::fluid {
 
-// Fines booked by centre: the whole volume (and surface, for the Sauter
-// diameter) of each fine goes to the cell containing its centre.
+// Fines booked to cells (FluidOptions::fines_booking). By centre: the whole
+// volume (and surface, for the Sauter diameter) of each fine goes to the cell
+// containing its centre. By overlap: each cell the fine's sphere overlaps
+// takes the exact part of its volume and surface inside it (ball_in_tet),
+// scaled to the whole sphere (the part beyond the hull stays with the fine),
+// so a fine crossing a face moves its volume continuously.
 struct FinesBooking {
   std::vector<double> volume;   // per cell [m^3]
   std::vector<double> surface;  // per cell [m^2]
@@ -19,7 +23,8 @@ struct FinesBooking {
 
 // Locates each fine by walking from hint[i] (its previous cell; updated) and books it.
 FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, const std::vector<double>& radii,
-                        std::vector<int>& hint);
+                        std::vector<int>& hint, FinesBookingRule rule = FinesBookingRule::Centre);
+
 
 struct Medium {
   std::vector<double> pore_volume;     // V_p [m^3], >= porosity_min V_tet

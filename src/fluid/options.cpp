@@ -19,6 +19,7 @@ FluidOptions fluid_preset(std::string_view model) {
     o.transfer = TransferRule::NearestCentroid;
     o.flow_law = FlowLaw::Darcy;  // the thesis' linear law
     o.wall_surface = false;       // the thesis' walls: the virtual radius
+    o.fines_booking = FinesBookingRule::Centre;  // rho = M / (V_tet - V_coarse - V_fine), fines by centre
     return o;
   }
   throw std::invalid_argument("fluid model '" + std::string(model) + "' is not one of \"dfmdem\", \"thesis\"");

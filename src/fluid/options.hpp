@@ -15,7 +15,9 @@ enum class FaceDistance { Centroids, Normal };
 // Flow law of every face: Darcy (linear; the thesis), or Darcy plus Ergun's
 // inertial term (Forchheimer; the dfmdem model): -grad p = (mu/K) q (1 + beta_F |q|),
 // beta_F = B K / mu, B = 1.75 rho_f (1 - phi) / (phi^3 d) (docs/theory/fluid.md §3).
-enum class FlowLaw { Darcy, Forchheimer };  // L_f: centroid distance, or its projection on the face normal
+enum class FlowLaw { Darcy, Forchheimer };
+// How a fine's volume is booked to the cells (medium.hpp, book_fines).
+enum class FinesBookingRule { Centre, Overlap };  // L_f: centroid distance, or its projection on the face normal
 // Auto: Eigen's SimplicialLDLT (AMD) below 20,000 unknowns, CHOLMOD above
 // (the faster of the two on the shared packings, docs/benchmarks.md).
 enum class LinearBackend { Auto, Cholmod, EigenLDLT, ConjugateGradient };
@@ -63,6 +65,11 @@ struct FluidOptions {
   double explicit_safety = 0.9;              // explicit sub-step = safety x stability limit
   double virtual_radius_factor = 0.0;        // virtual vertex radius / mean coarse radius (0: no solid)
   bool fines_in_storage_change = true;       // fines hopping between cells count in dV_p/dt
+  // Fines' volume per cell: by the cells their spheres overlap (the dfmdem
+  // model; a fine crossing a face shifts its volume continuously, so dV_p/dt
+  // sees its displacement) or all to the cell of the centre (the thesis: a
+  // crossing is a jump of V_fine, a flux V_fine / dt_f for one step).
+  FinesBookingRule fines_booking = FinesBookingRule::Overlap;
   TransferRule transfer = TransferRule::Containing;
 };
 

@@ -56,6 +56,13 @@ void read_fluid(Section f, const SpecimenScenario& sc, FluidRunSpec& out) {
                        "containing"
                    ? fluid::TransferRule::Containing
                    : fluid::TransferRule::NearestCentroid;
+  o.fines_booking = f.choice("fines_booking", o.fines_booking == fluid::FinesBookingRule::Overlap ? "overlap" : "centre",
+                             {"overlap", "centre"},
+                             "fines' volume per cell: split by the cells their spheres overlap (a fine crossing a face "
+                             "moves its volume continuously), or all to the cell of the centre (the thesis: a crossing "
+                             "is a jump of V_fine in dV_p/dt)") == "overlap"
+                        ? fluid::FinesBookingRule::Overlap
+                        : fluid::FinesBookingRule::Centre;
   const bool thesis = out.model == "thesis";
   o.flow_law = f.choice("flow_law", thesis ? "darcy" : "forchheimer", {"forchheimer", "darcy"},
                         "face flow law: Darcy plus Ergun's inertial term (-grad p = mu q / K + B q abs(q)), or "

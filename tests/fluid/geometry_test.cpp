@@ -11,6 +11,7 @@
 #include "fluid/dfm.hpp"
 #include "fluid/locate.hpp"
 #include "fluid/medium.hpp"
+#include "fluid/sphere_tet.hpp"
 #include "fluid/velocity.hpp"
 
 using namespace dfmdem;
@@ -194,6 +195,81 @@ TEST(FluidLocate, FinesBookedByCentre) {
     const auto l = barycentric(m, hint[i], pk.fine_x[i]);
     EXPECT_GE(*std::min_element(l.begin(), l.end()), -1e-12);
   }
+}
+
+TEST(FluidLocate, FinesBookedByOverlapKeepTheirVolumeAndMoveItContinuously) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  MeshInput in;
+  in.centres = &pk.coarse_x;
+  in.radii = &pk.coarse_r;
+  in.container = pk.box;
+  const TetMesh m = triangulate(in);
+  std::vector<int> hint;
+  const FinesBooking all = book_fines(m, pk.fine_x, pk.fine_r, hint, FinesBookingRule::Overlap);
+  double booked = 0, total = 0;
+  for (double v : all.volume) booked += v;
+  for (double r : pk.fine_r) total += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  EXPECT_NEAR(booked / total, 1.0, 1e-12);
+  // Against brute force: every cell's exact part (ball_in_tet) of every fine
+  // whose sphere meets the cell's bounding box, scaled to V_fine.
+  std::vector<double> brute(m.cell_count(), 0.0);
+  for (std::size_t i = 0; i < pk.fine_x.size(); ++i) {
+    const Vec3& x = pk.fine_x[i];
+    const double ri = pk.fine_r[i];
+    std::vector<std::pair<int, double>> parts;
+    double sum = 0;
+    for (int c = 0; c < m.cell_count(); ++c) {
+      const auto& cv = m.cells[c];
+      bool near = true;
+      for (int d = 0; d < 3 && near; ++d) {
+        double lo = 1e300, hi = -1e300;
+        for (int k = 0; k < 4; ++k) {
+          lo = std::min(lo, m.x[cv[k]][d]);
+          hi = std::max(hi, m.x[cv[k]][d]);
+        }
+        near = x[d] + ri > lo && x[d] - ri < hi;
+      }
+      if (!near) continue;
+      const double part = ball_in_tet(x, ri, m.x[cv[0]], m.x[cv[1]], m.x[cv[2]], m.x[cv[3]]).volume;
+      if (part > 0) parts.emplace_back(c, part), sum += part;
+    }
+    const double vi = 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
+    for (const auto& [c, part] : parts) brute[c] += vi * part / sum;
+  }
+  double worst = 0;
+  for (int c = 0; c < m.cell_count(); ++c) worst = std::max(worst, std::abs(all.volume[c] - brute[c]));
+  EXPECT_LT(worst / (4.0 / 3.0 * std::numbers::pi * std::pow(pk.fine_r[0], 3)), 1e-9)
+      << "largest difference per cell, in fine volumes";
+  // One fine carried through the box in steps of r / 20: by overlap no cell's
+  // share changes by more than a few per cent of V_fine per step (exact
+  // parts are continuous in the centre; a step of r / 20 moves at most
+  // ~3/40 of the sphere across a plane); by centre every face crossing moves
+  // the whole volume at once.
+  const double r = pk.fine_r[0];
+  const double vf = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const Vec3 a = pk.box.lo + (pk.box.hi - pk.box.lo) * 0.2, b = pk.box.lo + (pk.box.hi - pk.box.lo) * 0.8;
+  const int steps = static_cast<int>(norm(b - a) / (r / 20));
+  double jump[2] = {0, 0};
+  int crossings = 0;
+  for (int rule = 0; rule < 2; ++rule) {
+    const FinesBookingRule br = rule == 0 ? FinesBookingRule::Centre : FinesBookingRule::Overlap;
+    std::vector<int> h1;
+    std::vector<double> last;
+    int cell = -1;
+    for (int k = 0; k <= steps; ++k) {
+      const std::vector<Vec3> x{a + (b - a) * (static_cast<double>(k) / steps)};
+      const FinesBooking fb = book_fines(m, x, {r}, h1, br);
+      if (!last.empty()) {
+        for (std::size_t c = 0; c < last.size(); ++c) jump[rule] = std::max(jump[rule], std::abs(fb.volume[c] - last[c]) / vf);
+      }
+      if (rule == 0 && cell >= 0 && h1[0] != cell) ++crossings;
+      cell = h1[0];
+      last = fb.volume;
+    }
+  }
+  EXPECT_GT(crossings, 10);
+  EXPECT_NEAR(jump[0], 1.0, 1e-12);
+  EXPECT_LT(jump[1], 0.08) << "largest share moved in one step of r/20, by overlap";
 }
 
 TEST(FluidVelocity, UniformFluxGivesExactCellVelocity) {

@@ -239,9 +239,12 @@ TEST(FluidSolver, StaleFactorCgMatchesFreshFactorizationOnMovedMesh) {
   fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
   const BoundaryPressure bc = BoundaryPressure::top_bottom(1e4, 0.0);
   fluid.solve(bc, 0.0);
-  // A small move (1e-4 r): CG on the stale factor; a large one (1e-2 r, some
-  // conductances change by orders of magnitude): it falls back to refactorizing.
-  for (double amplitude : {1e-4, 1e-2}) {
+  // A small move (1e-4 r): CG on the stale factor; a large one (5e-2 r, some
+  // conductances change by orders of magnitude): it falls back to
+  // refactorizing. (With the fines booked by centre 1e-2 r already did, as
+  // fines jumping cells changed their cells' conductances abruptly; booked
+  // by overlap it takes 10 CG iterations.)
+  for (double amplitude : {1e-4, 5e-2}) {
     const std::vector<double> p0 = fluid.pressure();
     std::vector<Vec3> x = pk.coarse_x;
     for (std::size_t i = 0; i < x.size(); ++i) x[i].x += amplitude * pk.coarse_r[i] * std::sin(3.0 * i);

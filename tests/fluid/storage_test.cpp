@@ -39,7 +39,10 @@ Squeeze squeeze(bool rebuild, double strain) {
   for (auto& x : fx) x = c + (x - c) * s;
   double vp0 = 0;
   for (double v : fluid.medium().pore_volume) vp0 += v;
-  if (rebuild) fluid.rebuild(cx, pk.coarse_r, fx, pk.fine_r); else fluid.move(cx, fx, pk.fine_r);
+  if (rebuild)
+    fluid.rebuild(cx, pk.coarse_r, fx, pk.fine_r);
+  else
+    fluid.move(cx, fx, pk.fine_r);
   fluid.solve(closed, dt);
   Squeeze out;
   double w = 0, vp1 = 0;
@@ -59,9 +62,10 @@ Squeeze squeeze(bool rebuild, double strain) {
 
 TEST(FluidStorage, SqueezeRaisesThePressureAlikeOnMovedAndRebuiltMeshes) {
   const Squeeze moved = squeeze(false, 1e-3), rebuilt = squeeze(true, 1e-3);
-  std::printf("0.1 %% squeeze of ch3 (closed box): mean pressure rise %.4e Pa (moved), %.4e Pa (rebuilt), "
-              "ratio %.4f; -dV_p / (beta V_p) = %.4e Pa\n",
-              moved.dp_mean, rebuilt.dp_mean, rebuilt.dp_mean / moved.dp_mean, -moved.dv / moved.beta_vp);
+  std::printf(
+      "0.1 %% squeeze of ch3 (closed box): mean pressure rise %.4e Pa (moved), %.4e Pa (rebuilt), "
+      "ratio %.4f; -dV_p / (beta V_p) = %.4e Pa\n",
+      moved.dp_mean, rebuilt.dp_mean, rebuilt.dp_mean / moved.dp_mean, -moved.dv / moved.beta_vp);
   EXPECT_GT(moved.dp_mean, 0.0);
   EXPECT_NEAR(rebuilt.dp_mean / moved.dp_mean, 1.0, 0.05);
   // The moved mesh's closed balance: beta V_p dp = -dV_p (storage only).
@@ -78,45 +82,58 @@ TEST(FluidStorage, SqueezeRaisesThePressureAlikeOnMovedAndRebuiltMeshes) {
 // 2.0e3 Pa against 12.6 Pa on the rested S4 cylinder, whose wall cells
 // drain poorly).
 TEST(FluidStorage, KeptRebuildBooksOnlyTheGrainsMotion) {
-  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
-  DfmSetup setup;
-  setup.container = pk.box;
-  const BoundaryPressure open = BoundaryPressure::top_bottom(0.0, 0.0);
-  std::vector<Vec3> cx = pk.coarse_x;
-  unsigned state = 12345;
-  const auto jitter = [&]() {  // deterministic, in (-1, 1)
-    state = state * 1664525u + 1013904223u;
-    return (static_cast<double>(state) / 4294967296.0) * 2.0 - 1.0;
-  };
-  for (auto& x : cx) x += Vec3{jitter(), jitter(), jitter()} * 1e-10;
-  std::vector<double> p_move, p_kept;
-  for (int path = 0; path < 2; ++path) {
-    DfmFluid fluid(setup);
-    fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
-    fluid.solve(open, 2e-5);
-    const std::vector<Vec3> virtual_before(fluid.mesh().x.begin() + fluid.mesh().particle_vertices, fluid.mesh().x.end());
-    if (path == 0) {
-      fluid.move(cx, pk.fine_x, pk.fine_r);
-    } else {
-      fluid.rebuild(cx, pk.coarse_r, pk.fine_x, pk.fine_r);
-      ASSERT_EQ(fluid.rebuilds_kept(), 1) << "the jitter must keep the topology";
-      double moved = 0;
-      for (std::size_t v = 0; v < virtual_before.size(); ++v)
-        moved = std::max(moved, norm(fluid.mesh().x[fluid.mesh().particle_vertices + v] - virtual_before[v]));
-      EXPECT_GT(moved, 0.0) << "no virtual vertex moved: the test would not test anything";
-      std::printf("virtual vertices moved by up to %.3e m\n", moved);
+  // Both bookings of the fines. By centre a fine may jump cells as the
+  // virtual vertices move: they are booked on both meshes. By overlap only
+  // the coarse pores' shift is taken: the fines' parts move with the cells
+  // by a share of the re-placement (measured here: 4.7 % of the largest
+  // pressure, against 62 % without any baseline shift).
+  for (const FinesBookingRule rule : {FinesBookingRule::Overlap, FinesBookingRule::Centre}) {
+    SCOPED_TRACE(rule == FinesBookingRule::Overlap ? "fines by overlap" : "fines by centre");
+    const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+    DfmSetup setup;
+    setup.container = pk.box;
+    setup.options.fines_booking = rule;
+    const BoundaryPressure open = BoundaryPressure::top_bottom(0.0, 0.0);
+    std::vector<Vec3> cx = pk.coarse_x;
+    unsigned state = 12345;
+    const auto jitter = [&]() {  // deterministic, in (-1, 1)
+      state = state * 1664525u + 1013904223u;
+      return (static_cast<double>(state) / 4294967296.0) * 2.0 - 1.0;
+    };
+    for (auto& x : cx) x += Vec3{jitter(), jitter(), jitter()} * 1e-10;
+    std::vector<double> p_move, p_kept;
+    for (int path = 0; path < 2; ++path) {
+      DfmFluid fluid(setup);
+      fluid.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+      fluid.solve(open, 2e-5);
+      const std::vector<Vec3> virtual_before(
+          fluid.mesh().x.begin() + fluid.mesh().particle_vertices, fluid.mesh().x.end());
+      if (path == 0) {
+        fluid.move(cx, pk.fine_x, pk.fine_r);
+      } else {
+        fluid.rebuild(cx, pk.coarse_r, pk.fine_x, pk.fine_r);
+        ASSERT_EQ(fluid.rebuilds_kept(), 1) << "the jitter must keep the topology";
+        double moved = 0;
+        for (std::size_t v = 0; v < virtual_before.size(); ++v)
+          moved = std::max(
+              moved, norm(fluid.mesh().x[fluid.mesh().particle_vertices + v] - virtual_before[v]));
+        EXPECT_GT(moved, 0.0) << "no virtual vertex moved: the test would not test anything";
+        std::printf("virtual vertices moved by up to %.3e m\n", moved);
+      }
+      fluid.solve(open, 2e-5);
+      (path == 0 ? p_move : p_kept) = fluid.pressure();
     }
-    fluid.solve(open, 2e-5);
-    (path == 0 ? p_move : p_kept) = fluid.pressure();
+    ASSERT_EQ(p_move.size(), p_kept.size());
+    double p_max = 0, diff = 0;
+    for (std::size_t i = 0; i < p_move.size(); ++i) {
+      p_max = std::max(p_max, std::abs(p_move[i]));
+      diff = std::max(diff, std::abs(p_kept[i] - p_move[i]));
+    }
+    std::printf(
+        "jitter 1e-10 m: largest pressure %.4e Pa after a move, largest difference after a kept "
+        "rebuild %.3e Pa\n",
+        p_max, diff);
+    EXPECT_GT(p_max, 0.0);
+    EXPECT_LT(diff, (rule == FinesBookingRule::Centre ? 1e-4 : 0.1) * p_max);
   }
-  ASSERT_EQ(p_move.size(), p_kept.size());
-  double p_max = 0, diff = 0;
-  for (std::size_t i = 0; i < p_move.size(); ++i) {
-    p_max = std::max(p_max, std::abs(p_move[i]));
-    diff = std::max(diff, std::abs(p_kept[i] - p_move[i]));
-  }
-  std::printf("jitter 1e-10 m: largest pressure %.4e Pa after a move, largest difference after a kept rebuild %.3e Pa\n",
-              p_max, diff);
-  EXPECT_GT(p_max, 0.0);
-  EXPECT_LT(diff, 1e-4 * p_max);
 }
