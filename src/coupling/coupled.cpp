@@ -129,15 +129,43 @@ void CoupledModel::fluid_update(bool rebuild) {
       b_by_id_[id] = 0.0;  // the inertial factor is in a
       if (a_coarse[v] > 0) u_by_id_[id] = au_coarse[v] / a_coarse[v];
     }
+    // A fine's share of each cell it overlaps is its surface booked there
+    // (fluid::FinesBooking), so that the shares of every cell's solids add
+    // up to one. Within one cell its inertial factor is evaluated at every
+    // DEM step (b); across several, as for the coarse, at its velocity now.
+    const fluid::FinesBooking& fb = dfm_.fines();
+    const bool parts = fb.part_start.size() == fines.size() + 1;
     fine_rest_.assign(nid, Vec3{});
+    fine_u_.assign(nid, Vec3{});
     for (std::size_t k = 0; k < fines.size(); ++k) {
+      const std::size_t id = static_cast<std::size_t>(fines[k].first);
       const int c = cell[k];
+      const int p0 = parts ? fb.part_start[k] : 0, p1 = parts ? fb.part_start[k + 1] : 0;
+      if (p1 - p0 > 1) {
+        const Vec3& vk = P.v[fines[k].second];
+        double a = 0;
+        Vec3 au{}, fr_rest{};
+        for (int q = p0; q < p1; ++q) {
+          const int cq = fb.part_cell[q];
+          if (!(res.surface[cq] > 0)) continue;
+          const double share = fb.part_surface[q] / res.surface[cq];
+          const double aq = share * kappa[cq] * (1.0 + res.inertial[cq] * norm(cv.interstitial[cq] - vk));
+          a += aq;
+          au += aq * cv.interstitial[cq];
+          fr_rest += share * rest[cq];
+        }
+        a_by_id_[id] = a;
+        b_by_id_[id] = 0.0;
+        fine_rest_[id] = fr_rest;
+        if (a > 0) fine_u_[id] = au / a;
+        continue;
+      }
       if (c < 0 || !(res.surface[c] > 0)) continue;
       const double r = fr[k];
       const double share = 4.0 * std::numbers::pi * r * r / res.surface[c];
-      a_by_id_[fines[k].first] = share * kappa[c];
-      b_by_id_[fines[k].first] = res.inertial[c];
-      fine_rest_[fines[k].first] = share * rest[c];
+      a_by_id_[id] = share * kappa[c];
+      b_by_id_[id] = res.inertial[c];
+      fine_rest_[id] = share * rest[c];
     }
   }
   Vec3 fc{};
@@ -146,16 +174,26 @@ void CoupledModel::fluid_update(bool rebuild) {
     fc += fp[k];
   }
   stats_.force_coarse = fc;
+  const fluid::FinesBooking& fb = dfm_.fines();
+  const bool parts = fb.part_start.size() == fines.size() + 1;
   for (std::size_t k = 0; k < fines.size(); ++k) {
     const int c = cell[k];
     if (c < 0) continue;
-    u_by_id_[fines[k].first] = cv.interstitial[c];
-    phi_by_id_[fines[k].first] = std::clamp(phi[c], 1e-3, 1.0);
+    const std::size_t id = static_cast<std::size_t>(fines[k].first);
+    const bool spread = resistance && parts && fb.part_start[k + 1] - fb.part_start[k] > 1;
+    u_by_id_[id] = spread && a_by_id_[id] > 0 ? fine_u_[id] : cv.interstitial[c];
+    phi_by_id_[id] = std::clamp(phi[c], 1e-3, 1.0);
     if ((opt_.fines_pressure_force || resistance) && !grad.empty()) {
-      const double r = fr[k];
-      fp_by_id_[fines[k].first] = (-4.0 / 3.0 * std::numbers::pi * r * r * r) * grad[c];
+      if (spread) {  // -V grad p over the cells it overlaps
+        Vec3 f{};
+        for (int q = fb.part_start[k]; q < fb.part_start[k + 1]; ++q) f -= fb.part_volume[q] * grad[fb.part_cell[q]];
+        fp_by_id_[id] = f;
+      } else {
+        const double r = fr[k];
+        fp_by_id_[id] = (-4.0 / 3.0 * std::numbers::pi * r * r * r) * grad[c];
+      }
     }
-    if (resistance) fp_by_id_[fines[k].first] += fine_rest_[fines[k].first];
+    if (resistance) fp_by_id_[id] += fine_rest_[id];
   }
   refresh_particle_terms();
   updated_at_ = dem_steps_;

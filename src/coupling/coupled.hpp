@@ -120,6 +120,7 @@ class CoupledModel {
   std::vector<double> phi_by_id_;
   std::vector<double> a_by_id_, b_by_id_;  // resistance drag of the fines: a [kg/s], b [s/m]
   std::vector<Vec3> fine_rest_;            // scratch: velocity-independent part of a fine's exchange [N]
+  std::vector<Vec3> fine_u_;               // scratch: water velocity of a fine spread over cells (resistance) [m/s]
   // Derived from the above at each fluid step: buoyancy + pressure force,
   // drag coefficients of the fines (k = 0: no cell, no drag).
   std::vector<Vec3> f_base_by_id_;

@@ -137,15 +137,26 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
   b.outside = locate_all(m, centres, hint);
   std::vector<int> cells;
   std::vector<BallPart> parts;
+  b.part_start.reserve(centres.size() + 1);
+  b.part_cell.reserve(centres.size());
+  b.part_volume.reserve(centres.size());
+  b.part_surface.reserve(centres.size());
+  const auto book = [&b](int cell, double volume, double surface) {
+    b.volume[cell] += volume;
+    b.surface[cell] += surface;
+    b.part_cell.push_back(cell);
+    b.part_volume.push_back(volume);
+    b.part_surface.push_back(surface);
+  };
   for (std::size_t i = 0; i < centres.size(); ++i) {
+    b.part_start.push_back(static_cast<int>(b.part_cell.size()));
     const double r = radii[i];
     const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const double s = 4.0 * std::numbers::pi * r * r;
     const Vec3& x = centres[i];
     const int c = hint[i];
     if (rule == FinesBookingRule::Centre) {
-      b.volume[c] += v;
-      b.surface[c] += s;
+      book(c, v, s);
       continue;
     }
     // By overlap: the cells reached from the centre's across faces whose
@@ -173,15 +184,15 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
       }
     }
     if (!(vsum > 0)) {
-      b.volume[c] += v;
-      b.surface[c] += s;
+      book(c, v, s);
       continue;
     }
     for (std::size_t q = 0; q < cells.size(); ++q) {
-      b.volume[cells[q]] += v * parts[q].volume / vsum;
-      b.surface[cells[q]] += ssum > 0 ? s * parts[q].surface / ssum : s * parts[q].volume / vsum;
+      if (!(parts[q].volume > 0) && !(parts[q].surface > 0)) continue;
+      book(cells[q], v * parts[q].volume / vsum, ssum > 0 ? s * parts[q].surface / ssum : s * parts[q].volume / vsum);
     }
   }
+  b.part_start.push_back(static_cast<int>(b.part_cell.size()));
   return b;
 }
 

@@ -18,6 +18,13 @@ namespace dfmdem::fluid {
 struct FinesBooking {
   std::vector<double> volume;   // per cell [m^3]
   std::vector<double> surface;  // per cell [m^2]
+  // Each fine's parts (CSR): fine i's are [part_start[i], part_start[i+1]),
+  // each a cell with the volume [m^3] and surface [m^2] booked there (one
+  // part, its centre's cell, when booked by centre). The coupling shares a
+  // cell's resistance by these surfaces.
+  std::vector<int> part_start;
+  std::vector<int> part_cell;
+  std::vector<double> part_volume, part_surface;
   int outside = 0;              // fines whose centre lies outside the hull (booked to the nearest hull cell)
 };
 
