@@ -1,44 +1,80 @@
-# libdfmdem: every subsystem in one library. Files are picked up per folder so
-# that a new source file needs no edit here.
-file(GLOB DFMDEM_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/dem/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/fluid/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/specimen/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
-# CGAL stays inside its adapters (*_cgal.cpp): they alone get CGAL's flags
-# (-frounding-math would otherwise slow down every translation unit).
-file(GLOB DFMDEM_CGAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_cgal.cpp)
-list(REMOVE_ITEM DFMDEM_SOURCES ${DFMDEM_CGAL_SOURCES})
+# libdfmdem: one static library per folder, linked only in the allowed
+# direction (docs/architecture.md):
+#
+#   core  <-  dem, fluid, specimen, analysis, io      (vocabulary; writers)
+#   dem + fluid  <-  coupling                          (the DEM-DFM step)
+#   core, dem, fluid, specimen, io  <-  scenario       (readers, specs)
+#   everything  <-  sim                                (run drivers)
+#   sim  <-  dfmdem (the umbrella: apps, tests, Python)
+#
+# Each library compiles against an include root that holds only the folders
+# it may use (symbolic links under build/layers/<layer>), so an include that
+# runs the wrong way fails to build: "fluid/dfm.hpp: No such file or
+# directory" in dem. tests/layers checks that it does. Files are picked up
+# per folder, so a new source file needs no edit here.
 
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dfmdem/version.hpp @ONLY)
 
-set(DFMDEM_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(DFMDEM_LAYER_ROOT ${CMAKE_BINARY_DIR}/layers)
 
-if(DFMDEM_CGAL_SOURCES)
-  add_library(dfmdem_cgal OBJECT ${DFMDEM_CGAL_SOURCES})
-  target_include_directories(dfmdem_cgal PRIVATE ${DFMDEM_INCLUDES} ${CHOLMOD_INCLUDE_DIR})
-  target_link_libraries(dfmdem_cgal PRIVATE CGAL::CGAL Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
-  set_target_properties(dfmdem_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
-endif()
+# dfmdem_layer(<name> FOLDERS <folders it may include> LINKS <lower layers>)
+function(dfmdem_layer name)
+  cmake_parse_arguments(L "" "" "FOLDERS;LINKS" ${ARGN})
+  set(root ${DFMDEM_LAYER_ROOT}/${name})
+  file(MAKE_DIRECTORY ${root})
+  foreach(folder ${name} ${L_FOLDERS})
+    if(NOT EXISTS ${root}/${folder})
+      file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+    endif()
+  endforeach()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  # CGAL stays inside its adapters (*_cgal.cpp): they alone get CGAL's flags
+  # (-frounding-math would otherwise slow down every translation unit).
+  file(GLOB cgal_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_cgal.cpp)
+  if(cgal_sources)
+    list(REMOVE_ITEM sources ${cgal_sources})
+    add_library(dfmdem_${name}_cgal OBJECT ${cgal_sources})
+    target_include_directories(dfmdem_${name}_cgal PRIVATE ${root} ${CMAKE_CURRENT_BINARY_DIR}/generated
+                                                           ${CHOLMOD_INCLUDE_DIR})
+    target_link_libraries(dfmdem_${name}_cgal PRIVATE CGAL::CGAL Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
+    set_target_properties(dfmdem_${name}_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    list(APPEND sources $<TARGET_OBJECTS:dfmdem_${name}_cgal>)
+  endif()
+  add_library(dfmdem_${name} STATIC ${sources})
+  target_include_directories(dfmdem_${name} PUBLIC ${root} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_link_libraries(dfmdem_${name} PUBLIC ${L_LINKS} OpenMP::OpenMP_CXX fmt::fmt)
+  set_target_properties(dfmdem_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
 
-add_library(dfmdem STATIC ${DFMDEM_SOURCES} $<$<BOOL:${DFMDEM_CGAL_SOURCES}>:$<TARGET_OBJECTS:dfmdem_cgal>>)
-target_include_directories(dfmdem PUBLIC ${DFMDEM_INCLUDES})
-target_include_directories(dfmdem PRIVATE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(dfmdem
-  PUBLIC OpenMP::OpenMP_CXX fmt::fmt
-  PRIVATE tomlplusplus::tomlplusplus Eigen3::Eigen ${CHOLMOD_LIBRARY})
-if(DFMDEM_CGAL_SOURCES)
+dfmdem_layer(core)
+dfmdem_layer(dem FOLDERS core LINKS dfmdem_core)
+dfmdem_layer(fluid FOLDERS core LINKS dfmdem_core)
+dfmdem_layer(specimen FOLDERS core LINKS dfmdem_core)
+dfmdem_layer(analysis FOLDERS core LINKS dfmdem_core)
+dfmdem_layer(io FOLDERS core LINKS dfmdem_core)
+dfmdem_layer(coupling FOLDERS core dem fluid LINKS dfmdem_dem dfmdem_fluid)
+dfmdem_layer(scenario FOLDERS core dem fluid specimen io
+              LINKS dfmdem_dem dfmdem_fluid dfmdem_specimen dfmdem_io)
+dfmdem_layer(sim FOLDERS core dem fluid specimen analysis io coupling scenario
+              LINKS dfmdem_coupling dfmdem_scenario dfmdem_analysis)
+
+target_include_directories(dfmdem_fluid PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(dfmdem_fluid PRIVATE Eigen3::Eigen ${CHOLMOD_LIBRARY})
+if(TARGET dfmdem_fluid_cgal)
   # CGAL's libraries (GMP, MPFR) for the adapter objects, without its compile flags.
   find_library(GMP_LIBRARY gmp REQUIRED)
   find_library(MPFR_LIBRARY mpfr REQUIRED)
-  target_link_libraries(dfmdem PRIVATE ${MPFR_LIBRARY} ${GMP_LIBRARY})
+  target_link_libraries(dfmdem_fluid PRIVATE ${MPFR_LIBRARY} ${GMP_LIBRARY})
 endif()
-set_target_properties(dfmdem PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_definitions(dfmdem PRIVATE DFMDEM_PYTHON_EXE="${DFMDEM_PYTHON}")
+target_link_libraries(dfmdem_scenario PRIVATE tomlplusplus::tomlplusplus)
+target_compile_definitions(dfmdem_sim PRIVATE DFMDEM_PYTHON_EXE="${DFMDEM_PYTHON}")
 # The per-step drag kernel: SIMD transcendental functions (glibc's libmvec)
 # need -ffast-math; the kernel avoids divisions by zero and NaNs by itself
 # (tests/coupling/test_drag.cpp compares it with the scalar law).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/coupling/drag_kernel.cpp
   PROPERTIES COMPILE_OPTIONS "-O3;-ffast-math;-fopenmp-simd")
+
+# The umbrella for the front ends and the tests: every layer, every header.
+add_library(dfmdem INTERFACE)
+target_include_directories(dfmdem INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(dfmdem INTERFACE dfmdem_sim)

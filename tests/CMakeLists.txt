@@ -27,6 +27,40 @@ dfmdem_test_folder(coupling unit)
 dfmdem_test_folder(cli unit)
 dfmdem_test_folder(long long)
 
+# The layering (src/CMakeLists.txt): a layer compiles against an include
+# root with only the folders it may use, so a header of another folder is
+# not found. Each probe compiles tests/layers/probe.cpp with one layer's root
+# and one header: the allowed ones build, the forbidden ones fail naming it.
+function(dfmdem_layer_probe layer header expect)
+  string(REGEX REPLACE "[/.]" "_" tag "${header}")
+  set(name layers.${layer}.${expect}.${tag})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -fopenmp
+      -I${CMAKE_BINARY_DIR}/layers/${layer} -I${CMAKE_BINARY_DIR}/src/generated
+      "-DPROBE_HEADER=\"${header}\"" ${CMAKE_CURRENT_SOURCE_DIR}/layers/probe.cpp)
+  if(expect STREQUAL "refuses")
+    set_tests_properties(${name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${header}: No such file")
+  else()
+    set_tests_properties(${name} PROPERTIES LABELS unit)
+  endif()
+endfunction()
+dfmdem_layer_probe(dem dem/engine.hpp builds)
+dfmdem_layer_probe(dem core/packing.hpp builds)
+dfmdem_layer_probe(dem fluid/dfm.hpp refuses)
+dfmdem_layer_probe(dem sim/suffusion_run.hpp refuses)
+dfmdem_layer_probe(fluid fluid/dfm.hpp builds)
+dfmdem_layer_probe(fluid dem/engine.hpp refuses)
+dfmdem_layer_probe(specimen specimen/placement.hpp builds)
+dfmdem_layer_probe(specimen scenario/specimen_scenario.hpp refuses)
+dfmdem_layer_probe(analysis dem/engine.hpp refuses)
+dfmdem_layer_probe(io io/vtk_writer.hpp builds)
+dfmdem_layer_probe(io dem/particles.hpp refuses)
+dfmdem_layer_probe(coupling coupling/coupled.hpp builds)
+dfmdem_layer_probe(coupling scenario/scenario_common.hpp refuses)
+dfmdem_layer_probe(coupling sim/suffusion_run.hpp refuses)
+dfmdem_layer_probe(scenario scenario/suffusion_scenario.hpp builds)
+dfmdem_layer_probe(scenario sim/dem_run.hpp refuses)
+
 # VTK readback (SPEC §8, §15): a short DEM run, then its ParaView series read
 # back with Debian's python3-vtk9 (tests/python/check_vtk.py), and view.py
 # byte-compiled (paraview.simple itself need not be installed).

@@ -9,7 +9,7 @@
 #include "commands.hpp"
 #include "coupling/coupled.hpp"
 #include "dem/benchmark_setup.hpp"
-#include "io/packing.hpp"
+#include "core/packing.hpp"
 
 namespace dfmdem::cli {
 

@@ -9,11 +9,11 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "coupling/dem_run.hpp"
-#include "io/run_scenario.hpp"
-#include "io/seepage_scenario.hpp"
-#include "io/specimen_scenario.hpp"
-#include "io/suffusion_scenario.hpp"
+#include "sim/dem_run.hpp"
+#include "scenario/run_scenario.hpp"
+#include "scenario/seepage_scenario.hpp"
+#include "scenario/specimen_scenario.hpp"
+#include "scenario/suffusion_scenario.hpp"
 
 namespace dfmdem::cli {
 

@@ -15,10 +15,10 @@
 #include "dfmdem/version.hpp"
 #include "fluid/dfm.hpp"
 #include "fluid/seepage.hpp"
-#include "io/atomic_file.hpp"
-#include "io/packing.hpp"
-#include "io/scenario_reader.hpp"
-#include "io/seepage_scenario.hpp"
+#include "core/atomic_file.hpp"
+#include "core/packing.hpp"
+#include "scenario/scenario_reader.hpp"
+#include "scenario/seepage_scenario.hpp"
 
 namespace dfmdem::cli {
 

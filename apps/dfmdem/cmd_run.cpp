@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "coupling/dem_run.hpp"
-#include "coupling/suffusion_run.hpp"
-#include "io/run_scenario.hpp"
-#include "io/scenario_reader.hpp"
+#include "sim/dem_run.hpp"
+#include "sim/suffusion_run.hpp"
+#include "scenario/run_scenario.hpp"
+#include "scenario/scenario_reader.hpp"
 
 namespace dfmdem::cli {
 

@@ -7,9 +7,9 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "io/specimen_scenario.hpp"
-#include "coupling/specimen_generate.hpp"
-#include "coupling/specimen_output.hpp"
+#include "scenario/specimen_scenario.hpp"
+#include "sim/specimen_generate.hpp"
+#include "sim/specimen_output.hpp"
 
 namespace dfmdem::cli {
 

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/particles.hpp"
-#include "dem/vec3.hpp"
+#include "core/kind.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem {
 

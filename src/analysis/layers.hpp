@@ -3,7 +3,8 @@
 // and z_hi, numbered from the top (layer 1 at z_hi) or from the bottom.
 #include <vector>
 
-#include "dem/particles.hpp"
+#include "core/kind.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem {
 

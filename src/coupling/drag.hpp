@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "dem/vec3.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem {
 

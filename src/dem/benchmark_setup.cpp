@@ -1,6 +1,6 @@
 #include "dem/benchmark_setup.hpp"
 
-#include "io/packing.hpp"
+#include "core/packing.hpp"
 
 namespace dfmdem {
 

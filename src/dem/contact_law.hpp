@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "dem/material.hpp"
-#include "dem/vec3.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem {
 

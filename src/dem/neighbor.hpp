@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/vec3.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem {
 

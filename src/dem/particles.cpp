@@ -6,18 +6,6 @@
 
 namespace dfmdem {
 
-const char* kind_name(Kind k) {
-  switch (k) {
-    case Kind::Coarse:
-      return "coarse";
-    case Kind::Fine:
-      return "fine";
-    case Kind::Boundary:
-      return "boundary";
-  }
-  return "?";
-}
-
 static double sphere_volume(double r) {
   return 4.0 / 3.0 * std::numbers::pi * r * r * r;
 }

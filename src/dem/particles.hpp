@@ -9,12 +9,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/vec3.hpp"
+#include "core/kind.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem {
-
-enum class Kind : std::uint8_t { Coarse = 0, Fine = 1, Boundary = 2 };
-const char* kind_name(Kind k);
 
 // Per-particle flags (bit set).
 enum ParticleFlag : std::uint8_t {

@@ -7,7 +7,7 @@
 #include <variant>
 #include <vector>
 
-#include "dem/vec3.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem {
 

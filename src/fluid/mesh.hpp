@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-#include "dem/vec3.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem::fluid {
 

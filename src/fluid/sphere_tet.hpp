@@ -3,7 +3,7 @@
 // of ball(a, r) ∩ tet(a, b, c, d) and the area of the sphere |x - a| = r
 // inside the tetrahedron. Pure function, no allocation; see sphere_tet.cpp
 // for the derivation.
-#include "dem/vec3.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem::fluid {
 

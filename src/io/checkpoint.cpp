@@ -7,9 +7,9 @@
 #include <iterator>
 #include <stdexcept>
 
-#include "dem/vec3.hpp"
+#include "core/vec3.hpp"
 #include "dfmdem/version.hpp"
-#include "io/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 
 namespace dfmdem {
 

@@ -1,13 +1,12 @@
 #pragma once
-// ParaView output (VTK XML): particles as a point cloud with per-particle
-// arrays (use the "Point Gaussian" representation, or Glyph scaled by
-// "radius"), contacts as line cells, walls as surfaces, and .pvd collections
-// that tie snapshots to simulation time. Every file is written atomically.
+// ParaView output (VTK XML) from plain arrays: unstructured grids with
+// per-point and per-cell arrays, and .pvd collections that tie snapshots to
+// simulation time (sim/snapshots.hpp writes the engines' particles, walls,
+// contacts and fluid cells with them). Every file is written atomically.
 #include <string>
 #include <vector>
 
-#include "dem/particles.hpp"
-#include "dem/walls.hpp"
+#include "core/vec3.hpp"
 
 namespace dfmdem {
 
@@ -18,12 +17,6 @@ struct VtkArray {
   std::vector<double> values;  // size = components x count
 };
 
-// Particles: points at the centres; arrays radius [m], velocity [m/s],
-// angular_velocity [rad/s], force [N], kind (0 coarse, 1 fine, 2 boundary),
-// material, id, plus `extra`.
-void write_particles_vtu(const std::string& path, const ParticleStore& p,
-                         const std::vector<VtkArray>& extra = {});
-
 // Generic unstructured grid: points, cells given as point-index lists of one
 // VTK cell type (1 vertex, 3 line, 5 triangle, 9 quad, 10 tetra), arrays.
 void write_unstructured_vtu(const std::string& path, const std::vector<Vec3>& points,
@@ -31,10 +24,8 @@ void write_unstructured_vtu(const std::string& path, const std::vector<Vec3>& po
                             const std::vector<VtkArray>& point_data,
                             const std::vector<VtkArray>& cell_data);
 
-// Walls as surfaces clipped to the box [lo, hi]: planes as quads, cylinders as
-// a ring of quads, plates as a quad (holes are not drawn).
-void write_walls_vtu(const std::string& path, const std::vector<Wall>& walls, const Vec3& lo,
-                     const Vec3& hi);
+// A 3-component array from vectors.
+VtkArray vtk_vector_array(const std::string& name, const std::vector<Vec3>& v);
 
 // A .pvd time series: add() records a snapshot file (relative to the .pvd)
 // and rewrites the collection, so it is valid after every snapshot.

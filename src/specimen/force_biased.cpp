@@ -13,7 +13,7 @@ namespace {
 // of cells at least as wide as the largest such distance.
 class PairFinder {
  public:
-  PairFinder(const ContainerSpec& box, double reach) : lo_(box.lo()) {
+  PairFinder(const ContainerGeometry& box, double reach) : lo_(box.lo()) {
     const Vec3 hi = box.hi();
     h_ = std::max(reach, 1e-12);
     for (int k = 0; k < 3; ++k) n_[k] = std::max(1, static_cast<int>((hi[k] - lo_[k]) / h_));
@@ -54,10 +54,10 @@ class PairFinder {
 };
 
 // Largest scale s at which sphere (x, r) stays inside the container at s r.
-double wall_scale(const ContainerSpec& box, const Vec3& x, double r) {
+double wall_scale(const ContainerGeometry& box, const Vec3& x, double r) {
   const Vec3 lo = box.lo(), hi = box.hi();
   double s = std::min(x.z - lo.z, hi.z - x.z);
-  if (box.shape == ContainerSpec::Shape::Box) {
+  if (box.shape == ContainerGeometry::Shape::Box) {
     s = std::min({s, x.x - lo.x, hi.x - x.x, x.y - lo.y, hi.y - x.y});
   } else {
     s = std::min(s, 0.5 * box.diameter - std::hypot(x.x, x.y));
@@ -66,14 +66,14 @@ double wall_scale(const ContainerSpec& box, const Vec3& x, double r) {
 }
 
 // Puts sphere (x, r) back inside the container at radius s r.
-void keep_inside(const ContainerSpec& box, Vec3& x, double r) {
+void keep_inside(const ContainerGeometry& box, Vec3& x, double r) {
   const Vec3 lo = box.lo(), hi = box.hi();
   const auto clamp_axis = [&](int k) {
     if (hi[k] - lo[k] > 2 * r) x[k] = std::clamp(x[k], lo[k] + r, hi[k] - r);
     else x[k] = 0.5 * (lo[k] + hi[k]);
   };
   clamp_axis(2);
-  if (box.shape == ContainerSpec::Shape::Box) {
+  if (box.shape == ContainerGeometry::Shape::Box) {
     clamp_axis(0);
     clamp_axis(1);
   } else {
@@ -91,7 +91,7 @@ struct Pair {
 
 }  // namespace
 
-ForceBiasedResult pack_force_biased(const ContainerSpec& box, std::vector<PackingRecord>& spheres,
+ForceBiasedResult pack_force_biased(const ContainerGeometry& box, std::vector<PackingRecord>& spheres,
                                     const ForceBiasedOptions& opt,
                                     const std::function<void(const ForceBiasedResult&)>& progress) {
   if (!(opt.start_scale >= opt.target_scale) || !(opt.shrink_step > 0) || !(opt.relaxation > 0 && opt.relaxation <= 1))
@@ -185,7 +185,7 @@ ForceBiasedResult pack_force_biased(const ContainerSpec& box, std::vector<Packin
   return res;
 }
 
-double inner_scale_brute_force(const ContainerSpec& box, const std::vector<PackingRecord>& spheres) {
+double inner_scale_brute_force(const ContainerGeometry& box, const std::vector<PackingRecord>& spheres) {
   double s = 1e300;
   for (std::size_t i = 0; i < spheres.size(); ++i) {
     s = std::min(s, wall_scale(box, spheres[i].x, spheres[i].r));

@@ -17,8 +17,8 @@
 #include <functional>
 #include <vector>
 
-#include "io/packing.hpp"
-#include "io/scenario_common.hpp"
+#include "core/container.hpp"
+#include "core/packing.hpp"
 
 namespace dfmdem {
 
@@ -42,12 +42,12 @@ struct ForceBiasedResult {
 // materials untouched) inside the container. The starting positions must lie
 // inside it (e.g. from place_spheres at a reduced radius). Deterministic.
 // On return the positions are those at which inner_scale was measured.
-ForceBiasedResult pack_force_biased(const ContainerSpec& box, std::vector<PackingRecord>& spheres,
+ForceBiasedResult pack_force_biased(const ContainerGeometry& box, std::vector<PackingRecord>& spheres,
                                     const ForceBiasedOptions& opt = {},
                                     const std::function<void(const ForceBiasedResult&)>& progress = {});
 
 // Largest radius scale at which the spheres neither overlap nor cross the
 // container's walls, by brute force over all pairs (O(N^2): for checks).
-double inner_scale_brute_force(const ContainerSpec& box, const std::vector<PackingRecord>& spheres);
+double inner_scale_brute_force(const ContainerGeometry& box, const std::vector<PackingRecord>& spheres);
 
 }  // namespace dfmdem

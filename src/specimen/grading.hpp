@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/particles.hpp"
+#include "core/kind.hpp"
 
 namespace dfmdem {
 

@@ -54,10 +54,10 @@ class Occupancy {
 };
 
 // Uniform random centre for a sphere of radius r inside the container.
-Vec3 random_centre(const ContainerSpec& box, double r, std::mt19937_64& rng,
+Vec3 random_centre(const ContainerGeometry& box, double r, std::mt19937_64& rng,
                    std::uniform_real_distribution<double>& U) {
   Vec3 x;
-  if (box.shape == ContainerSpec::Shape::Box) {
+  if (box.shape == ContainerGeometry::Shape::Box) {
     const Vec3 lo = box.lo(), hi = box.hi();
     for (int k = 0; k < 3; ++k) x[k] = lo[k] + r + (hi[k] - lo[k] - 2 * r) * U(rng);
   } else {
@@ -70,7 +70,7 @@ Vec3 random_centre(const ContainerSpec& box, double r, std::mt19937_64& rng,
 
 }  // namespace
 
-std::vector<PackingRecord> place_spheres(const ContainerSpec& box, std::vector<PackingRecord> spheres,
+std::vector<PackingRecord> place_spheres(const ContainerGeometry& box, std::vector<PackingRecord> spheres,
                                          std::uint64_t seed, const PlacementOptions& opt) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
@@ -108,7 +108,7 @@ std::vector<PackingRecord> place_spheres(const ContainerSpec& box, std::vector<P
   return spheres;
 }
 
-std::vector<PackingRecord> place_random(const ContainerSpec& box, const std::vector<PlacementClass>& classes,
+std::vector<PackingRecord> place_random(const ContainerGeometry& box, const std::vector<PlacementClass>& classes,
                                         std::uint64_t seed, const PlacementOptions& opt) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
@@ -137,7 +137,7 @@ std::vector<PackingRecord> place_random(const ContainerSpec& box, const std::vec
     bool placed = false;
     for (std::size_t t = 0; t < opt.max_tries_per_sphere && !placed; ++t) {
       Vec3 x;
-      if (box.shape == ContainerSpec::Shape::Box) {
+      if (box.shape == ContainerGeometry::Shape::Box) {
         for (int k = 0; k < 3; ++k) x[k] = lo[k] + r + (hi[k] - lo[k] - 2 * r) * U(rng);
       } else {
         const double R = 0.5 * box.diameter - r;

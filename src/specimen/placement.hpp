@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "io/packing.hpp"
-#include "io/scenario_common.hpp"
+#include "core/container.hpp"
+#include "core/packing.hpp"
 
 namespace dfmdem {
 
@@ -36,7 +36,7 @@ struct PlacementOptions {
 // Radii in the result are the true radii (not scaled). Deterministic for a
 // given seed. Throws std::runtime_error naming the class and how many could
 // be placed when the container is too full.
-std::vector<PackingRecord> place_random(const ContainerSpec& box, const std::vector<PlacementClass>& classes,
+std::vector<PackingRecord> place_random(const ContainerGeometry& box, const std::vector<PlacementClass>& classes,
                                         std::uint64_t seed, const PlacementOptions& opt = {});
 
 // Places the given spheres (their radii r, kinds and materials as set; the
@@ -46,7 +46,7 @@ std::vector<PackingRecord> place_random(const ContainerSpec& box, const std::vec
 // Returns them in placement order (largest first) with their true radii.
 // Deterministic for a given seed; throws std::runtime_error naming how many
 // spheres could be placed when the container is too full.
-std::vector<PackingRecord> place_spheres(const ContainerSpec& box, std::vector<PackingRecord> spheres,
+std::vector<PackingRecord> place_spheres(const ContainerGeometry& box, std::vector<PackingRecord> spheres,
                                          std::uint64_t seed, const PlacementOptions& opt = {});
 
 }  // namespace dfmdem

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "coupling/monitors.hpp"
+#include "sim/monitors.hpp"
 #include "dem/benchmark_setup.hpp"
 
 namespace dfmdem {

@@ -12,7 +12,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "coupling/snapshots.hpp"
+#include "sim/snapshots.hpp"
 
 namespace dfmdem {
 namespace {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fluid/mesh.hpp"
-#include "io/packing.hpp"
+#include "core/packing.hpp"
 
 namespace fluid_test {
 

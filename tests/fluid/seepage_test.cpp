@@ -4,8 +4,8 @@
 
 #include <fstream>
 
-#include "io/scenario_reader.hpp"
-#include "io/seepage_scenario.hpp"
+#include "scenario/scenario_reader.hpp"
+#include "scenario/seepage_scenario.hpp"
 
 using namespace dfmdem;
 

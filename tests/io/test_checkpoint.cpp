@@ -6,7 +6,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "dem/vec3.hpp"
+#include "core/vec3.hpp"
 #include "io/checkpoint.hpp"
 
 namespace dfmdem {

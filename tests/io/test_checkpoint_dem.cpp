@@ -10,7 +10,7 @@
 #include <tuple>
 
 #include "../dem/helpers.hpp"
-#include "io/checkpoint_dem.hpp"
+#include "sim/checkpoint_dem.hpp"
 
 namespace dfmdem {
 namespace {

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "../fluid/fixtures.hpp"
-#include "io/checkpoint_fluid.hpp"
+#include "sim/checkpoint_fluid.hpp"
 
 namespace dfmdem {
 namespace {

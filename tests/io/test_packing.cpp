@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "io/packing.hpp"
+#include "core/packing.hpp"
 
 namespace dfmdem {
 namespace {

@@ -1,7 +1,7 @@
 // ScenarioReader: unit strings, ranges, unknown keys, messages naming file and key.
 #include <gtest/gtest.h>
 
-#include "io/scenario_reader.hpp"
+#include "scenario/scenario_reader.hpp"
 
 namespace dfmdem {
 namespace {

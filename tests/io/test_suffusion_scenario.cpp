@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "io/run_scenario.hpp"
-#include "io/suffusion_scenario.hpp"
+#include "scenario/run_scenario.hpp"
+#include "scenario/suffusion_scenario.hpp"
 
 namespace dfmdem {
 namespace {

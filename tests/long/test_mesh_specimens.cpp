@@ -15,8 +15,8 @@
 #include <numbers>
 
 #include "../fluid/wall_measure.hpp"
-#include "coupling/specimen_generate.hpp"
-#include "io/specimen_scenario.hpp"
+#include "sim/specimen_generate.hpp"
+#include "scenario/specimen_scenario.hpp"
 
 namespace dfmdem {
 namespace {

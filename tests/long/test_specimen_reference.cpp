@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "../specimen/spec_helpers.hpp"
-#include "coupling/specimen_report.hpp"
+#include "sim/specimen_report.hpp"
 
 namespace dfmdem {
 namespace {

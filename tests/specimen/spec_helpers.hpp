@@ -6,8 +6,8 @@
 #include <numbers>
 #include <vector>
 
-#include "io/specimen_scenario.hpp"
-#include "coupling/specimen_generate.hpp"
+#include "scenario/specimen_scenario.hpp"
+#include "sim/specimen_generate.hpp"
 
 namespace dfmdem::test {
 

@@ -15,10 +15,10 @@ namespace {
 
 // n equal spheres of radius r in a cube sized for a nominal solid fraction,
 // placed at random at half size.
-std::vector<PackingRecord> cube_spheres(std::size_t n, double r, double phi_nominal, ContainerSpec& box) {
+std::vector<PackingRecord> cube_spheres(std::size_t n, double r, double phi_nominal, ContainerGeometry& box) {
   const double vs = static_cast<double>(n) * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double L = std::cbrt(vs / phi_nominal);
-  box.shape = ContainerSpec::Shape::Box;
+  box.shape = ContainerGeometry::Shape::Box;
   box.size = {L, L, L};
   std::vector<PackingRecord> s(n);
   for (auto& q : s) q.r = r;
@@ -27,7 +27,7 @@ std::vector<PackingRecord> cube_spheres(std::size_t n, double r, double phi_nomi
   return place_spheres(box, s, 11, po);
 }
 
-double solid_fraction(const ContainerSpec& box, const std::vector<PackingRecord>& s, double scale) {
+double solid_fraction(const ContainerGeometry& box, const std::vector<PackingRecord>& s, double scale) {
   double v = 0;
   for (const auto& q : s) v += 4.0 / 3.0 * std::numbers::pi * std::pow(scale * q.r, 3);
   return v / box.volume();
@@ -40,7 +40,7 @@ ForceBiasedOptions fast_options() {
 }
 
 TEST(ForceBiased, ReachableTargetFitsAtFullSize) {
-  ContainerSpec box;
+  ContainerGeometry box;
   auto s = cube_spheres(400, 1e-3, 0.52, box);
   const auto res = pack_force_biased(box, s, fast_options());
   EXPECT_TRUE(res.reached);
@@ -51,7 +51,7 @@ TEST(ForceBiased, ReachableTargetFitsAtFullSize) {
 }
 
 TEST(ForceBiased, JamsBetweenSequentialAdditionAndRandomClosePacking) {
-  ContainerSpec box;
+  ContainerGeometry box;
   auto s = cube_spheres(500, 1e-3, 0.70, box);  // beyond any random packing: it must jam
   const auto res = pack_force_biased(box, s, fast_options());
   EXPECT_FALSE(res.reached);
@@ -65,8 +65,8 @@ TEST(ForceBiased, JamsBetweenSequentialAdditionAndRandomClosePacking) {
 }
 
 TEST(ForceBiased, SameInputSamePacking) {
-  ContainerSpec box;
-  box.shape = ContainerSpec::Shape::Cylinder;
+  ContainerGeometry box;
+  box.shape = ContainerGeometry::Shape::Cylinder;
   box.diameter = 0.02;
   box.height = 0.03;
   std::vector<PackingRecord> s(550);  // solid fraction 0.47 at full size
@@ -94,8 +94,8 @@ TEST(ForceBiased, SameInputSamePacking) {
 // apart along a fixed direction instead of staying stuck: eight spheres at
 // one point of a roomy box fit at full size.
 TEST(ForceBiased, CoincidentCentresSeparate) {
-  ContainerSpec box;
-  box.shape = ContainerSpec::Shape::Box;
+  ContainerGeometry box;
+  box.shape = ContainerGeometry::Shape::Box;
   box.size = {0.01, 0.01, 0.01};
   std::vector<PackingRecord> s(8);
   for (auto& q : s) {

@@ -3,11 +3,11 @@
 // spread over the height, reproducibility, unreachable targets, methods b, c.
 #include <gtest/gtest.h>
 
-#include "io/packing.hpp"
+#include "core/packing.hpp"
 #include "spec_helpers.hpp"
 #include "specimen/grading.hpp"
 #include "specimen/placement.hpp"
-#include "coupling/specimen_report.hpp"
+#include "sim/specimen_report.hpp"
 
 namespace dfmdem {
 namespace {

@@ -1,10 +1,10 @@
-// Geometric landing of the rest stage (coupling/specimen_landing.hpp),
+// Geometric landing of the rest stage (sim/specimen_landing.hpp),
 // against positions computed by hand.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "coupling/specimen_landing.hpp"
+#include "sim/specimen_landing.hpp"
 
 namespace dfmdem {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "io/specimen_scenario.hpp"
+#include "scenario/specimen_scenario.hpp"
 
 namespace dfmdem {
 namespace {
