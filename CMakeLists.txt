@@ -36,6 +36,7 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)
+add_subdirectory(python)
 
 if(DFMDEM_BUILD_TESTS)
   enable_testing()

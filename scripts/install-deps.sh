@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build
   libcgal-dev libeigen3-dev libsuitesparse-dev libtomlplusplus-dev
-  libcli11-dev libfmt-dev pybind11-dev libgtest-dev libbenchmark-dev
+  libcli11-dev libfmt-dev pybind11-dev python3-dev libgtest-dev libbenchmark-dev
   python3-numpy python3-matplotlib python3-pytest python3-vtk9
   # OpenBLAS as the system BLAS (libblas.so.3): CHOLMOD's supernodal
   # factorization of large pressure systems is ~4x faster than with the

@@ -101,3 +101,10 @@ else()
   set_tests_properties(vtk_readback.check_rejects_missing_array PROPERTIES
     LABELS unit FIXTURES_REQUIRED vtk_readback_run WILL_FAIL TRUE)
 endif()
+
+# The Python module (python/): pytest with Debian's interpreter, the package
+# from build/python, the CLI for the bitwise comparison.
+add_test(NAME python.module
+  COMMAND ${DFMDEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+set_tests_properties(python.module PROPERTIES LABELS unit
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DFMDEM_CLI=$<TARGET_FILE:dfmdem_cli>")

@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "analysis/layers.hpp"
@@ -88,8 +89,26 @@ class SuffusionRun {
   }
 
   // A fresh run, or (restart != null) the continuation of a checkpoint whose
-  // "run.scenario" section has been read.
+  // "run.scenario" section has been read: begin, advance to the scenario's
+  // duration, finish.
   SuffusionOutcome run(BinaryReader* restart);
+
+  // The same in pieces (Simulation): begin() builds or restores the model
+  // and opens the outputs; advance() takes one DEM step with its erosion
+  // check, monitor row, snapshot and checkpoint as due (false: stopped by
+  // stop_after_steps); finish() writes the last row, summary.json and plots.
+  void begin(BinaryReader* restart);
+  bool advance();
+  SuffusionOutcome finish();
+  std::uint64_t steps_total() const { return steps_total_; }
+  double time() const { return run_time(); }
+  const DemEngine& engine() const { return *e_; }
+  const CoupledModel& model() const { return *model_; }
+  // From now on the gradient is i (the schedule no longer applies).
+  void set_gradient(double i) { gradient_override_ = i; }
+  double gradient() const { return gradient_at(run_time()); }
+  const std::vector<std::vector<double>>& monitor_rows() const { return monitor_rows_; }
+  static const std::vector<std::string>& monitor_names();
 
  private:
   static constexpr int kSeries = 4;
@@ -103,7 +122,12 @@ class SuffusionRun {
   double wall_now() const { return wall_offset_ + seconds_since(t0_); }
   const SpecimenScenario& sc() const { return spec_.specimen; }
   double gradient_at(double t) const {
+    if (gradient_override_) return *gradient_override_;
     return t < spec_.flow.start ? 0.0 : spec_.flow.schedule.at(t - spec_.flow.start);
+  }
+  void monitor_row(std::vector<double> values) {
+    ts_->row(values);
+    monitor_rows_.push_back(std::move(values));
   }
   fluid::BoundaryPressure boundary_at(double t) const {
     return fluid::gradient_pressures(gradient_at(t), spec_.flow.length, spec_.flow.direction,
@@ -142,7 +166,14 @@ class SuffusionRun {
   ContactStats last_stats_;
   double prof_monitor_ = 0, prof_output_ = 0, prof_step_ = 0;
   std::uint64_t run_steps_ = 0;
+  // The stepping state (begin/advance/finish).
+  std::uint64_t steps_total_ = 0, every_monitor_ = 1, every_vtk_ = 0;
+  std::unique_ptr<Progress> progress_;
+  std::optional<double> gradient_override_;
+  std::vector<std::vector<double>> monitor_rows_;
 };
+
+const std::vector<std::string>& SuffusionRun::monitor_names() { return kColumns; }
 
 void SuffusionRun::build_fresh() {
   const SpecimenScenario& s = sc();
@@ -276,7 +307,7 @@ void SuffusionRun::monitor() {
   last_strain_time_ = t;
   const double m_e_fines = eroded_fines_mass_ + m_fines > 0 ? eroded_fines_mass_ / (eroded_fines_mass_ + m_fines) : 0.0;
   const auto& fs = model_->stats();
-  ts_->row({t,
+  monitor_row({t,
             static_cast<double>(model_->dem_steps()),
             i_now,
             dp,
@@ -583,6 +614,18 @@ void SuffusionRun::start_fresh() {
 }
 
 SuffusionOutcome SuffusionRun::run(BinaryReader* restart) {
+  begin(restart);
+  while (model_->dem_steps() < steps_total_)
+    if (!advance()) {
+      SuffusionOutcome cut;
+      cut.sim_time = run_time();
+      cut.steps = model_->dem_steps();
+      return cut;
+    }
+  return finish();
+}
+
+void SuffusionRun::begin(BinaryReader* restart) {
   const SpecimenScenario& s = sc();
   if (restart)
     resume(*restart);
@@ -595,53 +638,61 @@ SuffusionOutcome SuffusionRun::run(BinaryReader* restart) {
   ckpt_.every_seconds = spec_.run.checkpoint_wall;
   const RunSpec& run = spec_.run.run;
   const double dt = e.dt();
-  const auto steps_total = static_cast<std::uint64_t>(std::llround(run.duration / dt));
-  const auto every_monitor = std::max<std::uint64_t>(1, std::llround(run.monitor_interval / dt));
-  const auto every_vtk = run.vtk_interval > 0 ? std::max<std::uint64_t>(1, std::llround(run.vtk_interval / dt)) : 0;
+  steps_total_ = static_cast<std::uint64_t>(std::llround(run.duration / dt));
+  every_monitor_ = std::max<std::uint64_t>(1, std::llround(run.monitor_interval / dt));
+  every_vtk_ = run.vtk_interval > 0 ? std::max<std::uint64_t>(1, std::llround(run.vtk_interval / dt)) : 0;
   fmt::print("{}: {} particles ({} coarse, {} fines), dt = {:.3g} s (limit {:.3g} s, {}), fluid step every {} DEM "
              "steps (dt_f = {:.3g} s), mesh rebuilt every {} fluid steps, {} threads, {} steps -> {}\n",
              s.simulation.name, P.size(), count0_coarse_, count0_fine_, dt, e.time_step_limit().dt_crit,
              e.time_step_limit().pair, co.fluid_every, co.fluid_every * dt, co.remesh_every, e.settings.threads,
-             steps_total, out_);
+             steps_total_, out_);
   std::fflush(stdout);
-  Progress progress(s.simulation.name, run.duration);
+  progress_ = std::make_unique<Progress>(s.simulation.name, run.duration);
   if (restart) t0_ = Clock::now();
-  while (model_->dem_steps() < steps_total) {
-    if (model_->fluid_due()) {
-      if (ckpt_.due(model_->dem_steps(), wall_now())) write_checkpoint();
-      model_->set_boundary(boundary_at(run_time()));
-    }
-    const auto ts0 = Clock::now();
-    model_->step();
-    prof_step_ += seconds_since(ts0);
-    const std::uint64_t k = model_->dem_steps();
-    ++run_steps_;
-    // Erosion before a fluid step (the mesh then leaves the removed out) and
-    // before this step's monitor row (which then counts them).
-    if (model_->fluid_due()) erosion_check();
-    if (k % every_monitor == 0) {
-      monitor();
-      progress.update(run_time(), k,
+}
+
+bool SuffusionRun::advance() {
+  if (model_->fluid_due()) {
+    if (ckpt_.due(model_->dem_steps(), wall_now())) write_checkpoint();
+    model_->set_boundary(boundary_at(run_time()));
+  }
+  const auto ts0 = Clock::now();
+  model_->step();
+  prof_step_ += seconds_since(ts0);
+  const std::uint64_t k = model_->dem_steps();
+  ++run_steps_;
+  // Erosion before a fluid step (the mesh then leaves the removed out) and
+  // before this step's monitor row (which then counts them).
+  if (model_->fluid_due()) erosion_check();
+  if (k % every_monitor_ == 0) {
+    monitor();
+    progress_->update(run_time(), k,
                       fmt::format("i = {:.3g}, m_e {:.4g} ({} fines out), Re max {:.3g}", gradient_at(run_time()),
                                   eroded_fines_mass_ / std::max(1e-300, mass0_fines_), eroded_fines_,
                                   model_->stats().re_max));
-    }
-    if (every_vtk && k % every_vtk == 0) snapshot();
-    if (opt_.stop_after_steps && run_steps_ >= opt_.stop_after_steps) {
-      fmt::print(stderr, "{}: stopped after {} steps (--stop-after-steps), as if interrupted\n", s.simulation.name,
-                 run_steps_);
-      SuffusionOutcome cut;
-      cut.sim_time = run_time();
-      cut.steps = model_->dem_steps();
-      return cut;
-    }
   }
-  const bool complete = model_->dem_steps() >= steps_total;
+  if (every_vtk_ && k % every_vtk_ == 0) snapshot();
+  if (opt_.stop_after_steps && run_steps_ >= opt_.stop_after_steps) {
+    fmt::print(stderr, "{}: stopped after {} steps (--stop-after-steps), as if interrupted\n", sc().simulation.name,
+               run_steps_);
+    return false;
+  }
+  return true;
+}
+
+SuffusionOutcome SuffusionRun::finish() {
+  const SpecimenScenario& s = sc();
+  DemEngine& e = *e_;
+  const ParticleStore& P = e.particles;
+  const CouplingOptions& co = model_->options();
+  const RunSpec& run = spec_.run.run;
+  const double dt = e.dt();
+  const bool complete = model_->dem_steps() >= steps_total_;
   const std::size_t logged = eroded_.size();
   erosion_check();
-  if (model_->dem_steps() % every_monitor != 0 || eroded_.size() != logged) monitor();
-  if (!every_vtk || model_->dem_steps() % every_vtk != 0) snapshot();
-  progress.update(run_time(), model_->dem_steps(), "done", true);
+  if (model_->dem_steps() % every_monitor_ != 0 || eroded_.size() != logged) monitor();
+  if (!every_vtk_ || model_->dem_steps() % every_vtk_ != 0) snapshot();
+  progress_->update(run_time(), model_->dem_steps(), "done", true);
 
   // --- summary
   SuffusionOutcome out;
@@ -744,6 +795,61 @@ SuffusionOutcome run_suffusion_scenario(const std::string& toml_text, const std:
   SuffusionRun r(toml_text, source, out_dir, opt);
   return r.run(nullptr);
 }
+
+struct Simulation::Impl {
+  Impl(const std::string& text, const std::string& source, const std::string& out, const SuffusionRunOptions& opt)
+      : run(text, source, out, opt), out_dir(out) {}
+  SuffusionRun run;
+  std::string out_dir;
+  bool finished = false;
+  SuffusionOutcome outcome;
+};
+
+Simulation::Simulation(const std::string& toml_text, const std::string& source, const std::string& out_dir,
+                       const SuffusionRunOptions& opt)
+    : impl_(std::make_unique<Impl>(toml_text, source, out_dir, opt)) {
+  impl_->run.begin(nullptr);
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::step(std::uint64_t n) {
+  if (impl_->finished) throw std::logic_error("Simulation::step: the run is finished");
+  for (std::uint64_t k = 0; k < n; ++k)
+    if (!impl_->run.advance()) break;
+}
+
+void Simulation::run_until(double t) {
+  if (impl_->finished) throw std::logic_error("Simulation::run_until: the run is finished");
+  while (impl_->run.time() < t)
+    if (!impl_->run.advance()) break;
+}
+
+void Simulation::run() {
+  if (impl_->finished) throw std::logic_error("Simulation::run: the run is finished");
+  while (impl_->run.model().dem_steps() < impl_->run.steps_total())
+    if (!impl_->run.advance()) break;
+}
+
+SuffusionOutcome Simulation::finish() {
+  if (!impl_->finished) {
+    impl_->outcome = impl_->run.finish();
+    impl_->finished = true;
+  }
+  return impl_->outcome;
+}
+
+bool Simulation::finished() const { return impl_->finished; }
+double Simulation::time() const { return impl_->run.time(); }
+std::uint64_t Simulation::steps() const { return impl_->run.model().dem_steps(); }
+std::uint64_t Simulation::steps_total() const { return impl_->run.steps_total(); }
+const DemEngine& Simulation::engine() const { return impl_->run.engine(); }
+const CoupledModel& Simulation::model() const { return impl_->run.model(); }
+void Simulation::set_gradient(double i) { impl_->run.set_gradient(i); }
+double Simulation::gradient() const { return impl_->run.gradient(); }
+const std::vector<std::string>& Simulation::monitor_names() { return SuffusionRun::monitor_names(); }
+const std::vector<std::vector<double>>& Simulation::monitor_rows() const { return impl_->run.monitor_rows(); }
+const std::string& Simulation::out_dir() const { return impl_->out_dir; }
 
 SuffusionOutcome restart_suffusion_run(const std::string& checkpoint, const std::string& out_dir,
                                        const SuffusionRunOptions& opt) {

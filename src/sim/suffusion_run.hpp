@@ -8,10 +8,11 @@
 // regions.csv (when regions are set), vtk/, checkpoints/, plots/,
 // specimen/ (the generated specimen and its report), scenario.toml (the
 // scenario as read, for restarts).
-#include <string>
-
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
 
 namespace dfmdem {
 
@@ -38,5 +39,51 @@ SuffusionOutcome run_suffusion_scenario(const std::string& toml_text, const std:
 // `dfmdem run --restart CHECKPOINT --out DIR`.
 SuffusionOutcome restart_suffusion_run(const std::string& checkpoint, const std::string& out_dir,
                                        const SuffusionRunOptions& opt);
+
+class DemEngine;
+class CoupledModel;
+
+// A suffusion run driven step by step (the Python module): the same run as
+// run_suffusion_scenario, cut into steps. The constructor reads the scenario
+// (ScenarioError on bad input, before anything is written), builds the
+// specimen and the model and opens the run directory's outputs.
+//
+//   Simulation sim(text, "my.toml", "runs/x");
+//   sim.run_until(0.01);          // simulated seconds
+//   sim.set_gradient(2.0);        // from now on, instead of the schedule
+//   sim.step(5000);
+//   sim.finish();                 // last row, summary.json, plots
+class Simulation {
+ public:
+  Simulation(const std::string& toml_text, const std::string& source, const std::string& out_dir,
+             const SuffusionRunOptions& opt = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  void step(std::uint64_t n = 1);  // n DEM steps (past the scenario's duration too)
+  void run_until(double t);        // steps until the simulated time reaches t [s]
+  void run();                      // to the scenario's duration
+  // Writes the last monitor row, summary.json and the plots; later calls
+  // return the same outcome and step() refuses.
+  SuffusionOutcome finish();
+  bool finished() const;
+
+  double time() const;               // simulated time [s]
+  std::uint64_t steps() const;       // DEM steps so far
+  std::uint64_t steps_total() const; // the scenario's duration in DEM steps
+  const DemEngine& engine() const;
+  const CoupledModel& model() const;
+  void set_gradient(double i);  // hydraulic gradient [-] from the next fluid step on
+  double gradient() const;
+  // timeseries.csv's columns and the rows written so far (the same values).
+  static const std::vector<std::string>& monitor_names();
+  const std::vector<std::vector<double>>& monitor_rows() const;
+  const std::string& out_dir() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace dfmdem

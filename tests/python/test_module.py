@@ -1,0 +1,82 @@
+"""The Python module (issue 14): views, a Python-driven run against the CLI, errors.
+
+Run by ctest (python.module) with PYTHONPATH=build/python and DFMDEM_CLI set.
+"""
+import os
+import subprocess
+import tomllib
+
+import numpy as np
+import pytest
+
+import dfmdem
+
+SHORT = {"run.duration": "1 ms", "run.plots": False}
+
+
+@pytest.fixture(scope="module")
+def sim(tmp_path_factory):
+    return dfmdem.Simulation(overrides=SHORT, out=tmp_path_factory.mktemp("views"))
+
+
+def test_version_and_default_scenario():
+    assert isinstance(dfmdem.__version__, str) and dfmdem.__version__
+    assert "[simulation]" in dfmdem.default_scenario()
+
+
+def test_views_share_memory_and_reflect_a_step(sim):
+    sim.step(20)  # past the first neighbour-list builds
+    x = sim.positions
+    assert x.dtype == np.float64 and x.ndim == 2 and x.shape[1] == 3 and x.shape[0] == len(sim.radii)
+    assert not x.flags.writeable
+    assert np.shares_memory(x, sim.positions)  # both views of the engine's array, no copy
+    before = np.array(x)
+    sim.step(1)
+    assert np.shares_memory(x, sim.positions), "the step moved the particle array"
+    assert np.array_equal(x, sim.positions)    # the old view shows the new state
+    assert not np.array_equal(x, before)       # ... which moved
+    cells = sim.fluid_cells()
+    assert cells["pressure"].shape == (cells["centroid"].shape[0],)
+    assert np.shares_memory(cells["porosity"], sim.fluid_cells()["porosity"])
+    assert set(np.unique(sim.kinds)) <= {0, 1, 2}
+    c = sim.contacts()
+    assert len(c["id_i"]) == len(c["normal_force"]) and c["normal"].shape[1] == 3
+
+
+def test_gradient_set_between_steps(sim):
+    sim.gradient = 3.5
+    sim.run(until=sim.time + 2.5e-4)
+    assert sim.monitors()["gradient"][-1] == 3.5
+
+
+def columns_without_wall_time(path):
+    with open(path, encoding="utf-8") as f:
+        return [line.rsplit(",", 1)[0] for line in f]
+
+
+def test_python_run_equals_the_cli_bitwise(tmp_path):
+    cli = os.environ["DFMDEM_CLI"]
+    subprocess.run([cli, "run", "--set", 'run.duration="1 ms"', "--set", "run.plots=false",
+                    "--out", str(tmp_path / "cli")], check=True, capture_output=True)
+    s = dfmdem.Simulation(overrides=SHORT, out=tmp_path / "py")
+    s.run()
+    s.finish()
+    a = columns_without_wall_time(tmp_path / "cli" / "timeseries.csv")
+    b = columns_without_wall_time(tmp_path / "py" / "timeseries.csv")
+    assert len(a) > 2 and a == b
+    m = s.monitors()
+    assert len(m["time_s"]) == len(a) - 1  # the header
+    assert m["time_s"][-1] == pytest.approx(1e-3)
+
+
+def test_scenario_as_dict_and_bad_key():
+    d = tomllib.loads(dfmdem.default_scenario())
+    d["run"]["duration"] = "0.1 ms"
+    d["run"]["plots"] = False
+    s = dfmdem.Simulation(scenario=d)
+    s.run()
+    assert s.steps == s.steps_total > 0
+    with pytest.raises(ValueError, match="duration_typo"):
+        dfmdem.Simulation(overrides={"run.duration_typo": "1 ms"})
+    with pytest.raises(ValueError, match="run.duration"):
+        dfmdem.Simulation(overrides={"run.duration": "-1 ms"})
