@@ -160,9 +160,10 @@ void CoupledModel::fluid_update(bool rebuild) {
         if (a > 0) fine_u_[id] = au / a;
         continue;
       }
-      if (c < 0 || !(res.surface[c] > 0)) continue;
+      if (c < 0 || !(res.surface[c] > 0) || (parts && p1 == p0)) continue;  // no cell, or wholly outside the hull
       const double r = fr[k];
-      const double share = 4.0 * std::numbers::pi * r * r / res.surface[c];
+      const double surface = parts ? fb.part_surface[p0] : 4.0 * std::numbers::pi * r * r;
+      const double share = surface / res.surface[c];
       a_by_id_[id] = share * kappa[c];
       b_by_id_[id] = res.inertial[c];
       fine_rest_[id] = share * rest[c];
@@ -184,7 +185,7 @@ void CoupledModel::fluid_update(bool rebuild) {
     u_by_id_[id] = spread && a_by_id_[id] > 0 ? fine_u_[id] : cv.interstitial[c];
     phi_by_id_[id] = std::clamp(phi[c], 1e-3, 1.0);
     if ((opt_.fines_pressure_force || resistance) && !grad.empty()) {
-      if (spread) {  // -V grad p over the cells it overlaps
+      if (resistance && parts) {  // -V grad p over the parts inside the hull
         Vec3 f{};
         for (int q = fb.part_start[k]; q < fb.part_start[k + 1]; ++q) f -= fb.part_volume[q] * grad[fb.part_cell[q]];
         fp_by_id_[id] = f;

@@ -160,18 +160,16 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
       continue;
     }
     // By overlap: the cells reached from the centre's across faces whose
-    // planes the ball crosses, each with its exact part; the parts scaled to
-    // the whole sphere (the part beyond the hull, an inscribed polygon,
-    // stays with the fine; a centre outside the hull books to its cell).
+    // planes the ball crosses, each with its exact part. What lies beyond
+    // the hull is outside the fluid (as for the coarse): a fine leaving
+    // through the outlet takes its volume out of the mesh as it goes, and one
+    // wholly outside (its centre booked to the nearest hull cell) books nothing.
     cells.assign(1, c);
     parts.clear();
-    double vsum = 0, ssum = 0;
     for (std::size_t q = 0; q < cells.size(); ++q) {
       const int cell = cells[q];
       const BallPart part = ball_part(m, cell, x, r);
       parts.push_back(part);
-      vsum += part.volume;
-      ssum += part.surface;
       if (part.volume <= 0 && q > 0) continue;
       const auto& cv = m.cells[cell];
       for (int k = 0; k < 4; ++k) {
@@ -183,14 +181,8 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
         if (std::abs(dot(x - a, nk)) < r * norm(nk) || !(norm(nk) > 0)) cells.push_back(nb);
       }
     }
-    if (!(vsum > 0)) {
-      book(c, v, s);
-      continue;
-    }
-    for (std::size_t q = 0; q < cells.size(); ++q) {
-      if (!(parts[q].volume > 0) && !(parts[q].surface > 0)) continue;
-      book(cells[q], v * parts[q].volume / vsum, ssum > 0 ? s * parts[q].surface / ssum : s * parts[q].volume / vsum);
-    }
+    for (std::size_t q = 0; q < cells.size(); ++q)
+      if (parts[q].volume > 0 || parts[q].surface > 0) book(cells[q], parts[q].volume, parts[q].surface);
   }
   b.part_start.push_back(static_cast<int>(b.part_cell.size()));
   return b;

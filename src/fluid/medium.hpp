@@ -12,9 +12,9 @@ namespace dfmdem::fluid {
 // Fines booked to cells (FluidOptions::fines_booking). By centre: the whole
 // volume (and surface, for the Sauter diameter) of each fine goes to the cell
 // containing its centre. By overlap: each cell the fine's sphere overlaps
-// takes the exact part of its volume and surface inside it (ball_in_tet),
-// scaled to the whole sphere (the part beyond the hull stays with the fine),
-// so a fine crossing a face moves its volume continuously.
+// takes the exact part of its volume and surface inside it (ball_in_tet);
+// the part beyond the hull is outside the fluid. A fine crossing a face (or
+// leaving through the outlet) thus moves its volume continuously.
 struct FinesBooking {
   std::vector<double> volume;   // per cell [m^3]
   std::vector<double> surface;  // per cell [m^2]

@@ -209,15 +209,17 @@ TEST(FluidLocate, FinesBookedByOverlapKeepTheirVolumeAndMoveItContinuously) {
   double booked = 0, total = 0;
   for (double v : all.volume) booked += v;
   for (double r : pk.fine_r) total += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  EXPECT_NEAR(booked / total, 1.0, 1e-12);
+  // All of it but the slivers of fines pressed into the box walls (their
+  // contact overlaps lie outside the fluid): 6e-11 of the fines' volume.
+  EXPECT_NEAR(booked / total, 1.0, 1e-9);
+  EXPECT_LT(booked, total);
   // Against brute force: every cell's exact part (ball_in_tet) of every fine
-  // whose sphere meets the cell's bounding box, scaled to V_fine.
+  // whose sphere meets the cell's bounding box.
   std::vector<double> brute(m.cell_count(), 0.0);
   for (std::size_t i = 0; i < pk.fine_x.size(); ++i) {
     const Vec3& x = pk.fine_x[i];
     const double ri = pk.fine_r[i];
     std::vector<std::pair<int, double>> parts;
-    double sum = 0;
     for (int c = 0; c < m.cell_count(); ++c) {
       const auto& cv = m.cells[c];
       bool near = true;
@@ -231,10 +233,9 @@ TEST(FluidLocate, FinesBookedByOverlapKeepTheirVolumeAndMoveItContinuously) {
       }
       if (!near) continue;
       const double part = ball_in_tet(x, ri, m.x[cv[0]], m.x[cv[1]], m.x[cv[2]], m.x[cv[3]]).volume;
-      if (part > 0) parts.emplace_back(c, part), sum += part;
+      if (part > 0) parts.emplace_back(c, part);
     }
-    const double vi = 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
-    for (const auto& [c, part] : parts) brute[c] += vi * part / sum;
+    for (const auto& [c, part] : parts) brute[c] += part;
   }
   double worst = 0;
   for (int c = 0; c < m.cell_count(); ++c) worst = std::max(worst, std::abs(all.volume[c] - brute[c]));
