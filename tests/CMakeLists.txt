@@ -108,3 +108,25 @@ add_test(NAME python.module
   COMMAND ${DFMDEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
 set_tests_properties(python.module PROPERTIES LABELS unit
   ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DFMDEM_CLI=$<TARGET_FILE:dfmdem_cli>")
+
+# The examples (examples/NN_name/), each in a short form.
+set(EX ${PROJECT_SOURCE_DIR}/examples)
+set(EX_RUNS ${CMAKE_CURRENT_BINARY_DIR}/example_runs)
+add_test(NAME example.01_dem_settling
+  COMMAND $<TARGET_FILE:dfmdem_cli> run ${EX}/01_dem_settling/scenario.toml --set "run.duration=\"2 ms\""
+    --set run.plots=false --out ${EX_RUNS}/01)
+add_test(NAME example.02_seepage_column
+  COMMAND $<TARGET_FILE:dfmdem_cli> run ${EX}/02_seepage_column/scenario.toml --out ${EX_RUNS}/02)
+add_test(NAME example.03_short_suffusion
+  COMMAND $<TARGET_FILE:dfmdem_cli> run ${EX}/03_short_suffusion/scenario.toml --set "run.duration=\"3 ms\""
+    --set run.plots=false --out ${EX_RUNS}/03)
+set_tests_properties(example.03_short_suffusion PROPERTIES FIXTURES_SETUP example_03_run)
+add_test(NAME example.04_python_gradient
+  COMMAND ${DFMDEM_PYTHON} ${EX}/04_python_gradient/run.py --duration "2.5 ms" --out ${EX_RUNS}/04)
+set_tests_properties(example.04_python_gradient PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+  PASS_REGULAR_EXPRESSION "monitor rows; final i = [0-9]")
+add_test(NAME example.05_read_a_run COMMAND ${DFMDEM_PYTHON} ${EX}/05_read_a_run/read_run.py ${EX_RUNS}/03)
+set_tests_properties(example.05_read_a_run PROPERTIES FIXTURES_REQUIRED example_03_run
+  PASS_REGULAR_EXPRESSION "flow phase \\([0-9]+ rows")
+set_tests_properties(example.01_dem_settling example.02_seepage_column example.03_short_suffusion
+  example.04_python_gradient example.05_read_a_run PROPERTIES LABELS unit)

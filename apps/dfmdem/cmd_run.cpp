@@ -62,9 +62,14 @@ int run_command(const std::string& scenario, const std::string& out, const std::
       run_suffusion_scenario(apply_overrides(scenario_text(scenario), source, overrides), source, out, so);
       return kExitOk;
     }
-    if (!overrides.empty()) throw ScenarioError("--set is implemented for kind = \"suffusion\" runs only");
-    if (kind == "seepage") return run_seepage_scenario(scenario, out);
-    ScenarioReader r = open_scenario(scenario);
+    if (kind == "seepage") {
+      if (!overrides.empty()) throw ScenarioError("--set is implemented for kind = \"suffusion\" and \"dem\" runs");
+      return run_seepage_scenario(scenario, out);
+    }
+    ScenarioReader r = overrides.empty()
+                           ? open_scenario(scenario)
+                           : ScenarioReader::from_string(apply_overrides(scenario_text(scenario), source, overrides),
+                                                         source);
     run_dem_scenario(r, out, plot_script());
     return kExitOk;
   } catch (const ScenarioError& e) {
