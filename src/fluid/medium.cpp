@@ -247,7 +247,14 @@ Medium compute_medium(const TetMesh& m, const CellGeometry& cg, const FinesBooki
       if (vs > 0 && ss > 0) d = std::min(6.0 * vs / ss, d_max > 0 ? d_max : 6.0 * vs / ss);
     }
     md.grain_diameter[c] = d;
-    const double phi_kc = std::min(phi, o.porosity_max_kc);
+    // Kozeny-Carman's porosity: the cell's, or (KcPorosity::CoarsePores) that
+    // of the space between the coarse, filled by the fines.
+    double phi_k = phi;
+    if (o.kc_porosity == KcPorosity::CoarsePores) {
+      const double vc = vt - cg.solid_volume[c];  // the coarse pore space
+      phi_k = vc > 0 ? std::max(vp, floor) / std::max(vc, floor) : o.porosity_min;
+    }
+    const double phi_kc = std::min(phi_k, o.porosity_max_kc);
     // Mehta & Hawley's wall factor: the solid surface that d and phi_kc
     // imply, 6 (1 - phi_kc) V / d, plus the wall's area.
     double wall_factor = 1.0;

@@ -20,6 +20,10 @@ FluidOptions fluid_preset(std::string_view model) {
     o.flow_law = FlowLaw::Darcy;  // the thesis' linear law
     o.wall_surface = false;       // the thesis' walls: the virtual radius
     o.fines_booking = FinesBookingRule::Centre;  // rho = M / (V_tet - V_coarse - V_fine), fines by centre
+    // With its open face areas, the porosity of the fines between the coarse
+    // (with the cell's, K is 0.095-0.14x Kozeny-Carman with the fines diameter
+    // on the shared packings: the coarse solid counted in the area and in phi).
+    o.kc_porosity = KcPorosity::CoarsePores;
     return o;
   }
   throw std::invalid_argument("fluid model '" + std::string(model) + "' is not one of \"dfmdem\", \"thesis\"");

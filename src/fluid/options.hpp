@@ -16,6 +16,8 @@ enum class FaceDistance { Centroids, Normal };
 // inertial term (Forchheimer; the dfmdem model): -grad p = (mu/K) q (1 + beta_F |q|),
 // beta_F = B K / mu, B = 1.75 rho_f (1 - phi) / (phi^3 d) (docs/theory/fluid.md §3).
 enum class FlowLaw { Darcy, Forchheimer };
+// The porosity Kozeny-Carman takes (medium.cpp, compute_medium).
+enum class KcPorosity { Cell, CoarsePores };
 // How a fine's volume is booked to the cells (medium.hpp, book_fines).
 enum class FinesBookingRule { Centre, Overlap };  // L_f: centroid distance, or its projection on the face normal
 // Auto: Eigen's SimplicialLDLT (AMD) below 20,000 unknowns, CHOLMOD above
@@ -46,6 +48,11 @@ struct FluidOptions {
   bool wall_surface = true;
   double fines_diameter = 0.0;               // mean fines diameter [m] (FinesMean; also the Sauter fallback)
   FaceArea face_area = FaceArea::Full;
+  // Kozeny-Carman's porosity: the cell's (V_pore / V_tet), or that of the
+  // coarse pore space (V_pore / (V_tet - V_coarse), the fines' packing). With
+  // open face areas the coarse solid already narrows each face; the cell's
+  // porosity would count it twice (the thesis preset takes CoarsePores).
+  KcPorosity kc_porosity = KcPorosity::Cell;
   double open_area_min_fraction = 0.02;      // open area floor, fraction of the triangle area
   FaceDistance face_distance = FaceDistance::Centroids;
   FlowLaw flow_law = FlowLaw::Forchheimer;

@@ -41,6 +41,13 @@ void read_fluid(Section f, const SpecimenScenario& sc, FluidRunSpec& out) {
   o.force = force == "plain" ? fluid::ForceModel::Plain
             : force == "gradient" ? fluid::ForceModel::Gradient
                                   : fluid::ForceModel::Linear;
+  o.kc_porosity = f.choice("kc_porosity", o.kc_porosity == fluid::KcPorosity::Cell ? "cell" : "coarse_pores",
+                           {"cell", "coarse_pores"},
+                           "porosity in Kozeny-Carman: the cell's, or that of the space between the coarse (the "
+                           "fines' packing; the thesis preset, whose open face areas already take the coarse out)") ==
+                          "cell"
+                      ? fluid::KcPorosity::Cell
+                      : fluid::KcPorosity::CoarsePores;
   o.porosity_min = f.number("porosity_min", o.porosity_min, "-", 1e-4, 0.5, "porosity floor of a cell");
   o.porosity_max_kc = f.number("porosity_max_kc", o.porosity_max_kc, "-", 0.3, 0.99,
                                "Kozeny-Carman is evaluated at min(phi, this) (it diverges at phi -> 1)");

@@ -70,22 +70,31 @@ TEST_P(FluidPermeability, V11DefaultWithinKozenyCarmanBand) {
   thesis.virtual_radius_factor = 0.0;  // only the thesis' d_m and face areas
   const PermeabilityResult t0 = measure(GetParam(), thesis);
   thesis.face_area = FaceArea::Full;  // only the thesis' d_m
+  thesis.kc_porosity = KcPorosity::Cell;
   const PermeabilityResult tf = measure(GetParam(), thesis);
+  FluidOptions literal = fluid_preset("thesis");  // open areas with the cells' porosity
+  literal.kc_porosity = KcPorosity::Cell;
+  const PermeabilityResult tl = measure(GetParam(), literal);
   std::printf("%s: %d cells (%d clipped, %d floored); K = %.3e m^2, KC = %.3e m^2, ratio %.3f, with the walls "
               "(Mehta-Hawley) %.3e m^2, ratio %.3f (dfmdem)\n"
               "  thesis preset K = %.3e m^2 = %.3f x KC with the fines diameter (%.3e m^2); without the virtual "
-              "solid %.3f x; and with full face areas %.3f x\n",
+              "solid %.3f x; the fines diameter alone (full areas, cell porosity) %.3f x; open areas with the "
+              "cells' porosity %.3f x\n",
               GetParam(), d.cells, d.clipped, d.floored, d.k_macro, d.k_kc, d.k_macro / d.k_kc, d.k_mh,
               d.k_macro / d.k_mh, t.k_macro, t.k_macro / t.k_kc_fines, t.k_kc_fines, t0.k_macro / t0.k_kc_fines,
-              tf.k_macro / tf.k_kc_fines);
+              tf.k_macro / tf.k_kc_fines, tl.k_macro / tl.k_kc_fines);
   // The dfmdem model: Kozeny-Carman of the sample with its walls' surface.
   EXPECT_GE(d.k_macro / d.k_mh, 0.6);
   EXPECT_LE(d.k_macro / d.k_mh, 1.5);
   // The thesis' choices (fines diameter everywhere, open areas) are far lower.
   EXPECT_LT(t.k_macro, 0.2 * d.k_macro);
-  // It flows (no cell at the inlet/outlet floored by its virtual solid; the
-  // open face areas take 3.5x, the virtual solid 1.6-2.5x off) ...
-  EXPECT_GT(t.k_macro / t.k_kc_fines, 0.05);
+  // The thesis model: Kozeny-Carman with its d_m (issue 12), its open areas
+  // with the porosity of the fines between the coarse (ch3 1.33x, large
+  // 1.97x; with the cells' porosity the coarse solid counts twice: 0.095x
+  // and 0.14x) ...
+  EXPECT_GE(t.k_macro / t.k_kc_fines, 0.5);
+  EXPECT_LE(t.k_macro / t.k_kc_fines, 2.0);
+  EXPECT_LT(tl.k_macro / tl.k_kc_fines, 0.2);
   // ... and its fines diameter alone gives Kozeny-Carman with that diameter.
   EXPECT_GE(tf.k_macro / tf.k_kc_fines, 0.5);
   EXPECT_LE(tf.k_macro / tf.k_kc_fines, 2.0);
