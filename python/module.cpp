@@ -142,6 +142,35 @@ PYBIND11_MODULE(_core, m) {
            },
            "The touching contacts (copies): particle ids (id_j < 0: wall -1 - index), normal force [N], overlap "
            "[m], unit normal from i to j, tangential force on j [N].")
+      .def("eroded",
+           [](const Simulation& s) {
+             const auto& e = s.eroded();
+             const auto n = static_cast<py::ssize_t>(e.size());
+             py::array_t<std::int64_t> id(n);
+             py::array_t<double> time(n), diameter(n), mass(n), x0({n, py::ssize_t{3}});
+             py::array_t<std::uint8_t> kind(n);
+             for (py::ssize_t k = 0; k < n; ++k) {
+               const ErodedRecord& r = e[static_cast<std::size_t>(k)];
+               id.mutable_at(k) = r.id;
+               time.mutable_at(k) = r.time;
+               diameter.mutable_at(k) = r.diameter;
+               mass.mutable_at(k) = r.mass;
+               x0.mutable_at(k, 0) = r.x0.x;
+               x0.mutable_at(k, 1) = r.x0.y;
+               x0.mutable_at(k, 2) = r.x0.z;
+               kind.mutable_at(k) = static_cast<std::uint8_t>(r.kind);
+             }
+             py::dict d;
+             d["id"] = id;
+             d["time"] = time;
+             d["diameter"] = diameter;
+             d["mass"] = mass;
+             d["x0"] = x0;
+             d["kind"] = kind;
+             return d;
+           },
+           "The particles that left so far (eroded.csv's rows, copies): id, time [s], diameter [m], mass [kg], "
+           "initial position x0 [m], kind (0 coarse, 1 fine, 2 boundary).")
       .def("monitors",
            [](const Simulation& s) {
              const auto& names = Simulation::monitor_names();

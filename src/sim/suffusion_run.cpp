@@ -49,12 +49,6 @@ const std::vector<std::string> kColumns = {
     "fluid_force_coarse_N", "fluid_force_fines_N", "seepage_force_N", "flow_iterations", "mesh_cells", "mesh_rebuilds",
     "mesh_clipped_cells", "mesh_floored_cells", "transfer_mass_change_kg", "mass_balance_error", "wall_s"};
 
-struct ErodedRecord {
-  std::int64_t id;
-  double time, diameter, mass;
-  Vec3 x0;
-  Kind kind;
-};
 
 
 // The engine of a run: scenario materials per grading class + walls (+ the
@@ -109,6 +103,7 @@ class SuffusionRun {
   double gradient() const { return gradient_at(run_time()); }
   const std::vector<std::vector<double>>& monitor_rows() const { return monitor_rows_; }
   static const std::vector<std::string>& monitor_names();
+  const std::vector<ErodedRecord>& eroded() const { return eroded_; }
 
  private:
   static constexpr int kSeries = 4;
@@ -849,6 +844,7 @@ void Simulation::set_gradient(double i) { impl_->run.set_gradient(i); }
 double Simulation::gradient() const { return impl_->run.gradient(); }
 const std::vector<std::string>& Simulation::monitor_names() { return SuffusionRun::monitor_names(); }
 const std::vector<std::vector<double>>& Simulation::monitor_rows() const { return impl_->run.monitor_rows(); }
+const std::vector<ErodedRecord>& Simulation::eroded() const { return impl_->run.eroded(); }
 const std::string& Simulation::out_dir() const { return impl_->out_dir; }
 
 SuffusionOutcome restart_suffusion_run(const std::string& checkpoint, const std::string& out_dir,

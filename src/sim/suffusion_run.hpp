@@ -14,6 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "core/kind.hpp"
+#include "core/vec3.hpp"
+
 namespace dfmdem {
 
 struct SuffusionOutcome {
@@ -21,6 +24,15 @@ struct SuffusionOutcome {
   std::uint64_t steps = 0;
   double eroded_mass = 0, m_e_fines = 0, m_e_total = 0;
   std::size_t eroded = 0, coarse_escaped = 0;
+};
+
+// A particle that left the specimen (eroded.csv's row): fines through the
+// outlet plate, or anything that escaped the container.
+struct ErodedRecord {
+  std::int64_t id;
+  double time, diameter, mass;  // [s], [m], [kg]
+  Vec3 x0;                      // its position at t = 0 [m]
+  Kind kind;
 };
 
 struct SuffusionRunOptions {
@@ -79,6 +91,7 @@ class Simulation {
   // timeseries.csv's columns and the rows written so far (the same values).
   static const std::vector<std::string>& monitor_names();
   const std::vector<std::vector<double>>& monitor_rows() const;
+  const std::vector<ErodedRecord>& eroded() const;  // in order of removal
   const std::string& out_dir() const;
 
  private:

@@ -66,6 +66,10 @@ def test_python_run_equals_the_cli_bitwise(tmp_path):
     assert len(a) > 2 and a == b
     m = s.monitors()
     assert len(m["time_s"]) == len(a) - 1  # the header
+    e = s.eroded()
+    with open(tmp_path / "py" / "eroded.csv", encoding="utf-8") as f:
+        assert len(e["id"]) == sum(1 for _ in f) - 1
+    assert e["x0"].shape == (len(e["id"]), 3)
     assert m["time_s"][-1] == pytest.approx(1e-3)
 
 
