@@ -164,22 +164,43 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
     // the hull is outside the fluid (as for the coarse): a fine leaving
     // through the outlet takes its volume out of the mesh as it goes, and one
     // wholly outside (its centre booked to the nearest hull cell) books nothing.
+    // The centre's own part comes last: where the ball reaches no hull face
+    // of the cells it meets, it lies wholly inside, and the centre's cell
+    // holds the rest of it (this saves the dearest evaluation: the centre's
+    // cell is where most crossed planes meet).
     cells.assign(1, c);
-    parts.clear();
+    parts.assign(1, BallPart{});
+    bool reaches_hull = false;
     for (std::size_t q = 0; q < cells.size(); ++q) {
       const int cell = cells[q];
-      const BallPart part = ball_part(m, cell, x, r);
-      parts.push_back(part);
-      if (part.volume <= 0 && q > 0) continue;
+      if (q > 0) {
+        parts.push_back(ball_part(m, cell, x, r));
+        if (parts.back().volume <= 0) continue;
+      }
       const auto& cv = m.cells[cell];
       for (int k = 0; k < 4; ++k) {
         const int nb = m.neighbour[cell][k];
-        if (nb < 0 || std::find(cells.begin(), cells.end(), nb) != cells.end()) continue;
+        if (nb >= 0 && std::find(cells.begin(), cells.end(), nb) != cells.end()) continue;
         const auto loc = face_locals(k);
         const Vec3& a = m.x[cv[loc[0]]];
         const Vec3 nk = cross(m.x[cv[loc[1]]] - a, m.x[cv[loc[2]]] - a);
-        if (std::abs(dot(x - a, nk)) < r * norm(nk) || !(norm(nk) > 0)) cells.push_back(nb);
+        if (!(std::abs(dot(x - a, nk)) < r * norm(nk)) && norm(nk) > 0) continue;
+        if (nb >= 0)
+          cells.push_back(nb);
+        else
+          reaches_hull = true;
       }
+    }
+    if (reaches_hull) {
+      parts[0] = ball_part(m, c, x, r);
+    } else {
+      parts[0] = {v, s};
+      for (std::size_t q = 1; q < parts.size(); ++q) {
+        parts[0].volume -= parts[q].volume;
+        parts[0].surface -= parts[q].surface;
+      }
+      parts[0].volume = std::max(parts[0].volume, 0.0);
+      parts[0].surface = std::max(parts[0].surface, 0.0);
     }
     for (std::size_t q = 0; q < cells.size(); ++q)
       if (parts[q].volume > 0 || parts[q].surface > 0) book(cells[q], parts[q].volume, parts[q].surface);
