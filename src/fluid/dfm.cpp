@@ -68,8 +68,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     bool virtual_moved = false;
     for (int v = mesh_.particle_vertices; v < mesh_.vertex_count() && !virtual_moved; ++v)
       virtual_moved = !(fresh.x[v] == mesh_.x[v]) || fresh.radius[v] != mesh_.radius[v];
-    std::vector<double> vp_moved, vc_moved;
-    bool fines_shift_coarse_only = false;  // vp_moved without the fines: shift by the coarse pores' change
+    std::vector<double> vp_moved, vc_moved;  // vp_moved empty: the coarse pores' shift stands for the whole
     kept_hints = fine_hint_;  // the fines walk from their cells of the last step
     if (virtual_moved && vp_previous_.size() == static_cast<std::size_t>(mesh_.cell_count())) {
       // Pore volumes only (no faces, no network): the cells' solids and fines.
@@ -86,19 +85,16 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
         std::vector<int> hints = kept_hints;
         const FinesBooking fb = book_fines(mesh_, fx, fr, hints, FinesBookingRule::Centre);
         vp_moved = compute_medium(mesh_, cg, &fb, setup_.options).pore_volume;
-      } else {
-        vp_moved = vc_moved;
-        fines_shift_coarse_only = true;
       }
     }
     t0 = std::chrono::steady_clock::now();
     keep_topology(std::move(fresh));
     timings_.geometry += seconds_since(t0);
     refresh_medium(fx, fr, true, true);
-    if (!vp_moved.empty()) {
+    if (!vc_moved.empty()) {
       const std::vector<double> vc_now = coarse_pore_volume();
-      for (std::size_t c = 0; c < vp_moved.size(); ++c) {
-        vp_previous_[c] += fines_shift_coarse_only ? vc_now[c] - vc_moved[c] : medium_.pore_volume[c] - vp_moved[c];
+      for (std::size_t c = 0; c < vc_moved.size(); ++c) {
+        vp_previous_[c] += vp_moved.empty() ? vc_now[c] - vc_moved[c] : medium_.pore_volume[c] - vp_moved[c];
         if (c < vc_previous_.size()) vc_previous_[c] += vc_now[c] - vc_moved[c];
       }
     }

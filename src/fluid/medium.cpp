@@ -9,7 +9,6 @@
 
 #include "fluid/locate.hpp"
 #include "fluid/sphere_tet.hpp"
-#include "fluid/sphere_tet.hpp"
 
 namespace dfmdem::fluid {
 
@@ -21,9 +20,6 @@ namespace {
 // follow (the S3 specimen blew apart within 0.5 ms of settling; with the
 // bound 2 it settles as without the wall surface).
 constexpr double kMaxWallFactor = 2.0;
-}  // namespace
-
-namespace {
 
 struct BallPart {
   double volume = 0, surface = 0;

@@ -177,13 +177,20 @@ TEST(FluidLocate, FineWalkedThroughManyCellsAlwaysFound) {
   EXPECT_GT(changes, 100);  // it really crossed many cells
 }
 
-TEST(FluidLocate, FinesBookedByCentre) {
-  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+namespace {
+// The coarse mesh of the ch3 packing in its box.
+TetMesh ch3_coarse_mesh(const fluid_test::SplitPacking& pk) {
   MeshInput in;
   in.centres = &pk.coarse_x;
   in.radii = &pk.coarse_r;
   in.container = pk.box;
-  const TetMesh m = triangulate(in);
+  return triangulate(in);
+}
+}  // namespace
+
+TEST(FluidLocate, FinesBookedByCentre) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  const TetMesh m = ch3_coarse_mesh(pk);
   std::vector<int> hint;
   const FinesBooking b = book_fines(m, pk.fine_x, pk.fine_r, hint);
   EXPECT_EQ(b.outside, 0);
@@ -199,11 +206,7 @@ TEST(FluidLocate, FinesBookedByCentre) {
 
 TEST(FluidLocate, FinesBookedByOverlapKeepTheirVolumeAndMoveItContinuously) {
   const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
-  MeshInput in;
-  in.centres = &pk.coarse_x;
-  in.radii = &pk.coarse_r;
-  in.container = pk.box;
-  const TetMesh m = triangulate(in);
+  const TetMesh m = ch3_coarse_mesh(pk);
   std::vector<int> hint;
   const FinesBooking all = book_fines(m, pk.fine_x, pk.fine_r, hint, FinesBookingRule::Overlap);
   double booked = 0, total = 0;
