@@ -3,6 +3,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+set(DFMDEM_TEST_TMP ${PROJECT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${DFMDEM_TEST_TMP})
+
 function(dfmdem_test_folder folder label)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(NOT srcs)
@@ -16,7 +19,10 @@ function(dfmdem_test_folder folder label)
     DFMDEM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     DFMDEM_CLI="$<TARGET_FILE:dfmdem_cli>"
     DFMDEM_PYTHON="${DFMDEM_PYTHON}")
-  gtest_discover_tests(${target} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # Scratch files in this build's own temporary folder: test runs of two
+  # checkouts at once (or CI beside a developer) must not share /tmp paths.
+  gtest_discover_tests(${target} PROPERTIES LABELS ${label} ENVIRONMENT "TMPDIR=${DFMDEM_TEST_TMP}"
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 dfmdem_test_folder(dem unit)

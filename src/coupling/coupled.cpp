@@ -57,13 +57,29 @@ void CoupledModel::fluid_update(bool rebuild) {
   } else {
     dfm_.move(vx, fx, fr);
   }
+  const bool resistance = opt_.drag == DragModel::Resistance;
+  const fluid::TetMesh& m = dfm_.mesh();
+  const int nc = m.cell_count();
+  const fluid::FinesBooking& fb = dfm_.fines();
+  const bool parts = fb.part_start.size() == fines.size() + 1;
+  const std::vector<int>& cell = dfm_.fine_cells();
+  // Each fine's parts as (cell, wetted surface) pairs: its booked parts, or
+  // its whole surface in its centre's cell.
+  const auto for_parts = [&](std::size_t k, auto&& fn) {
+    if (parts) {
+      for (int q = fb.part_start[k]; q < fb.part_start[k + 1]; ++q) fn(fb.part_cell[q], fb.part_surface[q]);
+    } else if (cell[k] >= 0) {
+      fn(cell[k], 4.0 * std::numbers::pi * fr[k] * fr[k]);
+    }
+  };
+  // The cells' resistance (the medium's; the solve leaves it unchanged).
+  const fluid::DfmFluid::Resistance res = resistance ? dfm_.resistance() : fluid::DfmFluid::Resistance{};
   const double dt_f = opt_.fluid_every * dem_.dt();
   stats_.last_solve = dfm_.solve(bc_, dt_f);
   stats_.flow_iterations += stats_.last_solve.flow_iterations;
   stats_.flow_iterations_max = std::max(stats_.flow_iterations_max, stats_.last_solve.flow_iterations);
   cv_ = dfm_.velocities(bc_);
   const fluid::CellVelocities& cv = cv_;
-  const bool resistance = opt_.drag == DragModel::Resistance;
   const bool need_grad = resistance || opt_.fines_pressure_force || dfm_.setup().options.force != fluid::ForceModel::Plain;
   const std::vector<Vec3> grad = need_grad ? dfm_.cell_gradients(bc_) : std::vector<Vec3>{};
   std::vector<Vec3> by_cell;
@@ -74,32 +90,75 @@ void CoupledModel::fluid_update(bool rebuild) {
   phi_by_id_.assign(nid, 1.0);
   a_by_id_.assign(resistance ? nid : 0, 0.0);
   b_by_id_.assign(resistance ? nid : 0, 0.0);
-  const std::vector<int>& cell = dfm_.fine_cells();
   const std::vector<double>& phi = dfm_.medium().porosity;
   if (resistance) {
     // One momentum exchange (docs/theory/coupling.md): each solid takes its
-    // wetted-surface share of its cell's resistance, at its own velocity
-    // relative to the cell's water. The coarse part is held for the fluid step.
-    // Per cell: the exchange D_c the network realizes (DfmFluid::drag_exchange),
-    // split into a part along the cell's water velocity v, kappa (1 + b |v|) v,
-    // that each grain feels at its own relative velocity w instead of v, and
-    // the rest E_c, shared as it is: grains at rest receive exactly D_c.
-    const fluid::DfmFluid::Resistance res = dfm_.resistance();
+    // wetted-surface share s_k of its cell's resistance at its own velocity
+    // relative to the cell's water, w_k = v - V_k. Per cell, the exchange
+    // D_c the network realizes (DfmFluid::drag_exchange) is written as
+    // kappa W + E with W = sum_k s_k (1 + b |w_k|) w_k / sum_k s_k over the
+    // cell's grains at their velocities now, kappa its projection on D_c and
+    // E the rest, shared as it is: at this moment the grains receive exactly
+    // D_c (whatever they move), and between fluid steps each grain's part
+    // kappa s_k (1 + b |w_k|) w_k follows its own velocity. Grains at rest
+    // give W = (1 + b |v|) v, the cell's own law.
     const std::vector<Vec3> D = dfm_.drag_exchange(bc_, grad, by_cell);
-    const fluid::TetMesh& m = dfm_.mesh();
-    const int nc = m.cell_count();
+    const auto& vs = dfm_.cells().vertex_surface;
+    std::vector<Vec3> W(nc);
+    std::vector<double> S(nc, 0.0), S_coarse(nc, 0.0);
+    const auto add = [&](int c, double surface, const Vec3& velocity, bool is_coarse) {
+      if (!(surface > 0) || !(res.surface[c] > 0)) return;
+      const double share = surface / res.surface[c];
+      const Vec3 w = cv.interstitial[c] - velocity;
+      W[c] += (share * (1.0 + res.inertial[c] * norm(w))) * w;
+      S[c] += share;
+      if (is_coarse) S_coarse[c] += share;
+    };
+    for (int c = 0; c < nc; ++c)
+      for (int k = 0; k < 4; ++k) {
+        const int v = m.cells[c][k];
+        if (v < m.particle_vertices) add(c, vs[c][k], P.v[coarse[v].second], true);
+      }
+    for (const auto& f : dfm_.cells().foreign)
+      if (f.vertex < m.particle_vertices) add(f.cell, f.surface, P.v[coarse[f.vertex].second], true);
+    for (std::size_t k = 0; k < fines.size(); ++k) {
+      const Vec3& vk = P.v[fines[k].second];
+      for_parts(k, [&](int c, double surface) { add(c, surface, vk, false); });
+    }
+    // kappa_c = lambda_c k_c (k_c = res.linear, the cell's Kozeny-Carman or
+    // Ergun coefficient), lambda_c the least-squares ratio of the exchange to
+    // the law over the cell and its face neighbours,
+    //   lambda_c = max(0, sum D . W) / sum k |W|^2.
+    // Cell by cell, D_c scatters about the law (the pressure force on the
+    // coarse sectors of a cell may exceed the drop across it) and a
+    // projection clamped at zero overstated kappa: on ch3 the fines' part
+    // was 3.5x their net force, held back by an opposite rest.
+    std::vector<double> num(nc, 0.0), den(nc, 0.0);
+    for (int c = 0; c < nc; ++c) {
+      num[c] = dot(D[c], W[c]);
+      den[c] = res.linear[c] * dot(W[c], W[c]);
+    }
     std::vector<double> kappa(nc);
     std::vector<Vec3> rest(nc);
     for (int c = 0; c < nc; ++c) {
-      const Vec3& v = cv.interstitial[c];
-      const double sp = norm(v), b = res.inertial[c];
+      double sn = num[c], sd = den[c];
+      for (int i = 0; i < 4; ++i)
+        if (const int nb = m.neighbour[c][i]; nb >= 0) {
+          sn += num[nb];
+          sd += den[nb];
+        }
       // Still water: the Kozeny-Carman/Ergun coefficient of the cell itself.
-      double k = res.linear[c];
-      if (sp > 0) k = std::clamp(dot(D[c], v) / ((1.0 + b * sp) * sp * sp), 0.0, kMaxResistanceRatio * res.linear[c]);
-      kappa[c] = k;
-      rest[c] = D[c] - (k * (1.0 + b * sp)) * v;
+      const double lambda = sd > 0 ? std::clamp(sn / sd, 0.0, kMaxResistanceRatio) : 1.0;
+      kappa[c] = lambda * res.linear[c];
+      // What the grains' velocity-dependent parts leave of S_c D_c (the
+      // share of the cell's solid surface that belongs to grains): held for
+      // the fluid step and given to the cell's coarse grains, the skeleton
+      // whose shape makes the pressure field scatter; to its fines only
+      // where no grain of the skeleton touches the cell. A drifting fine
+      // thus feels its relative velocity alone and moves with the water
+      // when nothing else acts on it.
+      rest[c] = S[c] * D[c] - kappa[c] * W[c];
     }
-    const auto& vs = dfm_.cells().vertex_surface;
     // A coarse grain spans many cells: its velocity-dependent part,
     // sum_c s_c kappa_c (1 + b_c |w_c|) (v_c - v), is linearized about its
     // velocity now into A (U - v), A = sum_c s_c kappa_c (1 + b_c |w_c|),
@@ -118,7 +177,7 @@ void CoupledModel::fluid_update(bool rebuild) {
       const double a = share * kappa[c] * (1.0 + res.inertial[c] * norm(w));
       a_coarse[v] += a;
       au_coarse[v] += a * cv.interstitial[c];
-      fp[v] += share * rest[c];
+      if (S_coarse[c] > 0) fp[v] += (share / S_coarse[c]) * rest[c];
     };
     for (int c = 0; c < nc; ++c)
       for (int k = 0; k < 4; ++k) take(c, m.cells[c][k], vs[c][k]);  // the cell's own vertex spheres
@@ -133,8 +192,6 @@ void CoupledModel::fluid_update(bool rebuild) {
     // (fluid::FinesBooking), so that the shares of every cell's solids add
     // up to one. Within one cell its inertial factor is evaluated at every
     // DEM step (b); across several, as for the coarse, at its velocity now.
-    const fluid::FinesBooking& fb = dfm_.fines();
-    const bool parts = fb.part_start.size() == fines.size() + 1;
     fine_rest_.assign(nid, Vec3{});
     fine_u_.assign(nid, Vec3{});
     for (std::size_t k = 0; k < fines.size(); ++k) {
@@ -152,7 +209,7 @@ void CoupledModel::fluid_update(bool rebuild) {
           const double aq = share * kappa[cq] * (1.0 + res.inertial[cq] * norm(cv.interstitial[cq] - vk));
           a += aq;
           au += aq * cv.interstitial[cq];
-          fr_rest += share * rest[cq];
+          if (!(S_coarse[cq] > 0) && S[cq] > 0) fr_rest += (share / S[cq]) * rest[cq];
         }
         a_by_id_[id] = a;
         b_by_id_[id] = 0.0;
@@ -166,7 +223,7 @@ void CoupledModel::fluid_update(bool rebuild) {
       const double share = surface / res.surface[c];
       a_by_id_[id] = share * kappa[c];
       b_by_id_[id] = res.inertial[c];
-      fine_rest_[id] = share * rest[c];
+      if (!(S_coarse[c] > 0) && S[c] > 0) fine_rest_[id] = (share / S[c]) * rest[c];
     }
   }
   Vec3 fc{};
@@ -175,8 +232,6 @@ void CoupledModel::fluid_update(bool rebuild) {
     fc += fp[k];
   }
   stats_.force_coarse = fc;
-  const fluid::FinesBooking& fb = dfm_.fines();
-  const bool parts = fb.part_start.size() == fines.size() + 1;
   for (std::size_t k = 0; k < fines.size(); ++k) {
     const int c = cell[k];
     if (c < 0) continue;

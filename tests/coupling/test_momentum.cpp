@@ -35,6 +35,31 @@ TEST_P(MomentumBalance, FluidForceOnAFixedBedEqualsTheSeepageForce) {
   }
 }
 
+// Fines drifting along the flow (held at a third of the water's mean
+// interstitial speed) feel the water at their relative velocity; the rest of
+// each cell's exchange goes to its skeleton, so the grains together still
+// receive what the water loses, and the drifting fines less than held ones
+// (about in proportion to their relative velocity).
+TEST(MomentumBalance, DriftingFinesTakeLessAndTheForcesStillBalance) {
+  const Case c{"packing-ch3.txt", Vec3{0.01, 0.01, 0.02}};
+  for (double i : {1.0, 50.0}) {
+    const Balance held = fixed_bed(c.packing, c.box, DragModel::Resistance, true, i);
+    const double area = c.box.x * c.box.y, porosity = 0.4137;  // the packing's
+    const double v_water = held.outflow / area / porosity;
+    const Balance drift = fixed_bed(c.packing, c.box, DragModel::Resistance, true, i, v_water / 3.0);
+    std::printf("i = %g: held fines: forces %.5f dp A (fines %.4g N, coarse %.4g N); fines drifting at %.4g m/s: "
+                "%.5f dp A (fines %.4g N, coarse %.4g N)\n",
+                i, held.total() / held.seepage, held.fines, held.coarse, v_water / 3.0,
+                drift.total() / drift.seepage, drift.fines, drift.coarse);
+    EXPECT_NEAR(held.total() / held.seepage, 1.0, 0.05);
+    EXPECT_NEAR(drift.total() / drift.seepage, 1.0, 0.05);
+    // Linear law: 2/3 of the held drag (their pressure-gradient force
+    // unchanged); the inertial factor and the cells' scatter widen the band.
+    EXPECT_GT(drift.fines / held.fines, 0.5);
+    EXPECT_LT(drift.fines / held.fines, 0.85);
+  }
+}
+
 // The large packing (~3 min on this machine: its whole DEM engine and two
 // 42,000-cell meshes per gradient) runs in the long tests
 // (tests/long/test_momentum_large.cpp).
