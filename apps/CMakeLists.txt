@@ -4,3 +4,19 @@ set_target_properties(dfmdem_cli PROPERTIES OUTPUT_NAME dfmdem RUNTIME_OUTPUT_DI
 target_link_libraries(dfmdem_cli PRIVATE dfmdem CLI11::CLI11)
 target_compile_definitions(dfmdem_cli PRIVATE DFMDEM_PYTHON="${DFMDEM_PYTHON}"
   DFMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The plot scripts the CLI calls, next to it in the build tree
+# (build/share/dfmdem/) and in an installed one (PREFIX/share/dfmdem/).
+set(DFMDEM_CLI_DATA ${PROJECT_SOURCE_DIR}/python/dfmdem_plot.py ${PROJECT_SOURCE_DIR}/python/plot_seepage_profile.py)
+set(copied)
+foreach(f ${DFMDEM_CLI_DATA})
+  get_filename_component(name ${f} NAME)
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/share/dfmdem/${name}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${PROJECT_BINARY_DIR}/share/dfmdem/${name}
+    DEPENDS ${f})
+  list(APPEND copied ${PROJECT_BINARY_DIR}/share/dfmdem/${name})
+endforeach()
+add_custom_target(dfmdem_cli_data ALL DEPENDS ${copied})
+add_dependencies(dfmdem_cli dfmdem_cli_data)
+install(TARGETS dfmdem_cli RUNTIME DESTINATION bin)
+install(FILES ${DFMDEM_CLI_DATA} DESTINATION share/dfmdem)

@@ -136,3 +136,10 @@ set_tests_properties(example.05_read_a_run PROPERTIES FIXTURES_REQUIRED example_
   PASS_REGULAR_EXPRESSION "flow phase \\([0-9]+ rows")
 set_tests_properties(example.01_dem_settling example.02_seepage_column example.03_short_suffusion
   example.04_python_gradient example.05_read_a_run PROPERTIES LABELS unit)
+
+# `cmake --install`: the installed CLI finds its plot scripts and the
+# installed Python package imports, away from the build and source trees.
+add_test(NAME install.tree
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_check
+    ${DFMDEM_PYTHON} ${PROJECT_SOURCE_DIR}/examples/01_dem_settling/scenario.toml)
+set_tests_properties(install.tree PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "installed dfmdem [0-9]")

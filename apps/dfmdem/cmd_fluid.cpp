@@ -145,7 +145,7 @@ int bench_fluid(const BenchFluidArgs& a) {
 
 int run_seepage_scenario(const std::string& scenario_path, const std::string& out_dir) {
   try {
-    const std::string script = std::string(DFMDEM_SOURCE_DIR) + "/python/plot_seepage_profile.py";
+    const std::string script = data_file("plot_seepage_profile.py");
     return dfmdem::run_seepage_scenario(scenario_path, out_dir, script).plotted ? kExitOk : kExitRuntime;
   } catch (const ScenarioError& e) {
     fmt::print(stderr, "dfmdem run: {}\n", e.what());

@@ -14,10 +14,6 @@
 
 namespace dfmdem::cli {
 
-std::string plot_script() {
-  return std::string(DFMDEM_SOURCE_DIR) + "/python/dfmdem_plot.py";
-}
-
 namespace {
 
 ScenarioReader open_scenario(const std::string& path) {

@@ -3,6 +3,8 @@
 // calls every register function in this list (no static-initialiser magic).
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 namespace dfmdem::cli {
 
 // Exit codes (SPEC §15).
@@ -18,6 +20,11 @@ void register_bench_fluid(CLI::App& bench, int* exit_code);  // cmd_fluid.cpp
 void register_specimen(CLI::App& app, int* exit_code);       // cmd_specimen.cpp
 void register_bench_coupled(CLI::App& bench, int* exit_code);  // cmd_bench_coupled.cpp
 void register_describe(CLI::App& app, int* exit_code);          // cmd_describe.cpp
+
+// A data file of the CLI (a plot script) by name: in share/dfmdem next to
+// the executable (build tree) or in ../share/dfmdem (installed). data_files.cpp
+std::string data_file(const std::string& name);
+std::string plot_script();  // data_file("dfmdem_plot.py")
 
 // Runs a fluid-only scenario ([simulation] kind = "seepage", e.g. S1); called
 // by `dfmdem run`. Returns an exit code.                        // cmd_fluid.cpp
