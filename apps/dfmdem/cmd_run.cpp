@@ -32,7 +32,7 @@ ScenarioReader open_scenario(const std::string& path) {
 std::string scenario_kind(const std::string& path) {
   ScenarioReader r = open_scenario(path);
   Section sim = r.root().sub("simulation");
-  return sim.choice("kind", "dem", {"dem", "seepage", "suffusion"});
+  return sim.choice(keys::simulation_kind);
 }
 
 std::string scenario_text(const std::string& path) {

@@ -6,14 +6,11 @@ namespace dfmdem {
 
 RunSpec read_run_keys(Section& s) {
   RunSpec r;
-  r.duration = s.number("duration", r.duration, "s", 0, 1e6, "simulated time");
-  r.monitor_interval =
-      s.number("monitor_interval", r.duration / 100, "s", 0, 1e6, "time between time-series rows");
-  r.vtk_interval = s.number("vtk_interval", r.duration / 10, "s", 0, 1e6,
-                            "time between ParaView snapshots (0: first and last only)");
-  r.layers = static_cast<int>(
-      s.integer("layers", r.layers, 1, 1000, "number of horizontal layers for the fines shares"));
-  r.plots = s.boolean("plots", r.plots, "write PNG plots at the end");
+  r.duration = s.number(keys::run_duration);
+  r.monitor_interval = s.number(keys::run_monitor_interval, r.duration / 100);
+  r.vtk_interval = s.number(keys::run_vtk_interval, r.duration / 10);
+  r.layers = static_cast<int>(s.integer(keys::run_layers));
+  r.plots = s.boolean(keys::run_plots);
   return r;
 }
 
@@ -25,20 +22,17 @@ RunSpec read_run(Section s) {
 
 std::vector<CloudClass> read_cloud(Section root, const std::vector<MaterialSpec>& mats) {
   std::vector<CloudClass> out;
-  for (Section s :
-       root.subs("cloud", "loose random spheres a DEM run starts from, one [[cloud]] per class")) {
+  for (Section s : root.subs(keys::cloud)) {
     CloudClass c;
-    c.count = static_cast<std::size_t>(s.integer("count", 0, 1, 100000000, "number of spheres"));
-    c.d_min = s.number_required("d_min", "m", 1e-9, 10, "smallest diameter");
-    c.d_max =
-        s.number_required("d_max", "m", 1e-9, 10, "largest diameter (uniform in [d_min, d_max])");
+    c.count = static_cast<std::size_t>(s.integer(keys::cloud_count));
+    c.d_min = s.number(keys::cloud_d_min);
+    c.d_max = s.number(keys::cloud_d_max);
     if (c.d_max < c.d_min)
-      throw ScenarioError(fmt::format("{}: d_max = {} m is below d_min = {} m", s.where("d_max"),
+      throw ScenarioError(fmt::format("{}: d_max = {} m is below d_min = {} m", s.where(keys::cloud_d_max),
                                       c.d_max, c.d_min));
-    const std::string kind = s.choice("kind", "coarse", {"coarse", "fine"}, "particle kind");
-    c.kind = kind == "fine" ? Kind::Fine : Kind::Coarse;
-    const std::string mat = s.text("material", mats.front().base.name, "material name");
-    c.material = material_index(mats, mat, s.where("material"));
+    c.kind = s.choice(keys::cloud_kind) == "fine" ? Kind::Fine : Kind::Coarse;
+    const std::string mat = s.text(keys::cloud_material, mats.front().base.name);
+    c.material = material_index(mats, mat, s.where(keys::cloud_material));
     s.finish();
     out.push_back(c);
   }
@@ -121,63 +115,6 @@ monitor_interval = "0.25 ms"
 vtk_interval = "2 ms"
 layers = 5
 layer_numbering = "top-down"
-)toml";
-}
-
-const char* dem_example_scenario_toml() {
-  return R"toml(# A loose bimodal mixture (S2 sizes and materials) settling under gravity
-# into a 10 x 10 x 15 mm box: a DEM-only run (kind = "dem").
-[simulation]
-kind = "dem"
-name = "default-settling"
-seed = 1
-threads = 1  # 1,100 particles: a second thread would not pay for its barriers
-
-[container]
-shape = "box"
-size = ["10 mm", "10 mm", "15 mm"]
-wall_material = "coarse"
-
-[[materials]]
-name = "coarse"
-density = 2650
-kn = 4.5e8
-kt = 8.0e7
-friction = 0.5
-restitution = 0.5
-
-[[materials]]
-name = "fine"
-density = 2650
-kn = 8.0e5
-kt = 1.8e5
-friction = 0.5
-restitution = 0.5
-
-[[cloud]]
-count = 100
-d_min = "1.6 mm"
-d_max = "1.8 mm"
-kind = "coarse"
-material = "coarse"
-
-[[cloud]]
-count = 1000
-d_min = "0.26 mm"
-d_max = "0.34 mm"
-kind = "fine"
-material = "fine"
-
-[dem]
-dt = "1e-7 s"
-# The thesis' 1 % of "optimal" global damping acts like a thick oil on falling
-# grains (terminal speeds of mm/s); the dashpots above settle this demo instead.
-damping = 0.0
-
-[run]
-duration = "0.1 s"
-monitor_interval = "0.5 ms"
-vtk_interval = "5 ms"
 )toml";
 }
 

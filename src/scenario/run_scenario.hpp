@@ -36,7 +36,5 @@ std::vector<CloudClass> read_cloud(Section root, const std::vector<MaterialSpec>
 // The embedded default scenario of `dfmdem run` with no file: a reduced S2
 // suffusion box on a perforated outlet plate (kind = "suffusion").
 const char* default_scenario_toml();
-// A DEM-only settling run (kind = "dem"), as examples/01-dem-settling.toml.
-const char* dem_example_scenario_toml();
 
 }  // namespace dfmdem

@@ -9,12 +9,10 @@ namespace dfmdem {
 
 SimulationSpec read_simulation(Section s) {
   SimulationSpec sim;
-  sim.kind = s.choice("kind", sim.kind, {"dem", "seepage", "suffusion"},
-                      "what the run does: DEM only, fluid only (S1), or coupled suffusion");
-  sim.name = s.text("name", sim.name, "a label for the run, echoed in summary.json");
-  sim.seed = static_cast<std::uint64_t>(
-      s.integer("seed", 1, 0, std::int64_t(1) << 62, "random seed; same seed, same specimen"));
-  sim.threads = static_cast<int>(s.integer("threads", 1, 1, 256, "OpenMP threads"));
+  sim.kind = s.choice(keys::simulation_kind);
+  sim.name = s.text(keys::simulation_name);
+  sim.seed = static_cast<std::uint64_t>(s.integer(keys::simulation_seed));
+  sim.threads = static_cast<int>(s.integer(keys::simulation_threads));
   s.finish();
   return sim;
 }
@@ -28,22 +26,18 @@ std::vector<Wall> ContainerSpec::walls(std::uint16_t material) const {
 
 ContainerSpec read_container(Section s) {
   ContainerSpec c;
-  const std::string shape = s.choice("shape", "box", {"box", "cylinder"}, "container shape");
-  if (shape == "box") {
-    const auto v =
-        s.numbers("size", "m", 0, 1e3, "box edge lengths [Lx, Ly, Lz], box [0, L]", true);
+  if (s.choice(keys::container_shape) == "box") {
+    const auto v = s.numbers(keys::container_size);
     if (v.size() != 3 || !(v[0] > 0 && v[1] > 0 && v[2] > 0))
-      throw ScenarioError(fmt::format(
-          "{}: needs three lengths > 0, e.g. [\"10 mm\", \"10 mm\", \"20 mm\"]", s.where("size")));
+      throw ScenarioError(fmt::format("{}: needs three lengths > 0, e.g. [\"10 mm\", \"10 mm\", \"20 mm\"]",
+                                      s.where(keys::container_size)));
     c.size = {v[0], v[1], v[2]};
   } else {
     c.shape = ContainerSpec::Shape::Cylinder;
-    c.diameter = s.number_required("diameter", "m", 1e-6, 1e3,
-                                   "cylinder inner diameter (axis z through x = y = 0)");
-    c.height = s.number_required("height", "m", 1e-6, 1e3, "cylinder height, from z = 0");
+    c.diameter = s.number(keys::container_diameter);
+    c.height = s.number(keys::container_height);
   }
-  c.wall_material = s.text("wall_material", "",
-                           "material of the container walls (default: the first [[materials]])");
+  c.wall_material = s.text(keys::container_wall_material);
   s.finish();
   return c;
 }
@@ -60,40 +54,33 @@ Material MaterialSpec::resolve(double diameter) const {
 
 std::vector<MaterialSpec> read_materials(Section root) {
   std::vector<MaterialSpec> out;
-  for (Section s : root.subs("materials", "one [[materials]] table per material")) {
+  for (Section s : root.subs(keys::materials)) {
     MaterialSpec ms;
     Material& m = ms.base;
-    m.name = s.text("name", fmt::format("material{}", out.size()),
-                    "name that grading classes and walls refer to");
-    m.density = s.number("density", 2650, "kg/m^3", 1, 1e5, "solid density rho_s");
-    const bool modulus = s.has("young") || s.has("poisson");
-    if (modulus) {
-      ms.young = s.number_required("young", "Pa", 1, 1e13,
-                                   "Young's modulus E (stiffness from modulus, SPEC §3.4)");
-      ms.poisson = s.number_required("poisson", "-", 0, 0.2 - 1e-12,
-                                     "Poisson's ratio nu; the lattice relations need nu < 0.2");
-      if (s.has("kn") || s.has("kt"))
+    m.name = s.text(keys::material_name, fmt::format("material{}", out.size()));
+    m.density = s.number(keys::material_density);
+    if (s.has(keys::material_young) || s.has(keys::material_poisson)) {
+      ms.young = s.number(keys::material_young);
+      ms.poisson = s.number(keys::material_poisson);
+      if (s.has(keys::material_kn) || s.has(keys::material_kt))
         throw ScenarioError(
-            fmt::format("{}: give either kn/kt or young/poisson, not both", s.where("kn")));
+            fmt::format("{}: give either kn/kt or young/poisson, not both", s.where(keys::material_kn)));
     } else {
-      m.kn = s.number("kn", 1e6, "N/m", 1e-3, 1e15,
-                      "normal stiffness of one particle (series rule between two)");
-      m.kt = s.number("kt", 0.5 * m.kn, "N/m", 0, 1e15, "tangential stiffness of one particle (default: kn / 2)");
+      m.kn = s.number(keys::material_kn);
+      m.kt = s.number(keys::material_kt, 0.5 * m.kn);
     }
-    m.friction = s.number("friction", 0.5, "-", 0, 10, "Coulomb friction coefficient mu");
-    m.restitution = s.number("restitution", 1.0, "-", 1e-6, 1,
-                             "restitution coefficient of the normal dashpot (1: none)");
-    m.cohesion_fs0 =
-        s.number("cohesion", 0, "N", 0, 1e9, "bond shear strength F_s0 (0: cohesionless)");
-    m.bond_break_xb = s.number("bond_break", 0, "m", 0, 1, "tensile break distance X_b of a bond");
+    m.friction = s.number(keys::material_friction);
+    m.restitution = s.number(keys::material_restitution);
+    m.cohesion_fs0 = s.number(keys::material_cohesion);
+    m.bond_break_xb = s.number(keys::material_bond_break);
     s.finish();
     for (const auto& o : out)
       if (o.base.name == m.name)
         throw ScenarioError(
-            fmt::format("{}: material name '{}' used twice", s.where("name"), m.name));
+            fmt::format("{}: material name '{}' used twice", s.where(keys::material_name), m.name));
     out.push_back(ms);
   }
-  if (out.empty()) out.push_back(MaterialSpec{});  // the default material
+  if (out.empty()) out.push_back(MaterialSpec{});  // the default material ("default", keys.cpp says so)
   return out;
 }
 
@@ -110,24 +97,13 @@ std::uint16_t material_index(const std::vector<MaterialSpec>& mats, const std::s
 DemSettings read_dem_settings(Section s, int threads) {
   DemSettings d;
   d.threads = threads;
-  if (s.is_text("dt") &&
-      s.text("dt", "auto", "time step in s, or \"auto\" (0.1 x the stability limit)") == "auto") {
-    d.dt = 0;
-  } else {
-    d.dt = s.number("dt", 0, "s", 0, 1, "time step in s, or \"auto\" (0.1 x the stability limit)");
-  }
-  d.damping_fraction =
-      s.number("damping", 0.01, "-", 0, 10,
-               "global viscous damping as a fraction of optimal damping (SPEC §3.5)");
-  d.skin = s.number("skin", 0, "m", 0, 1, "Verlet distance; 0: 20 % of the smallest radius");
-  const auto g = s.numbers("gravity", "m/s^2", -1e4, 1e4, "gravity vector [gx, gy, gz]");
-  if (!g.empty()) {
-    if (g.size() != 3)
-      throw ScenarioError(fmt::format("{}: needs three components", s.where("gravity")));
-    d.gravity = {g[0], g[1], g[2]};
-  }
-  d.sort_every = static_cast<int>(s.integer(
-      "sort_every", 8, 0, 1000000, "spatial re-sort every N neighbour-list builds (0: never)"));
+  d.dt = s.number_or_word(keys::dem_dt).value_or(0.0);  // 0: "auto"
+  d.damping_fraction = s.number(keys::dem_damping);
+  d.skin = s.number(keys::dem_skin);
+  const auto g = s.numbers(keys::dem_gravity);
+  if (g.size() != 3) throw ScenarioError(fmt::format("{}: needs three components", s.where(keys::dem_gravity)));
+  d.gravity = {g[0], g[1], g[2]};
+  d.sort_every = static_cast<int>(s.integer(keys::dem_sort_every));
   s.finish();
   return d;
 }

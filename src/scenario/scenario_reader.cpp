@@ -14,7 +14,7 @@ namespace dfmdem {
 struct Section::Shared {
   std::string file;
   toml::table doc;
-  std::vector<KeyDoc> docs;
+  std::vector<const keys::Key*> read;  // table keys asked for, each once
 };
 
 namespace {
@@ -71,15 +71,6 @@ const std::map<std::string, UnitDef>& unit_table() {
   return t;
 }
 
-std::string range_text(double lo, double hi, const std::string& unit) {
-  const bool l = std::isfinite(lo), h = std::isfinite(hi);
-  const std::string u = (unit.empty() || unit == "-") ? "" : " " + unit;
-  if (l && h) return fmt::format("[{}, {}]{}", lo, hi, u);
-  if (l) return fmt::format(">= {}{}", lo, u);
-  if (h) return fmt::format("<= {}{}", hi, u);
-  return "any";
-}
-
 }  // namespace
 
 double parse_quantity(const std::string& text, const std::string& si_unit) {
@@ -118,28 +109,24 @@ std::string Section::where(const std::string& key) const {
   return fmt::format("{}: key '{}'", sh_->file, path_.empty() ? key : path_ + "." + key);
 }
 
-void Section::note(const std::string& key, const std::string& type, const std::string& unit,
-                   const std::string& def, const std::string& range,
-                   const std::string& help) const {
-  used_->push_back(key);
-  for (const auto& d : sh_->docs)
-    if (d.section == path_ && d.key == key) return;
-  sh_->docs.push_back({path_, key, type, unit, def, range, help});
+namespace {
+
+using keys::Key;
+using keys::Type;
+
+// "materials[2]" -> "materials[]": the table's name of an entry's section.
+std::string table_section(const std::string& path) {
+  std::string out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] == '[') {
+      while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+    }
+  }
+  return out;
 }
 
-const void* Section::node(const std::string& key) const {
-  return t_ ? t_->get(key) : nullptr;
-}
-
-bool Section::has(const std::string& key) const {
-  return node(key) != nullptr;
-}
-bool Section::is_text(const std::string& key) const {
-  auto* n = static_cast<const toml::node*>(node(key));
-  return n && n->is_string();
-}
-
-static double node_number(const toml::node* n, const std::string& unit, const std::string& where) {
+double node_number(const toml::node* n, const std::string& unit, const std::string& where) {
   if (auto i = n->as_integer()) return static_cast<double>(i->get());
   if (auto f = n->as_floating_point()) return f->get();
   if (auto s = n->as_string()) {
@@ -155,133 +142,217 @@ static double node_number(const toml::node* n, const std::string& unit, const st
                                   : " (SI " + unit + ") or a string like \"1.5 " + unit + "\""));
 }
 
-static void check_range(double v, double lo, double hi, const std::string& unit,
-                        const std::string& where) {
-  if (!std::isfinite(v) || v < lo || v > hi)
-    throw ScenarioError(fmt::format("{}: value {} is outside the allowed range {}", where, v,
-                                    range_text(lo, hi, unit)));
+void check_range(double v, const Key& k, const std::string& where) {
+  if (!std::isfinite(v) || v < k.min || v > k.max)
+    throw ScenarioError(fmt::format("{}: value {} is outside the allowed range {}", where, v, k.range_text()));
 }
 
-double Section::number(const std::string& key, double def, const std::string& unit, double min,
-                       double max, const std::string& help) {
-  note(key, "number", unit, fmt::format("{}", def), range_text(min, max, unit), help);
-  auto* n = static_cast<const toml::node*>(node(key));
-  if (!n) return def;
-  const double v = node_number(n, unit, where(key));
-  check_range(v, min, max, unit, where(key));
+[[noreturn]] void missing(const Key& k, const std::string& where) {
+  throw ScenarioError(fmt::format("{}: missing ({}, {})", where, k.default_text.substr(1, k.default_text.size() - 2),
+                                  k.range_text()));
+}
+
+}  // namespace
+
+const void* Section::take(const Key& k, Type type, bool derived_default) {
+  if (k.section != table_section(path_) || k.type != type)
+    throw std::logic_error(fmt::format("scenario key '{}' ({}) read as a {} of [{}]", k.dotted(),
+                                       keys::type_name(k.type), keys::type_name(type), path_));
+  if (derived_default != (k.def == Key::Default::Derived))
+    throw std::logic_error(fmt::format("scenario key '{}': the table {} a derived default", k.dotted(),
+                                       derived_default ? "has no" : "has"));
+  used_->push_back(k.name);
+  if (std::find(sh_->read.begin(), sh_->read.end(), &k) == sh_->read.end()) sh_->read.push_back(&k);
+  return node(k.name);
+}
+
+const void* Section::node(const std::string& key) const {
+  return t_ ? t_->get(key) : nullptr;
+}
+
+bool Section::has(const Key& k) const {
+  return node(k.name) != nullptr;
+}
+
+namespace {
+double read_number(const toml::node* n, const Key& k, const std::string& where) {
+  const double v = node_number(n, k.unit, where);
+  check_range(v, k, where);
   return v;
 }
+}  // namespace
 
-double Section::number_required(const std::string& key, const std::string& unit, double min,
-                                double max, const std::string& help) {
-  note(key, "number", unit, "(required)", range_text(min, max, unit), help);
-  auto* n = static_cast<const toml::node*>(node(key));
-  if (!n)
-    throw ScenarioError(
-        fmt::format("{}: missing (required, {})", where(key), range_text(min, max, unit)));
-  const double v = node_number(n, unit, where(key));
-  check_range(v, min, max, unit, where(key));
-  return v;
+double Section::number(const Key& k) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Number, false));
+  if (!k.also.empty())
+    throw std::logic_error(fmt::format("scenario key '{}' takes a word too: number_or_word", k.dotted()));
+  if (!n) {
+    if (k.def == Key::Default::None) missing(k, where(k));
+    return k.value;
+  }
+  return read_number(n, k, where(k));
 }
 
-std::int64_t Section::integer(const std::string& key, std::int64_t def, std::int64_t min,
-                              std::int64_t max, const std::string& help) {
-  note(key, "integer", "-", fmt::format("{}", def), fmt::format("[{}, {}]", min, max), help);
-  auto* n = static_cast<const toml::node*>(node(key));
-  if (!n) return def;
+double Section::number(const Key& k, double derived) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Number, true));
+  return n ? read_number(n, k, where(k)) : derived;
+}
+
+std::optional<double> Section::number_or_word(const Key& k) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Number, false));
+  if (k.also.empty()) throw std::logic_error(fmt::format("scenario key '{}' takes no word", k.dotted()));
+  if (!n) {
+    if (k.def == Key::Default::None) missing(k, where(k));
+    if (k.word == k.also) return std::nullopt;
+    return k.value;
+  }
+  if (auto s = n->as_string(); s && s->get() == k.also) return std::nullopt;
+  return read_number(n, k, where(k));
+}
+
+namespace {
+std::int64_t read_integer(const toml::node* n, const Key& k, const std::string& where) {
   auto i = n->as_integer();
-  if (!i)
-    throw ScenarioError(fmt::format("{}: expected an integer in [{}, {}]", where(key), min, max));
+  if (!i) throw ScenarioError(fmt::format("{}: expected an integer in {}", where, k.range_text()));
   const std::int64_t v = i->get();
-  if (v < min || v > max)
-    throw ScenarioError(
-        fmt::format("{}: value {} is outside the allowed range [{}, {}]", where(key), v, min, max));
+  if (v < static_cast<std::int64_t>(k.min) || v > static_cast<std::int64_t>(k.max))
+    throw ScenarioError(fmt::format("{}: value {} is outside the allowed range {}", where, v, k.range_text()));
   return v;
 }
+}  // namespace
 
-std::string Section::choice(const std::string& key, const std::string& def,
-                            const std::vector<std::string>& allowed, const std::string& help) {
-  std::string list;
-  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
-  note(key, "string", "-", "\"" + def + "\"", "one of " + list, help);
-  auto* n = static_cast<const toml::node*>(node(key));
-  if (!n) return def;
-  auto s = n->as_string();
-  if (!s || std::find(allowed.begin(), allowed.end(), s->get()) == allowed.end())
-    throw ScenarioError(fmt::format("{}: must be one of {}", where(key), list));
-  return s->get();
+std::int64_t Section::integer(const Key& k) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Integer, false));
+  if (!n) {
+    if (k.def == Key::Default::None) missing(k, where(k));
+    return static_cast<std::int64_t>(k.value);
+  }
+  return read_integer(n, k, where(k));
 }
 
-std::string Section::text(const std::string& key, const std::string& def, const std::string& help) {
-  note(key, "string", "-", "\"" + def + "\"", "any", help);
-  auto* n = static_cast<const toml::node*>(node(key));
-  if (!n) return def;
-  auto s = n->as_string();
-  if (!s) throw ScenarioError(fmt::format("{}: expected a string", where(key)));
-  return s->get();
+std::int64_t Section::integer(const Key& k, std::int64_t derived) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Integer, true));
+  return n ? read_integer(n, k, where(k)) : derived;
 }
 
-bool Section::boolean(const std::string& key, bool def, const std::string& help) {
-  note(key, "boolean", "-", def ? "true" : "false", "true or false", help);
-  auto* n = static_cast<const toml::node*>(node(key));
-  if (!n) return def;
+namespace {
+std::string read_choice(const toml::node* n, const Key& k, const std::string& where) {
+  auto s = n->as_string();
+  if (!s || std::find(k.choices.begin(), k.choices.end(), s->get()) == k.choices.end())
+    throw ScenarioError(fmt::format("{}: must be {}", where, k.range_text()));
+  return s->get();
+}
+std::string read_text(const toml::node* n, const std::string& where) {
+  auto s = n->as_string();
+  if (!s) throw ScenarioError(fmt::format("{}: expected a string", where));
+  return s->get();
+}
+bool read_boolean(const toml::node* n, const std::string& where) {
   auto b = n->as_boolean();
-  if (!b) throw ScenarioError(fmt::format("{}: expected true or false", where(key)));
+  if (!b) throw ScenarioError(fmt::format("{}: expected true or false", where));
   return b->get();
 }
+}  // namespace
 
-std::vector<double> Section::numbers(const std::string& key, const std::string& unit, double min,
-                                     double max, const std::string& help, bool required) {
-  note(key, "array", unit, required ? "(required)" : "[]", range_text(min, max, unit), help);
-  auto* n = static_cast<const toml::node*>(node(key));
-  std::vector<double> out;
+std::string Section::choice(const Key& k) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Choice, false));
   if (!n) {
-    if (required) throw ScenarioError(fmt::format("{}: missing (required array)", where(key)));
-    return out;
+    if (k.def == Key::Default::None) missing(k, where(k));
+    return k.word;
+  }
+  return read_choice(n, k, where(k));
+}
+
+std::string Section::choice(const Key& k, const std::string& derived) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Choice, true));
+  return n ? read_choice(n, k, where(k)) : derived;
+}
+
+std::size_t Section::choice_index(const Key& k, std::size_t derived) {
+  if (derived >= k.choices.size())
+    throw std::logic_error(fmt::format("scenario key '{}': no choice {}", k.dotted(), derived));
+  const std::string c = choice(k, k.choices[derived]);
+  return static_cast<std::size_t>(std::find(k.choices.begin(), k.choices.end(), c) - k.choices.begin());
+}
+
+std::string Section::text(const Key& k) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Text, false));
+  if (!n) {
+    if (k.def == Key::Default::None) missing(k, where(k));
+    return k.word;
+  }
+  return read_text(n, where(k));
+}
+
+std::string Section::text(const Key& k, const std::string& derived) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Text, true));
+  return n ? read_text(n, where(k)) : derived;
+}
+
+bool Section::boolean(const Key& k) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Boolean, false));
+  if (!n) {
+    if (k.def == Key::Default::None) missing(k, where(k));
+    return k.value != 0;
+  }
+  return read_boolean(n, where(k));
+}
+
+bool Section::boolean(const Key& k, bool derived) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Boolean, true));
+  return n ? read_boolean(n, where(k)) : derived;
+}
+
+std::vector<double> Section::numbers(const Key& k) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Numbers, false));
+  if (!n) {
+    if (k.def == Key::Default::None)
+      throw ScenarioError(fmt::format("{}: missing (required array)", where(k)));
+    return k.values;
   }
   auto a = n->as_array();
-  if (!a) throw ScenarioError(fmt::format("{}: expected an array of numbers", where(key)));
-  for (std::size_t k = 0; k < a->size(); ++k) {
-    const std::string w = fmt::format("{}[{}]", where(key), k);
-    const double v = node_number(a->get(k), unit, w);
-    check_range(v, min, max, unit, w);
-    out.push_back(v);
+  if (!a) throw ScenarioError(fmt::format("{}: expected an array of numbers", where(k)));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const std::string w = fmt::format("{}[{}]", where(k), i);
+    out.push_back(read_number(a->get(i), k, w));
   }
   return out;
 }
 
-Section Section::sub(const std::string& key) {
-  used_->push_back(key);
-  auto* n = static_cast<const toml::node*>(node(key));
+bool Section::has_table(const std::string& name) const {
+  return node(name) != nullptr;
+}
+
+Section Section::sub(const std::string& name) {
+  used_->push_back(name);
+  auto* n = static_cast<const toml::node*>(node(name));
   const toml::table* t = nullptr;
   if (n) {
     t = n->as_table();
-    if (!t) throw ScenarioError(fmt::format("{}: expected a table [{}]", where(key), key));
+    if (!t) throw ScenarioError(fmt::format("{}: expected a table [{}]", where(name), name));
   }
-  return Section(sh_, t, path_.empty() ? key : path_ + "." + key);
+  return Section(sh_, t, path_.empty() ? name : path_ + "." + name);
 }
 
-std::vector<Section> Section::subs(const std::string& key, const std::string& help) {
-  note(key, "array of tables", "-", "[]", "any", help);
+std::vector<Section> Section::subs(const Key& k) {
+  auto* n = static_cast<const toml::node*>(take(k, Type::Tables, true));
   std::vector<Section> out;
-  auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return out;
   auto a = n->as_array();
-  if (!a)
-    throw ScenarioError(fmt::format("{}: expected an array of tables [[{}]]", where(key), key));
-  for (std::size_t k = 0; k < a->size(); ++k) {
-    auto t = a->get(k)->as_table();
-    if (!t) throw ScenarioError(fmt::format("{}[{}]: expected a table", where(key), k));
-    out.push_back(
-        Section(sh_, t, fmt::format("{}{}[{}]", path_.empty() ? "" : path_ + ".", key, k)));
+  if (!a) throw ScenarioError(fmt::format("{}: expected an array of tables [[{}]]", where(k), k.name));
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    auto t = a->get(i)->as_table();
+    if (!t) throw ScenarioError(fmt::format("{}[{}]: expected a table", where(k), i));
+    out.push_back(Section(sh_, t, fmt::format("{}{}[{}]", path_.empty() ? "" : path_ + ".", k.name, i)));
   }
   return out;
 }
 
 void Section::finish() const {
   if (!t_) return;
-  for (auto&& [k, v] : *t_) {
-    const std::string key(k.str());
+  for (auto&& [name, value] : *t_) {
+    const std::string key(name.str());
     if (std::find(used_->begin(), used_->end(), key) == used_->end())
       throw ScenarioError(fmt::format(
           "{}: unknown key (check the spelling; `dfmdem describe` lists the keys)", where(key)));
@@ -382,8 +453,8 @@ ScenarioReader ScenarioReader::from_string(const std::string& text, const std::s
 Section ScenarioReader::root() {
   return Section(sh_, &sh_->doc, "");
 }
-std::vector<KeyDoc> ScenarioReader::documented_keys() const {
-  return sh_->docs;
+std::vector<const keys::Key*> ScenarioReader::keys_read() const {
+  return sh_->read;
 }
 const std::string& ScenarioReader::file() const {
   return sh_->file;

@@ -3,17 +3,20 @@
 //
 // Values are SI numbers, or strings with a unit where a researcher would write
 // one ("1.6 mm", "100 kPa", "2e-7 s", "15 %"), converted to SI on reading.
-// Every access is range-checked; errors are ScenarioError and name the file,
-// the dotted key and the allowed range. finish() rejects keys nobody read, so
-// a typo never passes silently. Every key read is also recorded (unit,
-// default, range, help) so `dfmdem describe` prints the same descriptions the
-// parser uses.
+// Every key is read through its record in the key table (scenario/keys.hpp),
+// which alone gives its unit, default, range and help; every access is
+// range-checked; errors are ScenarioError and name the file, the dotted key
+// and the allowed range. finish() rejects keys nobody read, so a typo never
+// passes silently. The reader records which table keys it was asked for:
+// the keys a reader accepts (tests/io/test_keys.cpp).
 #include <cstdint>
-#include <limits>
 #include <memory>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "scenario/keys.hpp"
 
 namespace toml {
 inline namespace v3 {
@@ -27,60 +30,54 @@ struct ScenarioError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// One key as the parser understands it (for `describe` and the docs).
-struct KeyDoc {
-  std::string section;  // dotted section path, "" for the root
-  std::string key;
-  std::string type;  // number, integer, string, boolean, array
-  std::string unit;  // SI unit, "-" for dimensionless
-  std::string default_text;
-  std::string range;
-  std::string help;
-};
-
 // Converts "<number> [unit]" to SI for the SI unit `si_unit` (e.g. "m", "Pa").
 // Throws std::invalid_argument when the text is not a number with a unit of
 // that dimension. Known prefixes/units: m mm cm um km, Pa kPa MPa GPa, s ms us,
 // kg g, N kN, N/m kN/m MN/m, kg/m^3 g/cm^3, Pa s mPa s, m/s mm/s, m^2, %.
 double parse_quantity(const std::string& text, const std::string& si_unit);
 
+// Accessors of a section. The key's section must be this one (a logic_error
+// otherwise, as for the wrong accessor): `number(keys::fluid_viscosity)` reads
+// [fluid] viscosity. A key with a fixed default or none takes the one-argument
+// form (none: missing is a ScenarioError); a key whose default is derived
+// from other keys takes the derived value as the second argument.
 class Section {
  public:
-  inline static constexpr double kInf = std::numeric_limits<double>::infinity();
-
-  bool has(const std::string& key) const;
-  bool is_text(const std::string& key) const;  // present and a string
-  double number(const std::string& key, double def, const std::string& unit, double min = -kInf,
-                double max = kInf, const std::string& help = "");
-  double number_required(const std::string& key, const std::string& unit, double min = -kInf,
-                         double max = kInf, const std::string& help = "");
-  std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t min, std::int64_t max,
-                       const std::string& help = "");
-  std::string choice(const std::string& key, const std::string& def,
-                     const std::vector<std::string>& allowed, const std::string& help = "");
-  std::string text(const std::string& key, const std::string& def, const std::string& help = "");
-  bool boolean(const std::string& key, bool def, const std::string& help = "");
-  // Array of numbers (each may carry a unit); empty when absent and not required.
-  std::vector<double> numbers(const std::string& key, const std::string& unit, double min = -kInf,
-                              double max = kInf, const std::string& help = "",
-                              bool required = false);
+  bool has(const keys::Key& k) const;
+  double number(const keys::Key& k);
+  double number(const keys::Key& k, double derived);
+  // A number, or the key's word (keys::Key::also, e.g. "auto"): nullopt for the word.
+  std::optional<double> number_or_word(const keys::Key& k);
+  std::int64_t integer(const keys::Key& k);
+  std::int64_t integer(const keys::Key& k, std::int64_t derived);
+  std::string choice(const keys::Key& k);
+  std::string choice(const keys::Key& k, const std::string& derived);
+  // The index of the value in k.choices (keys.cpp lists some in their enum's order).
+  std::size_t choice_index(const keys::Key& k, std::size_t derived);
+  std::string text(const keys::Key& k);
+  std::string text(const keys::Key& k, const std::string& derived);
+  bool boolean(const keys::Key& k);
+  bool boolean(const keys::Key& k, bool derived);
+  std::vector<double> numbers(const keys::Key& k);
+  // Array of tables, e.g. [[grading.class]] (absent: none).
+  std::vector<Section> subs(const keys::Key& k);
   // Nested table (an absent one reads as empty, so defaults apply).
-  Section sub(const std::string& key);
-  // Array of tables, e.g. [[grading.class]].
-  std::vector<Section> subs(const std::string& key, const std::string& help = "");
+  Section sub(const std::string& name);
+  bool has_table(const std::string& name) const;
   // Throws ScenarioError on any key of this section (not of sub-sections) not read.
   void finish() const;
   const std::string& path() const { return path_; }
   const std::string& file() const;
   // "file: key 'a.b'": prefix for messages about this section's keys.
   std::string where(const std::string& key) const;
+  std::string where(const keys::Key& k) const { return where(k.name); }
 
  private:
   friend class ScenarioReader;
   struct Shared;
   Section(std::shared_ptr<Shared> sh, const toml::table* t, std::string path);
-  void note(const std::string& key, const std::string& type, const std::string& unit,
-            const std::string& def, const std::string& range, const std::string& help) const;
+  // Checks that `k` belongs here and is read as `type` with this kind of default; marks it read.
+  const void* take(const keys::Key& k, keys::Type type, bool derived_default);
   const void* node(const std::string& key) const;
 
   std::shared_ptr<Shared> sh_;
@@ -102,8 +99,8 @@ class ScenarioReader {
   static ScenarioReader from_file(const std::string& path);
   static ScenarioReader from_string(const std::string& text, const std::string& name);
   Section root();
-  // Every key read so far, in reading order (duplicates removed).
-  std::vector<KeyDoc> documented_keys() const;
+  // Every table key the readers asked for so far (the keys they accept), in reading order.
+  std::vector<const keys::Key*> keys_read() const;
   const std::string& file() const;
 
  private:

@@ -1,5 +1,7 @@
 #include "scenario/seepage_scenario.hpp"
 
+#include <fmt/format.h>
+
 #include "scenario/scenario_reader.hpp"
 
 namespace dfmdem {
@@ -15,56 +17,51 @@ SeepageScenario read_seepage_scenario(ScenarioReader& reader) {
   fluid::SeepageSpec& sp = s.spec;
   {
     Section sim = root.sub("simulation");
-    sim.choice("kind", "seepage", {"seepage"}, "simulation kind");
-    s.name = sim.text("name", "seepage", "run name");
+    sim.choice(keys::seepage_kind);
+    s.name = sim.text(keys::seepage_name);
     sim.finish();
   }
   {
     Section f = root.sub("fluid");
-    s.model = f.choice("model", "dfmdem", {"dfmdem", "thesis"}, "fluid model preset (SPEC 5.3)");
+    s.model = f.choice(keys::seepage_model);
     const fluid::FluidOptions preset = fluid::fluid_preset(s.model);
-    const std::string def_scheme = preset.scheme == fluid::Scheme::Explicit ? "explicit" : "implicit";
-    const std::string scheme = f.choice("scheme", def_scheme, {"implicit", "explicit", "steady"}, "time scheme");
-    sp.scheme = scheme == "implicit" ? fluid::Scheme::Implicit
-                : scheme == "explicit" ? fluid::Scheme::Explicit
-                                       : fluid::Scheme::Steady;
-    sp.dt = f.number("dt", 1e-8, "s", 1e-15, 1.0, "fluid time step");
-    sp.column.viscosity = f.number("viscosity", 1.01e-3, "Pa s", 1e-6, 1e3, "dynamic viscosity mu_f");
-    sp.compressibility = f.number("compressibility", fluid::kWaterCompressibility, "-", 1e-15, 1e-3,
-                                  "fluid compressibility beta [1/Pa] (default: water, 4.615e-7 / 999.75)");
+    sp.scheme = static_cast<fluid::Scheme>(  // choices in the enum's order (keys.cpp)
+        f.choice_index(keys::seepage_scheme, static_cast<std::size_t>(preset.scheme)));
+    sp.dt = f.number(keys::seepage_dt);
+    sp.column.viscosity = f.number(keys::seepage_viscosity);
+    sp.compressibility = f.number(keys::seepage_compressibility);
     f.finish();
   }
-  bool mesh3d = false;
   {
     Section c = root.sub("column");
-    mesh3d = c.choice("mesh", "1d", {"1d", "3d"}, "1d: column of cells; 3d: tetrahedral mesh of the column") == "3d";
-    sp.mesh_3d = mesh3d;
-    sp.column.length = c.number("length", 1.0, "m", 1e-6, 1e3, "column length L");
-    sp.column.dx = c.number("dx", 0.01, "m", 1e-6, sp.column.length, "cell size along the column");
-    sp.column.porosity = c.number("porosity", 0.2, "-", 1e-3, 1.0, "porosity phi");
-    sp.column.permeability = c.number("permeability", 1e-10, "m^2", 1e-25, 1.0, "intrinsic permeability K");
-    sp.column.width = c.number("width", 0.02, "m", 1e-6, 10.0, "3d: side of the square cross-section");
-    sp.column.lattice_xy = static_cast<int>(c.integer("lattice_xy", 3, 2, 50, "3d: lattice points per side"));
-    sp.column.jitter = c.number("jitter", 0.1, "-", 0.0, 0.3, "3d: lattice jitter, fraction of the spacing");
+    sp.mesh_3d = c.choice(keys::column_mesh) == "3d";
+    sp.column.length = c.number(keys::column_length);
+    sp.column.dx = c.number(keys::column_dx);
+    if (sp.column.dx > sp.column.length)
+      throw ScenarioError(fmt::format("{}: value {} is outside the allowed range [{}, length = {}] m",
+                                      c.where(keys::column_dx), sp.column.dx, keys::column_dx.min,
+                                      sp.column.length));
+    sp.column.porosity = c.number(keys::column_porosity);
+    sp.column.permeability = c.number(keys::column_permeability);
+    sp.column.width = c.number(keys::column_width);
+    sp.column.lattice_xy = static_cast<int>(c.integer(keys::column_lattice_xy));
+    sp.column.jitter = c.number(keys::column_jitter);
     c.finish();
   }
   {
     Section l = root.sub("loading");
-    sp.p_top = l.number("p_top", 1e5, "Pa", -1e9, 1e9, "pressure at the top from t = 0");
-    sp.p_bottom = l.number("p_bottom", 0.0, "Pa", -1e9, 1e9, "pressure at the bottom outlet");
-    sp.bottom_impermeable =
-        l.choice("bottom", "outlet", {"outlet", "impermeable"}, "bottom surface: outlet at p_bottom or impermeable") ==
-        "impermeable";
-    sp.p_initial = l.number("p_initial", 0.0, "Pa", -1e9, 1e9, "initial pressure inside");
+    sp.p_top = l.number(keys::loading_p_top);
+    sp.p_bottom = l.number(keys::loading_p_bottom);
+    sp.bottom_impermeable = l.choice(keys::loading_bottom) == "impermeable";
+    sp.p_initial = l.number(keys::loading_p_initial);
     l.finish();
   }
   {
     Section o = root.sub("output");
-    const auto times = o.numbers("times", "s", 0.0, 1e6, "profile output times (ascending)");
-    if (!times.empty()) sp.output_times = times;
+    sp.output_times = o.numbers(keys::output_times);
     for (std::size_t i = 1; i < sp.output_times.size(); ++i) {
       if (sp.output_times[i] < sp.output_times[i - 1]) {
-        throw ScenarioError(o.where("times") + ": must be ascending");
+        throw ScenarioError(o.where(keys::output_times) + ": must be ascending");
       }
     }
     o.finish();

@@ -125,7 +125,7 @@ TEST(Cli, BenchDemPrintsTheProtocolResultLine) {
 TEST(Cli, DescribeListsTheKeysWithUnitsAndRanges) {
   const Result all = run(std::string(DFMDEM_CLI) + " describe");
   ASSERT_EQ(all.code, 0) << all.output;
-  for (const char* s : {"[simulation]", "[container]", "[materials[]]", "[dem]", "[run]", "[fluid]", "damping",
+  for (const char* s : {"[simulation]", "[container]", "[[materials]]", "[dem]", "[run]", "[fluid]", "damping",
                         "fraction of optimal damping"})
     EXPECT_NE(all.output.find(s), std::string::npos) << s;
   const Result dem = run(std::string(DFMDEM_CLI) + " describe dem");
@@ -133,6 +133,11 @@ TEST(Cli, DescribeListsTheKeysWithUnitsAndRanges) {
   EXPECT_EQ(dem.output.find("[container]"), std::string::npos);
   EXPECT_NE(dem.output.find("skin"), std::string::npos);
   EXPECT_EQ(run(std::string(DFMDEM_CLI) + " describe nosuchsection").code, 2);
+  // Keys read only for some values of others are listed too, with their true defaults.
+  for (const char* s : {"coarse_material", "fine_material", "cut", "packing", "kn / 2", "duration / 100",
+                        "[[grading.class]]", "[[run.region]]", "[column]"})
+    EXPECT_NE(all.output.find(s), std::string::npos) << s;
+  EXPECT_EQ(all.output.find("default 225000000"), std::string::npos);
 }
 
 TEST(Cli, BenchCoupledPrintsItsResultLine) {
