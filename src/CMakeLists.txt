@@ -67,6 +67,15 @@ if(TARGET dfmdem_fluid_cgal)
   target_link_libraries(dfmdem_fluid PRIVATE ${MPFR_LIBRARY} ${GMP_LIBRARY})
 endif()
 target_link_libraries(dfmdem_scenario PRIVATE tomlplusplus::tomlplusplus)
+# The embedded default scenario is the file of example 03, compiled in.
+set(DFMDEM_DEFAULT_SCENARIO ${PROJECT_SOURCE_DIR}/examples/03_short_suffusion/scenario.toml)
+set(DFMDEM_DEFAULT_SCENARIO_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/default_scenario.cpp)
+add_custom_command(OUTPUT ${DFMDEM_DEFAULT_SCENARIO_CPP}
+  COMMAND ${CMAKE_COMMAND} -DIN=${DFMDEM_DEFAULT_SCENARIO} -DOUT=${DFMDEM_DEFAULT_SCENARIO_CPP}
+          -DNAME=default_scenario_toml -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${DFMDEM_DEFAULT_SCENARIO} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding examples/03_short_suffusion/scenario.toml" VERBATIM)
+target_sources(dfmdem_scenario PRIVATE ${DFMDEM_DEFAULT_SCENARIO_CPP})
 target_compile_definitions(dfmdem_sim PRIVATE DFMDEM_PYTHON_EXE="${DFMDEM_PYTHON}")
 # The per-step drag kernel: SIMD transcendental functions (glibc's libmvec)
 # need -ffast-math; the kernel avoids divisions by zero and NaNs by itself

@@ -34,7 +34,9 @@ struct CloudClass {
 std::vector<CloudClass> read_cloud(Section root, const std::vector<MaterialSpec>& mats);
 
 // The embedded default scenario of `dfmdem run` with no file: a reduced S2
-// suffusion box on a perforated outlet plate (kind = "suffusion").
+// suffusion box on a perforated outlet plate (kind = "suffusion"). The text
+// of examples/03_short_suffusion/scenario.toml, compiled in by CMake
+// (cmake/embed_text.cmake).
 const char* default_scenario_toml();
 
 }  // namespace dfmdem
