@@ -29,7 +29,8 @@ std::vector<Group> groups() {
 
 std::string title(const std::string& section) {
   if (section.empty()) return "(top level)";
-  if (section.size() > 2 && section.ends_with("[]")) return "[[" + section.substr(0, section.size() - 2) + "]]";
+  if (section.size() > 2 && section.ends_with("[]"))
+    return "[[" + section.substr(0, section.size() - 2) + "]]";
   return "[" + section + "]";
 }
 
@@ -45,22 +46,25 @@ int describe(const std::string& only, bool markdown) {
     if (!only.empty() && g.section.rfind(only, 0) != 0) continue;
     any = true;
     if (markdown) {
-      fmt::print("\n## {}\n\nRead by: {}.\n\n| key | type | unit | default | allowed | meaning |\n"
-                 "|---|---|---|---|---|---|\n",
-                 title(g.section), keys::reader_names(g.readers));
+      fmt::print(
+          "\n## {}\n\nRead by: {}.\n\n| key | type | unit | default | allowed | meaning |\n"
+          "|---|---|---|---|---|---|\n",
+          title(g.section), keys::reader_names(g.readers));
       for (const keys::Key* k : g.keys)
-        fmt::print("| `{}` | {} | {} | {} | {} | {} |\n", k->name, keys::type_name(k->type), k->unit,
-                   k->default_text, k->range_text(), meaning(*k, g));
+        fmt::print("| `{}` | {} | {} | {} | {} | {} |\n", k->name, keys::type_name(k->type),
+                   k->unit, k->default_text, k->range_text(), meaning(*k, g));
     } else {
       fmt::print("{}  (read by: {})\n", title(g.section), keys::reader_names(g.readers));
       for (const keys::Key* k : g.keys)
-        fmt::print("  {:<26} {:<8} {:<8} default {:<16} {:<28} {}\n", k->name, keys::type_name(k->type), k->unit,
-                   k->default_text, k->range_text(), meaning(*k, g));
+        fmt::print("  {:<26} {:<8} {:<8} default {:<16} {:<28} {}\n", k->name,
+                   keys::type_name(k->type), k->unit, k->default_text, k->range_text(),
+                   meaning(*k, g));
       fmt::print("\n");
     }
   }
   if (!any) {
-    fmt::print(stderr, "dfmdem describe: no section '{}' (run without an argument for the list)\n", only);
+    fmt::print(stderr, "dfmdem describe: no section '{}' (run without an argument for the list)\n",
+               only);
     return kExitBadInput;
   }
   return kExitOk;
@@ -69,10 +73,12 @@ int describe(const std::string& only, bool markdown) {
 }  // namespace
 
 void register_describe(CLI::App& app, int* exit_code) {
-  auto* sub = app.add_subcommand("describe", "list the scenario keys: unit, default, allowed range, meaning");
+  auto* sub = app.add_subcommand("describe",
+                                 "list the scenario keys: unit, default, allowed range, meaning");
   static std::string section;
   static bool markdown = false;
-  sub->add_option("section", section, "only this section (prefix match, e.g. dem, fluid, materials)");
+  sub->add_option("section", section,
+                  "only this section (prefix match, e.g. dem, fluid, materials)");
   sub->add_flag("--markdown", markdown, "print Markdown tables (docs/scenario-reference.md)");
   sub->callback([exit_code] {
     try {

@@ -7,7 +7,9 @@
 // reader reads, a key a reader reads outside the table, or a wrong reader
 // mask fails here.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -47,10 +49,18 @@ class Accepted {
     ScenarioReader r = ScenarioReader::from_string(text, name);
     try {
       switch (reader) {
-        case keys::Dem: read_dem_run(r); break;
-        case keys::Seepage: read_seepage_scenario(r); break;
-        case keys::Suffusion: read_suffusion_scenario(r); break;
-        case keys::Specimen: read_specimen_scenario(r); break;
+        case keys::Dem:
+          read_dem_run(r);
+          break;
+        case keys::Seepage:
+          read_seepage_scenario(r);
+          break;
+        case keys::Suffusion:
+          read_suffusion_scenario(r);
+          break;
+        case keys::Specimen:
+          read_specimen_scenario(r);
+          break;
       }
     } catch (const ScenarioError& e) {
       ADD_FAILURE() << keys::reader_names(reader) << " on " << name << ": " << e.what();
@@ -92,36 +102,47 @@ void read_variants(Accepted& a, const fs::path& dir) {
                          "kn = 4.5e8\nkt = 8.0e7", "young = \"1 GPa\"\npoisson = 0.1"),
                 "porosity = 0.44", "porosity = \"densest\""));
   // A grading table with its cut and materials; a loaded packing.
-  std::ofstream(dir / "grading.csv") << "size_mm,percent_passing\n0.25,0\n0.35,10\n1.6,10\n1.8,100\n";
+  std::ofstream(dir / "grading.csv")
+      << "size_mm,percent_passing\n0.25,0\n0.35,10\n1.6,10\n1.8,100\n";
   const auto classes_begin = base.find("[[grading.class]]"), classes_end = base.find("[specimen]");
   std::string table = base.substr(0, classes_begin) +
                       "table = \"grading.csv\"\ncut = \"1 mm\"\ncoarse_material = \"coarse\"\n"
-                      "fine_material = \"fine\"\n\n" + base.substr(classes_end);
+                      "fine_material = \"fine\"\n\n" +
+                      base.substr(classes_end);
   both(replaced(table, "method = \"grow\"\nporosity = 0.44",
                 "method = \"file\"\npacking = \"packing.txt\"\nrelax = false"));
   both(replaced(table, "method = \"grow\"\nporosity = 0.44",
                 "method = \"file\"\nporosity = 0.44\npacking = \"packing.txt\""));
   // A DEM run in a cylinder, with moduli.
-  const std::string dem = slurp(fs::path(DFMDEM_SOURCE_DIR) / "examples/01_dem_settling/scenario.toml");
+  const std::string dem =
+      slurp(fs::path(DFMDEM_SOURCE_DIR) / "examples/01_dem_settling/scenario.toml");
   a.read(keys::Dem,
          replaced(replaced(dem, "shape = \"box\"\nsize = [\"10 mm\", \"10 mm\", \"15 mm\"]",
                            "shape = \"cylinder\"\ndiameter = \"10 mm\"\nheight = \"15 mm\""),
                   "kn = 4.5e8\nkt = 8.0e7", "young = \"1 GPa\"\npoisson = 0.1"),
          name);
   // The fluid step as a time; dp instead of the gradient; each schedule; a region.
-  a.read(keys::Suffusion, replaced(replaced(base, "steps_per_update = 100", "dt = \"1e-5 s\""),
-                                   "gradient = 5.0", "dp = \"1 kPa\""), name);
-  for (const std::vector<std::string>& o :
-       {std::vector<std::string>{"flow.schedule=\"ramp\"", "flow.ramp_to=2.0", "flow.ramp_duration=\"0.1 s\""},
-        std::vector<std::string>{"flow.schedule=\"cyclic\"", "flow.period=\"0.02 s\""},
-        std::vector<std::string>{"flow.schedule=\"steps\"", "flow.step_times=[\"5 ms\"]", "flow.step_values=[2.0]"}})
-    a.read(keys::Suffusion, apply_overrides(base, name, o), name);
   a.read(keys::Suffusion,
-         base + "\n[[run.region]]\nname = \"middle\"\nlo = [0, 0, 0.004]\nhi = [0.006, 0.006, 0.008]\n", name);
+         replaced(replaced(base, "steps_per_update = 100", "dt = \"1e-5 s\""), "gradient = 5.0",
+                  "dp = \"1 kPa\""),
+         name);
+  for (const std::vector<std::string>& o :
+       {std::vector<std::string>{"flow.schedule=\"ramp\"", "flow.ramp_to=2.0",
+                                 "flow.ramp_duration=\"0.1 s\""},
+        std::vector<std::string>{"flow.schedule=\"cyclic\"", "flow.period=\"0.02 s\""},
+        std::vector<std::string>{"flow.schedule=\"steps\"", "flow.step_times=[\"5 ms\"]",
+                                 "flow.step_values=[2.0]"}})
+    a.read(keys::Suffusion, apply_overrides(base, name, o), name);
+  a.read(
+      keys::Suffusion,
+      base +
+          "\n[[run.region]]\nname = \"middle\"\nlo = [0, 0, 0.004]\nhi = [0.006, 0.006, 0.008]\n",
+      name);
 }
 
 TEST(KeyTable, TheReadersAcceptExactlyTheTablesKeys) {
-  const fs::path dir = fs::temp_directory_path() / "dfmdem_test_keys";
+  const fs::path dir =
+      fs::temp_directory_path() / ("dfmdem_test_keys_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   Accepted a;
   for (const char* folder : {"scenarios", "examples", "tests/data"})
@@ -129,6 +150,7 @@ TEST(KeyTable, TheReadersAcceptExactlyTheTablesKeys) {
       if (e.path().extension() == ".toml") a.read_file(e.path());
   EXPECT_GE(a.files(), 36 + 3 + 2);
   read_variants(a, dir);
+  fs::remove_all(dir);
 
   const std::set<const keys::Key*> table(keys::all().begin(), keys::all().end());
   EXPECT_EQ(table.size(), keys::all().size()) << "a key listed twice in keys::all()";
@@ -137,12 +159,15 @@ TEST(KeyTable, TheReadersAcceptExactlyTheTablesKeys) {
       EXPECT_TRUE(table.count(k)) << keys::reader_names(r) << " reads '" << k->dotted()
                                   << "', which keys::all() does not list";
       EXPECT_TRUE(k->readers & r) << keys::reader_names(r) << " reads '" << k->dotted()
-                                  << "', but the table says only " << keys::reader_names(k->readers);
+                                  << "', but the table says only "
+                                  << keys::reader_names(k->readers);
     }
-    for (const keys::Key* k : keys::all())
-      if (k->readers & r)
-        EXPECT_TRUE(a.of(r).count(k)) << "the table gives '" << k->dotted() << "' to " << keys::reader_names(r)
-                                      << ", which never read it";
+    for (const keys::Key* k : keys::all()) {
+      if (k->readers & r) {
+        EXPECT_TRUE(a.of(r).count(k)) << "the table gives '" << k->dotted() << "' to "
+                                      << keys::reader_names(r) << ", which never read it";
+      }
+    }
   }
 }
 
@@ -154,11 +179,15 @@ TEST(KeyTable, EveryKeyIsDescribed) {
     EXPECT_NE(k->readers, 0u) << k->dotted();
     const std::string id = k->dotted() + (k->readers == keys::Seepage ? " (seepage)" : "");
     EXPECT_TRUE(seen.insert(id).second) << id << " declared twice";
-    if (k->type == keys::Type::Choice && k->def == keys::Key::Default::Fixed)
-      EXPECT_NE(std::find(k->choices.begin(), k->choices.end(), k->word), k->choices.end()) << k->dotted();
-    if ((k->type == keys::Type::Number || k->type == keys::Type::Integer) && k->def == keys::Key::Default::Fixed &&
-        k->word.empty())
-      EXPECT_TRUE(k->value >= k->min && k->value <= k->max) << k->dotted() << ": default outside its range";
+    if (k->type == keys::Type::Choice && k->def == keys::Key::Default::Fixed) {
+      EXPECT_NE(std::find(k->choices.begin(), k->choices.end(), k->word), k->choices.end())
+          << k->dotted();
+    }
+    if ((k->type == keys::Type::Number || k->type == keys::Type::Integer) &&
+        k->def == keys::Key::Default::Fixed && k->word.empty()) {
+      EXPECT_TRUE(k->value >= k->min && k->value <= k->max)
+          << k->dotted() << ": default outside its range";
+    }
   }
 }
 
@@ -176,7 +205,8 @@ TEST(KeyTable, DerivedDefaultsFollowTheirText) {
   EXPECT_DOUBLE_EQ(s.run.run.vtk_interval, s.run.run.duration / 10);
   // The fluid options: the preset's (the model "thesis" values as printed).
   ScenarioReader t = ScenarioReader::from_string(
-      apply_overrides(default_scenario_toml(), "thesis.toml", {"fluid.model=\"thesis\""}), "thesis.toml");
+      apply_overrides(default_scenario_toml(), "thesis.toml", {"fluid.model=\"thesis\""}),
+      "thesis.toml");
   const SuffusionScenario th = read_suffusion_scenario(t);
   EXPECT_EQ(keys::fluid_virtual_radius.default_text, "0 (model \"thesis\": 1.1)");
   EXPECT_DOUBLE_EQ(th.fluid.options.virtual_radius_factor, 1.1);
