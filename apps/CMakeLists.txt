@@ -2,8 +2,8 @@ file(GLOB DFMDEM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dfmde
 add_executable(dfmdem_cli ${DFMDEM_APP_SOURCES})
 set_target_properties(dfmdem_cli PROPERTIES OUTPUT_NAME dfmdem RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(dfmdem_cli PRIVATE dfmdem CLI11::CLI11)
-target_compile_definitions(dfmdem_cli PRIVATE DFMDEM_PYTHON="${DFMDEM_PYTHON}"
-  DFMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# No source path compiled in: the CLI finds its data next to itself (data_files.cpp).
+target_compile_definitions(dfmdem_cli PRIVATE DFMDEM_PYTHON="${DFMDEM_PYTHON}")
 
 # The plot scripts the CLI calls, next to it in the build tree
 # (build/share/dfmdem/) and in an installed one (PREFIX/share/dfmdem/).
