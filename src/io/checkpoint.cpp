@@ -1,4 +1,5 @@
 #include "io/checkpoint.hpp"
+#include "io/archive.hpp"
 
 #include <fmt/format.h>
 
@@ -146,6 +147,10 @@ BinaryReader::BinaryReader(std::string path) : path_(std::move(path)) {
 
 void BinaryReader::fail(const std::string& what) const {
   throw std::runtime_error(fmt::format("checkpoint {}: {}", path_, what));
+}
+
+void LoadArchive::unknown(const char* what, long long value) const {
+  r_.fail(fmt::format("unknown {} {}", what, value));
 }
 
 std::size_t BinaryReader::limit() const {

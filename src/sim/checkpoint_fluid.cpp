@@ -4,32 +4,32 @@
 
 #include <stdexcept>
 
+#include "io/archive.hpp"
+
 namespace dfmdem {
 
 namespace {
 
-void save_container(BinaryWriter& out, const fluid::Container& c) {
-  out.pod(c.shape);
-  out.pod(c.lo);
-  out.pod(c.hi);
-  out.pod(c.axis_xy);
-  out.pod(c.radius);
+template <class Ar, class S>
+  requires state_of<S, fluid::Container>
+void fields(Ar& ar, S& c) {
+  ar.pod(c.shape);
+  ar.pod(c.lo);
+  ar.pod(c.hi);
+  ar.pod(c.axis_xy);
+  ar.pod(c.radius);
 }
 
 bool same(const Vec3& a, const Vec3& b) {
   return a.x == b.x && a.y == b.y && a.z == b.z;
 }
 
-void check_container(BinaryReader& in, const fluid::Container& c) {
+void check_container(LoadArchive& ar, const fluid::Container& c) {
   fluid::Container k;
-  in.pod(k.shape);
-  in.pod(k.lo);
-  in.pod(k.hi);
-  in.pod(k.axis_xy);
-  in.pod(k.radius);
+  fields(ar, k);
   if (k.shape != c.shape || !same(k.lo, c.lo) || !same(k.hi, c.hi) || !same(k.axis_xy, c.axis_xy) ||
       k.radius != c.radius)
-    in.fail(
+    ar.fail(
         fmt::format("fluid container differs: checkpoint [{}, {}, {}]..[{}, {}, {}], this "
                     "model [{}, {}, {}]..[{}, {}, {}]",
                     k.lo.x, k.lo.y, k.lo.z, k.hi.x, k.hi.y, k.hi.z, c.lo.x, c.lo.y, c.lo.z, c.hi.x,
@@ -44,105 +44,90 @@ void check_container(BinaryReader& in, const fluid::Container& c) {
 // and what steers the next one; 2 and 3 are read as "the factorization's
 // own order", which is what they had. Format 5 adds the conductances of the
 // last solve of a Forchheimer network (empty for Darcy; earlier formats are
-// Darcy-only).
+// Darcy-only). Writers use kFluidFormat; the visitors below take the
+// format, so a field of a later format is left at its default when reading
+// an older file.
 constexpr std::uint32_t kFluidFormat = 5;
 
-void save_solver(BinaryWriter& out, const fluid::SolverState& s, bool pattern_is_network) {
-  out.begin_section("fluid.solver");
-  out.pod(static_cast<std::int32_t>(s.requested));
-  out.pod(static_cast<std::int32_t>(s.backend));
-  out.pod(s.cg_tolerance);
-  out.pod(static_cast<std::int32_t>(s.stale_factor_iterations));
-  out.pod(static_cast<std::int32_t>(s.cells));
-  out.pod(static_cast<std::uint8_t>(pattern_is_network));
-  out.vec(s.face_a);
-  out.vec(s.face_b);
-  out.pod(static_cast<std::uint8_t>(s.have_factor));
-  out.vec(s.factored);
-  out.pod(static_cast<std::uint8_t>(s.refactor_next));
-  out.pod(static_cast<std::int32_t>(s.analyses));
-  out.pod(static_cast<std::int32_t>(s.factorizations));
-  out.pod(s.direct_balance);
-  out.vec(s.order);
-  out.pod(static_cast<std::uint8_t>(s.order_origin));
-  out.pod(static_cast<std::uint8_t>(s.had_pattern));
-  out.pod(s.metis_fill);
-  out.vec(s.carry_key);
-  out.end_section();
-}
-
-void load_solver(BinaryReader& in, fluid::SolverState& s, bool& pattern_is_network, std::uint32_t format) {
-  in.begin_section("fluid.solver");
-  const auto backend = [&in]() {
-    const std::int32_t b = in.get<std::int32_t>();
-    if (b < 0 || b > static_cast<std::int32_t>(fluid::LinearBackend::ConjugateGradient))
-      in.fail(fmt::format("unknown linear backend {} in the fluid solver state", b));
-    return static_cast<fluid::LinearBackend>(b);
-  };
-  s.requested = backend();
-  s.backend = backend();
-  in.pod(s.cg_tolerance);
-  s.stale_factor_iterations = in.get<std::int32_t>();
-  s.cells = in.get<std::int32_t>();
-  pattern_is_network = in.get<std::uint8_t>() != 0;
-  in.vec(s.face_a);
-  in.vec(s.face_b);
-  s.have_factor = in.get<std::uint8_t>() != 0;
-  in.vec(s.factored);
-  s.refactor_next = in.get<std::uint8_t>() != 0;
-  s.analyses = in.get<std::int32_t>();
-  s.factorizations = in.get<std::int32_t>();
-  if (format >= 3) in.pod(s.direct_balance);
+// The pressure solver's state; `pattern_is_network` (DfmState's) is stored
+// among its fields.
+template <class Ar, class S, class B>
+  requires state_of<S, fluid::SolverState> && state_of<B, bool>
+void fields(Ar& ar, S& s, B& pattern_is_network, std::uint32_t format) {
+  constexpr auto kLastBackend = fluid::LinearBackend::ConjugateGradient;
+  ar.template enumerated<std::int32_t>(s.requested, kLastBackend, "linear backend");
+  ar.template enumerated<std::int32_t>(s.backend, kLastBackend, "linear backend");
+  ar.pod(s.cg_tolerance);
+  ar.i32(s.stale_factor_iterations);
+  ar.i32(s.cells);
+  ar.flag(pattern_is_network);
+  ar.vec(s.face_a);
+  ar.vec(s.face_b);
+  ar.flag(s.have_factor);
+  ar.vec(s.factored);
+  ar.flag(s.refactor_next);
+  ar.i32(s.analyses);
+  ar.i32(s.factorizations);
+  if (format >= 3) ar.pod(s.direct_balance);
   if (format >= 4) {
-    in.vec(s.order);
-    const auto origin = in.get<std::uint8_t>();
-    if (origin > static_cast<std::uint8_t>(fluid::OrderOrigin::Carried))
-      in.fail(fmt::format("unknown order origin {} in the fluid solver state", origin));
-    s.order_origin = static_cast<fluid::OrderOrigin>(origin);
-    s.had_pattern = in.get<std::uint8_t>() != 0;
-    in.pod(s.metis_fill);
-    in.vec(s.carry_key);
-  } else {
+    ar.vec(s.order);
+    ar.template enumerated<std::uint8_t>(s.order_origin, fluid::OrderOrigin::Carried, "order origin");
+    ar.flag(s.had_pattern);
+    ar.pod(s.metis_fill);
+    ar.vec(s.carry_key);
+  } else if constexpr (Ar::loading) {
     s.had_pattern = s.cells >= 0;
   }
-  in.end_section();
+}
+
+template <class Ar, class S>
+  requires state_of<S, fluid::DfmState>
+void fields(Ar& ar, S& s, std::uint32_t format) {
+  ar.vec(s.rebuild_vx);
+  ar.vec(s.rebuild_vr);
+  ar.vec(s.rebuild_fx);
+  ar.vec(s.rebuild_fr);
+  ar.flag(s.moved);
+  ar.vec(s.move_vx);
+  ar.vec(s.move_fx);
+  ar.vec(s.move_fr);
+  ar.vec(s.move_hints);
+  ar.vec(s.fine_cells);
+  ar.i32(s.cells);
+  ar.vec(s.p);
+  ar.vec(s.vp_previous);
+  ar.vec(s.vc_previous);
+  ar.pod(s.transfer);
+  if (format >= 3) {
+    ar.vec(s.kept_cells);
+    ar.vec(s.kept_neighbour);
+    ar.vec(s.kept_hints);
+    ar.i32(s.rebuilds_kept);
+  }
+  if (format >= 5) {
+    ar.vec(s.g_solved);
+    ar.vec(s.bg_solved);
+  }
+  ar.begin("fluid.solver");
+  fields(ar, s.solver, s.solver_pattern_is_network, format);
+  ar.end();
 }
 
 }  // namespace
 
 void save_fluid(BinaryWriter& out, const fluid::DfmFluid& fluid) {
   const fluid::DfmState s = fluid.export_state();
-  out.begin_section("fluid");
-  out.pod(kFluidFormat);
-  save_container(out, fluid.setup().container);
-  out.vec(s.rebuild_vx);
-  out.vec(s.rebuild_vr);
-  out.vec(s.rebuild_fx);
-  out.vec(s.rebuild_fr);
-  out.pod(static_cast<std::uint8_t>(s.moved));
-  out.vec(s.move_vx);
-  out.vec(s.move_fx);
-  out.vec(s.move_fr);
-  out.vec(s.move_hints);
-  out.vec(s.fine_cells);
-  out.pod(static_cast<std::int32_t>(s.cells));
-  out.vec(s.p);
-  out.vec(s.vp_previous);
-  out.vec(s.vc_previous);
-  out.pod(s.transfer);
-  out.vec(s.kept_cells);
-  out.vec(s.kept_neighbour);
-  out.vec(s.kept_hints);
-  out.pod(static_cast<std::int32_t>(s.rebuilds_kept));
-  out.vec(s.g_solved);
-  out.vec(s.bg_solved);
-  save_solver(out, s.solver, s.solver_pattern_is_network);
-  out.end_section();
+  SaveArchive ar(out);
+  ar.begin("fluid");
+  ar.pod(kFluidFormat);
+  fields(ar, fluid.setup().container);
+  fields(ar, s, kFluidFormat);
+  ar.end();
 }
 
 void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
-  fluid::DfmState s;
-  in.begin_section("fluid");
+  LoadArchive ar(in);
+  ar.begin("fluid");
   const auto format = in.get<std::uint32_t>();
   if (format < 2 || format > kFluidFormat) {
     if ((format & 0xffu) <= 1u)
@@ -153,34 +138,10 @@ void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
           in.written_by(), kFluidFormat));
     in.fail(fmt::format("unsupported fluid section format {} (this dfmdem reads formats 2 to {})", format, kFluidFormat));
   }
-  check_container(in, fluid.setup().container);
-  in.vec(s.rebuild_vx);
-  in.vec(s.rebuild_vr);
-  in.vec(s.rebuild_fx);
-  in.vec(s.rebuild_fr);
-  s.moved = in.get<std::uint8_t>() != 0;
-  in.vec(s.move_vx);
-  in.vec(s.move_fx);
-  in.vec(s.move_fr);
-  in.vec(s.move_hints);
-  in.vec(s.fine_cells);
-  s.cells = in.get<std::int32_t>();
-  in.vec(s.p);
-  in.vec(s.vp_previous);
-  in.vec(s.vc_previous);
-  in.pod(s.transfer);
-  if (format >= 3) {
-    in.vec(s.kept_cells);
-    in.vec(s.kept_neighbour);
-    in.vec(s.kept_hints);
-    s.rebuilds_kept = in.get<std::int32_t>();
-  }
-  if (format >= 5) {
-    in.vec(s.g_solved);
-    in.vec(s.bg_solved);
-  }
-  load_solver(in, s.solver, s.solver_pattern_is_network, format);
-  in.end_section();
+  check_container(ar, fluid.setup().container);
+  fluid::DfmState s;
+  fields(ar, s, format);
+  ar.end();
   try {
     fluid.restore(s);
   } catch (const std::runtime_error& err) {
