@@ -16,7 +16,7 @@
 #include "fluid/dfm.hpp"
 #include "scenario/run_scenario.hpp"
 #include "scenario/scenario_reader.hpp"
-#include "sim/suffusion_run.hpp"
+#include "sim/simulation.hpp"
 
 namespace py = pybind11;
 using namespace dfmdem;
@@ -47,7 +47,7 @@ py::array scalar_view(const std::vector<T>& v, py::handle owner) {
   return view(v.data(), v.size(), 1, owner);
 }
 
-py::dict outcome_dict(const SuffusionOutcome& o) {
+py::dict outcome_dict(const RunOutcome& o) {
   py::dict d;
   d["sim_time"] = o.sim_time;
   d["wall_time"] = o.wall_time;
@@ -74,7 +74,7 @@ PYBIND11_MODULE(_core, m) {
   py::class_<Simulation>(m, "Simulation")
       .def(py::init([](const std::string& text, const std::string& source, const std::string& out_dir,
                        const std::string& plot_script) {
-             SuffusionRunOptions opt;
+             RunOptions opt;
              opt.plot_script = plot_script;
              py::gil_scoped_release release;
              return std::make_unique<Simulation>(text, source, out_dir, opt);
@@ -85,6 +85,7 @@ PYBIND11_MODULE(_core, m) {
       .def("run", [](Simulation& s) { py::gil_scoped_release r; s.run(); })
       .def("finish", [](Simulation& s) { return outcome_dict(s.finish()); })
       .def_property_readonly("finished", &Simulation::finished)
+      .def_property_readonly("kind", &Simulation::kind)
       .def_property_readonly("time", &Simulation::time)
       .def_property_readonly("steps", &Simulation::steps)
       .def_property_readonly("steps_total", &Simulation::steps_total)
@@ -173,7 +174,7 @@ PYBIND11_MODULE(_core, m) {
            "initial position x0 [m], kind (0 coarse, 1 fine, 2 boundary).")
       .def("monitors",
            [](const Simulation& s) {
-             const auto& names = Simulation::monitor_names();
+             const auto& names = s.monitor_names();
              const auto& rows = s.monitor_rows();
              py::dict d;
              for (std::size_t c = 0; c < names.size(); ++c) {

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "sim/dem_run.hpp"
+#include "sim/run_outputs.hpp"
 #include "sim/suffusion_run.hpp"
 #include "scenario/run_scenario.hpp"
 #include "scenario/scenario_reader.hpp"
@@ -47,7 +48,7 @@ std::string scenario_text(const std::string& path) {
 int run_command(const std::string& scenario, const std::string& out, const std::string& restart,
                 std::uint64_t stop_after, const std::vector<std::string>& overrides) {
   try {
-    SuffusionRunOptions so;
+    RunOptions so;
     so.plot_script = plot_script();
     so.stop_after_steps = stop_after;
     if (!restart.empty()) {

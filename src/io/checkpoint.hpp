@@ -32,7 +32,9 @@
 namespace dfmdem {
 
 inline constexpr char kCheckpointMagic[8] = {'D', 'F', 'M', 'D', 'E', 'M', 'C', 'K'};
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: coupled state with resistance drag, fluid forces
+// 2: coupled state with resistance drag, fluid forces. 3: a suffusion run's
+// erosion in its own section, the outputs' record naming each series.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 class BinaryWriter {
  public:

@@ -3,18 +3,15 @@
 // settles in its container. Writes the run directory of SPEC §15:
 // summary.json, timeseries.csv, layers.csv, vtk/ (particles, contacts, walls; .pvd each),
 // view.py (ParaView), plots/.
+#include <memory>
 #include <string>
 
 #include "scenario/run_scenario.hpp"
 #include "scenario/scenario_common.hpp"
 #include "scenario/scenario_reader.hpp"
+#include "sim/run.hpp"
 
 namespace dfmdem {
-
-struct RunOutcome {
-  double sim_time = 0, wall_time = 0;
-  std::uint64_t steps = 0;
-};
 
 // Every section of a "dem" scenario, read and checked (unknown keys are errors).
 struct DemRunSpec {
@@ -27,13 +24,13 @@ struct DemRunSpec {
 };
 DemRunSpec read_dem_run(ScenarioReader& reader);
 
-// Reads every section of the scenario (unknown keys are errors), runs it and
-// writes its outputs into out_dir. Throws ScenarioError / std::invalid_argument
-// on bad input (before anything is written), std::runtime_error otherwise.
-RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir,
-                            const std::string& plot_script);
+// Reads every section of the scenario (unknown keys are errors) and builds
+// the engine (the cloud placed, the time step checked); begin() opens
+// out_dir. Throws ScenarioError / std::invalid_argument on bad input (before
+// anything is written).
+std::unique_ptr<Run> make_dem_run(ScenarioReader& reader, const std::string& out_dir, const RunOptions& opt);
 
-// Runs `python3 plot_script run_dir`; returns false (after a warning) when it fails.
-bool make_plots(const std::string& plot_script, const std::string& run_dir);
+// make_dem_run(...)->run(): std::runtime_error on a failed run.
+RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, const std::string& plot_script);
 
 }  // namespace dfmdem

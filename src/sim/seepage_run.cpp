@@ -2,14 +2,13 @@
 
 #include <fmt/format.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <ostream>
 
 #include "core/atomic_file.hpp"
 #include "dfmdem/version.hpp"
 #include "fluid/seepage.hpp"
 #include "scenario/seepage_scenario.hpp"
+#include "sim/run_outputs.hpp"
 
 namespace dfmdem {
 
@@ -66,13 +65,8 @@ SeepageOutcome run_seepage_scenario(const std::string& scenario_path, const std:
                         r.blocks.empty() ? 0.0 : r.blocks.back().time, r.wall_s);
       os << fmt::format("  \"threads\": 1,\n  \"seed\": 0,\n  \"dfmdem_version\": \"{}\"\n}}\n", dfmdem::kVersion);
     });
-    SeepageOutcome out{r.cells, r.steps, r.wall_s, false};
-    if (!plot_script.empty()) {
-      const std::string cmd = fmt::format("\"{}\" \"{}\" \"{}\"", DFMDEM_PYTHON_EXE, plot_script, out_dir);
-      std::fflush(stdout);
-      out.plotted = std::system(cmd.c_str()) == 0;
-      if (!out.plotted) fmt::print(stderr, "dfmdem run: plotting failed: {}\n", cmd);
-    }
+    SeepageOutcome out{r.cells, static_cast<std::uint64_t>(r.steps), r.wall_s, false};
+    if (!plot_script.empty()) out.plotted = make_plots(plot_script, out_dir);
     if (out.plotted || plot_script.empty())
       fmt::print("wrote {}/profile.csv, summary.json, plots/profile.png ({} cells, {} steps, {:.3f} s)\n", out_dir,
                  r.cells, r.steps, r.wall_s);

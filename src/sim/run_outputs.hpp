@@ -1,0 +1,84 @@
+#pragma once
+// The run directory of SPEC §15 as one component, the same for every run
+// kind: the layout (vtk/, plots/, checkpoints/), the growing CSV series, the
+// numbered ParaView snapshots with their .pvd series, checkpoint files (the
+// run's own sections, then this component's record of the outputs), the cut
+// back on a restart, summary.json and the plots.
+//
+//   RunOutputs out(dir, {"particles", "walls"}, /*checkpoints=*/true);
+//   if (restarting) out.resume(reader);  // cuts the series back to the checkpoint's moment
+//   CsvWriter& ts = out.series("timeseries.csv", columns);  // header, or continued after a resume
+//   out.snapshot(t, {[&](const std::string& p) { write_particles_vtu(p, P); },
+//                    [&](const std::string& p) { write_walls_vtu(p, walls, lo, hi); }});
+//   out.checkpoint(step, keep, [&](BinaryWriter& w) { save_engine(w, e); });
+//   out.write_summary(summary);  out.plot(script);
+//
+// Owns its CsvWriter and PvdSeries objects; the references series() returns
+// live as long as the RunOutputs.
+#include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/checkpoint.hpp"
+#include "io/csv_writer.hpp"
+#include "io/json_writer.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace dfmdem {
+
+class RunOutputs {
+ public:
+  // Creates dir, dir/vtk, dir/plots (and dir/checkpoints). `pvd`: the
+  // snapshot series, vtk/<name>.pvd of files vtk/<name>_<5-digit number>.vtu.
+  RunOutputs(std::string dir, std::vector<std::string> pvd, bool checkpoints);
+  ~RunOutputs();
+  RunOutputs(const RunOutputs&) = delete;
+  RunOutputs& operator=(const RunOutputs&) = delete;
+
+  const std::string& dir() const { return dir_; }
+
+  // The growing CSV dir/<file>: a fresh run writes the header; after
+  // resume() the file continues where the checkpoint left it (it must be one
+  // the checkpoint recorded, else std::runtime_error).
+  CsvWriter& series(const std::string& file, const std::vector<std::string>& columns);
+
+  // Writes the next snapshot: write[k](path) writes series k's file (in the
+  // order of the constructor's names), then each file is added to its .pvd
+  // at time t [s].
+  void snapshot(double t, std::initializer_list<std::function<void(const std::string& path)>> write);
+  std::uint64_t snapshots() const { return snapshots_; }
+
+  // Writes dir/checkpoints/step-<step>.ckpt: `state` adds the run's
+  // sections, then this component its section "run.outputs" (the size of
+  // every series, the snapshot count and the .pvd entries); keeps the
+  // newest `keep` checkpoint files.
+  void checkpoint(std::uint64_t step, std::size_t keep, const std::function<void(BinaryWriter&)>& state);
+  // Reads section "run.outputs" (after the run's sections), cuts each
+  // recorded series back to its size then and restores the .pvd series and
+  // the snapshot count. Throws (naming the file) when a series is missing
+  // or shorter than it was, or the .pvd series differ in number.
+  void resume(BinaryReader& in);
+
+  void write_text(const std::string& file, const std::string& text) const;  // dir/<file>, atomically
+  void write_summary(const JsonObject& summary) const;                       // dir/summary.json, atomically
+  // `python3 script dir` (false, after a warning, when it fails).
+  bool plot(const std::string& script) const;
+
+ private:
+  std::string dir_;
+  std::vector<std::string> pvd_names_;
+  std::vector<std::unique_ptr<PvdSeries>> pvd_;
+  std::vector<std::pair<std::string, std::unique_ptr<CsvWriter>>> series_;  // file, writer
+  std::vector<std::string> resumed_;  // the series a resume() cut back (they continue)
+  bool resuming_ = false;
+  std::uint64_t snapshots_ = 0;
+};
+
+// Runs `python3 plot_script run_dir`; returns false (after a warning) when it fails.
+bool make_plots(const std::string& plot_script, const std::string& run_dir);
+
+}  // namespace dfmdem
