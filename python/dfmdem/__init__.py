@@ -1,5 +1,9 @@
 """dfmdem: coupled DEM-DFM simulation of suffusion, from Python.
 
+A Simulation drives a scenario of [simulation] kind = "suffusion" (the
+embedded default) or "dem" (a settling cloud, e.g.
+examples/01_dem_settling/scenario.toml), the same run as `dfmdem run`.
+
     import dfmdem
     sim = dfmdem.Simulation()              # the embedded default scenario
     sim.run(until=0.005)                   # simulated seconds
@@ -75,13 +79,15 @@ def _scenario_text(scenario):
 
 
 class Simulation(_core.Simulation):
-    """A suffusion run ([simulation] kind = "suffusion") driven from Python.
+    """A run ([simulation] kind = "suffusion" or "dem") driven from Python.
 
     scenario: None (the embedded default, specimen included), a .toml path,
     TOML text or a dict of the same sections. overrides: a dict of
     "section.key": value, as the command line's --set. out: the run directory
     (default: a new temporary directory); plots: write plots at finish().
-    Building the specimen happens here and may take a while.
+    Building the specimen happens here and may take a while. `kind` says
+    which run it is; a "dem" run has no fluid: fluid_cells() and gradient
+    raise RuntimeError, eroded() is empty.
     """
 
     def __init__(self, scenario=None, out=None, overrides=None, plots=False):

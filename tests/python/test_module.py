@@ -84,3 +84,33 @@ def test_scenario_as_dict_and_bad_key():
         dfmdem.Simulation(overrides={"run.duration_typo": "1 ms"})
     with pytest.raises(ValueError, match="run.duration"):
         dfmdem.Simulation(overrides={"run.duration": "-1 ms"})
+
+
+DEM_EXAMPLE = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "01_dem_settling", "scenario.toml")
+DEM_SHORT = {"run.duration": "20 ms", "run.plots": False}
+
+
+def test_dem_scenario_runs_from_python_as_from_the_cli(tmp_path):
+    cli = os.environ["DFMDEM_CLI"]
+    subprocess.run([cli, "run", DEM_EXAMPLE, "--set", 'run.duration="20 ms"', "--set", "run.plots=false",
+                    "--out", str(tmp_path / "cli")], check=True, capture_output=True)
+    s = dfmdem.Simulation(DEM_EXAMPLE, overrides=DEM_SHORT, out=tmp_path / "py")
+    assert s.kind == "dem"
+    x = s.positions
+    assert x.shape == (1100, 3) and not x.flags.writeable
+    s.run(every=500, callback=lambda sim: None)
+    assert s.steps == s.steps_total > 0
+    out = s.finish()
+    assert out["steps"] == s.steps and out["eroded"] == 0
+    a = columns_without_wall_time(tmp_path / "cli" / "timeseries.csv")
+    b = columns_without_wall_time(tmp_path / "py" / "timeseries.csv")
+    assert len(a) > 2 and a == b
+    m = s.monitors()
+    assert "kinetic_energy_J" in m and len(m["time_s"]) == len(a) - 1
+    assert len(s.eroded()["id"]) == 0
+    with pytest.raises(RuntimeError, match="no fluid"):
+        s.fluid_cells()
+    with pytest.raises(RuntimeError, match="no fluid"):
+        s.gradient = 1.0
+    with pytest.raises(RuntimeError, match="finished"):
+        s.step(1)
