@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "analysis/layers.hpp"
 #include "dem/engine.hpp"
 #include "dfmdem/version.hpp"
 #include "io/json_writer.hpp"
@@ -117,7 +116,7 @@ DemRun::DemRun(DemRunSpec spec, const std::string& file, const std::string& out_
 void DemRun::begin() {
   out_ = std::make_unique<RunOutputs>(out_dir_, std::vector<std::string>{"particles", "walls", "contacts"}, false);
   ts_ = &out_->series("timeseries.csv", monitor_names());
-  layers_ = &out_->series("layers.csv", {"time_s", "layer", "z_min_m", "z_max_m", "fines_mass_kg", "fines_share"});
+  layers_ = &out_->series("layers.csv", layer_columns());
   const RunSpec& run = spec_.run;
   progress_ = std::make_unique<Progress>(spec_.sim.name, run.duration);
   fmt::print("{}: {} particles ({} coarse, {} fine), dt = {:.3g} s (limit {:.3g} s, {}), {} threads -> {}\n",
@@ -152,10 +151,7 @@ ContactStats DemRun::monitor() {
   const std::vector<double> values = row(dem_monitors(), DemSample{e_, st, mean_z, base, progress_->elapsed()});
   ts_->row(values);
   keep_row(values);
-  const ContainerSpec& box = spec_.box;
-  for (const auto& l :
-       fines_by_layer(e_.particles.x, e_.particles.m, e_.particles.kind, box.lo().z, box.hi().z, spec_.run.layers, true))
-    layers_->row({e_.time(), static_cast<double>(l.layer), l.z_min, l.z_max, l.fines_mass, l.share});
+  layer_rows(*layers_, e_.time(), e_.particles, spec_.box, spec_.run.layers, true);
   return st;
 }
 

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cstdio>
 
+#include "analysis/layers.hpp"
+
 namespace dfmdem {
 
 std::vector<ContactSample> collect_contacts(const DemEngine& e) {
@@ -30,6 +32,18 @@ std::vector<ContactSample> collect_contacts(const DemEngine& e) {
 ContactStats engine_contact_stats(DemEngine& e) {
   e.refresh_lists();  // after removals in this step
   return contact_stats(collect_contacts(e), e.particles.kind);
+}
+
+const std::vector<std::string>& layer_columns() {
+  static const std::vector<std::string> kColumns = {"time_s",  "layer",         "z_min_m",
+                                                    "z_max_m", "fines_mass_kg", "fines_share"};
+  return kColumns;
+}
+
+void layer_rows(CsvWriter& out, double t, const ParticleStore& P, const ContainerGeometry& box, int layers,
+                bool top_down) {
+  for (const auto& l : fines_by_layer(P.x, P.m, P.kind, box.lo().z, box.hi().z, layers, top_down))
+    out.row({t, static_cast<double>(l.layer), l.z_min, l.z_max, l.fines_mass, l.share});
 }
 
 static double now_s() {

@@ -3,13 +3,22 @@
 #include <vector>
 
 #include "analysis/contact_stats.hpp"
+#include "core/container.hpp"
 #include "dem/engine.hpp"
+#include "io/csv_writer.hpp"
 
 namespace dfmdem {
 
 // Every touching contact of the engine as a ContactSample.
 std::vector<ContactSample> collect_contacts(const DemEngine& e);
 ContactStats engine_contact_stats(DemEngine& e);
+
+// layers.csv (SPEC §15), the same in every run kind: its columns, and the
+// rows of the moment t [s] (one per layer of the box's height; layer 1 at
+// the top when top_down).
+const std::vector<std::string>& layer_columns();
+void layer_rows(CsvWriter& out, double t, const ParticleStore& P, const ContainerGeometry& box, int layers,
+                bool top_down);
 
 // Prints "label: t = ... s / ... s (..%), ... steps/s, ETA ..." to stderr at
 // most every `every_s` wall seconds (and always when forced).

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <numbers>
 
-#include "analysis/layers.hpp"
 #include "sim/monitors.hpp"
 
 namespace dfmdem {
@@ -179,20 +178,6 @@ const MonitorTable<SuffusionSample>& suffusion_monitors() {
        {"wall_s", [](const S& s) { return s.wall_s; }}},
   });
   return kTable;
-}
-
-const std::vector<std::string>& layer_columns() {
-  static const std::vector<std::string> kColumns = {"time_s",  "layer",         "z_min_m",
-                                                    "z_max_m", "fines_mass_kg", "fines_share"};
-  return kColumns;
-}
-
-void layer_rows(CsvWriter& out, const SuffusionSample& s) {
-  const ParticleStore& P = s.e.particles;
-  const ContainerSpec& box = s.spec.specimen.container;
-  for (const auto& l :
-       fines_by_layer(P.x, P.m, P.kind, box.lo().z, box.hi().z, s.spec.run.run.layers, s.spec.run.layers_top_down))
-    out.row({s.e.time(), static_cast<double>(l.layer), l.z_min, l.z_max, l.fines_mass, l.share});
 }
 
 const std::vector<std::string>& region_columns() {

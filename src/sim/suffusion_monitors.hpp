@@ -1,9 +1,9 @@
 #pragma once
 // The monitors of a suffusion run (SPEC §8): timeseries.csv's table over a
-// sample of the coupled model, and the per-layer and per-region rows
-// (layers.csv, regions.csv). The DEM and contact columns are those of every
-// run kind (sim/monitor_table.hpp); the flow, erosion and mesh columns are
-// this run's.
+// sample of the coupled model, and the per-region rows (regions.csv;
+// layers.csv is every run kind's: sim/monitors.hpp). The contact columns
+// are those of every run kind (sim/monitor_table.hpp); the flow, erosion
+// and mesh columns are this run's.
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -87,9 +87,6 @@ void measure(SuffusionSample& s, MonitorMemory& memory);
 // timeseries.csv's columns of a suffusion run.
 const MonitorTable<SuffusionSample>& suffusion_monitors();
 
-// layers.csv's columns and the rows of one sample (one per layer).
-const std::vector<std::string>& layer_columns();
-void layer_rows(CsvWriter& out, const SuffusionSample& s);
 // regions.csv's columns and the rows of one sample (one per [[run.regions]] box).
 const std::vector<std::string>& region_columns();
 void region_rows(CsvWriter& out, const SuffusionSample& s);

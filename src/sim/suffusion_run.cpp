@@ -209,7 +209,7 @@ void SuffusionRun::monitor() {
   const std::vector<double> values = row(suffusion_monitors(), s);
   ts_->row(values);
   keep_row(values);
-  layer_rows(*layers_, s);
+  layer_rows(*layers_, time(), e_->particles, sc().container, spec_.run.run.layers, spec_.run.layers_top_down);
   if (regions_) region_rows(*regions_, s);
   prof_.monitor += seconds_since(t0);
 }
