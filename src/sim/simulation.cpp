@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "coupling/coupled.hpp"
+#include "scenario/keys.hpp"
 #include "scenario/scenario_reader.hpp"
 #include "sim/dem_run.hpp"
 #include "sim/suffusion_run.hpp"
@@ -16,7 +17,7 @@ namespace {
 // [simulation] kind, read from a throw-away reader (the run reads everything).
 std::string scenario_kind(const std::string& text, const std::string& source) {
   ScenarioReader r = ScenarioReader::from_string(text, source);
-  return r.root().sub("simulation").choice("kind", "dem", {"dem", "seepage", "suffusion"});
+  return r.root().sub("simulation").choice(keys::simulation_kind);
 }
 
 }  // namespace
