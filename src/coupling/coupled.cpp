@@ -13,6 +13,8 @@ namespace {
 // (cells where the reconstructed velocity is tiny or skewed); the rest of
 // the exchange stays a velocity-independent part, so the total is unchanged.
 constexpr double kMaxResistanceRatio = 10.0;
+// Face-neighbour steps over which a cell without grains hands its exchange on.
+constexpr int kHandOver = 3;
 }  // namespace
 
 double use_contact_damping(DemEngine& e) {
@@ -159,6 +161,41 @@ void CoupledModel::fluid_update(bool rebuild) {
       // when nothing else acts on it.
       rest[c] = S[c] * D[c] - kappa[c] * W[c];
     }
+    // Cells without a grain (between the virtual wall vertices only, along
+    // the cylinder's hull: S4 168 of 3,817 cells, 27 % of the exchange as
+    // they sit in the fast wall layer) pass their exchange to the grains of
+    // their face neighbours, equally, over at most kHandOver cells.
+    std::vector<Vec3> pending(nc);
+    for (int c = 0; c < nc; ++c)
+      if (!(S[c] > 0)) pending[c] = D[c];
+    for (int pass = 0; pass < kHandOver; ++pass) {
+      bool moved = false;
+      std::vector<Vec3> next(nc);
+      for (int c = 0; c < nc; ++c) {
+        if (S[c] > 0 || !(dot(pending[c], pending[c]) > 0)) {
+          next[c] += pending[c];
+          continue;
+        }
+        int with = 0, any = 0;
+        for (int i = 0; i < 4; ++i)
+          if (const int nb = m.neighbour[c][i]; nb >= 0) {
+            ++any;
+            with += S[nb] > 0;
+          }
+        if (any == 0) {
+          next[c] += pending[c];
+          continue;
+        }
+        for (int i = 0; i < 4; ++i)
+          if (const int nb = m.neighbour[c][i]; nb >= 0 && (with == 0 || S[nb] > 0))
+            next[nb] += pending[c] / static_cast<double>(with > 0 ? with : any);
+        moved = true;
+      }
+      pending = std::move(next);
+      if (!moved) break;
+    }
+    for (int c = 0; c < nc; ++c)
+      if (S[c] > 0) rest[c] += pending[c];
     // A coarse grain spans many cells: its velocity-dependent part,
     // sum_c s_c kappa_c (1 + b_c |w_c|) (v_c - v), is linearized about its
     // velocity now into A (U - v), A = sum_c s_c kappa_c (1 + b_c |w_c|),
