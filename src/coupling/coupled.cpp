@@ -13,8 +13,9 @@ namespace {
 // (cells where the reconstructed velocity is tiny or skewed); the rest of
 // the exchange stays a velocity-independent part, so the total is unchanged.
 constexpr double kMaxResistanceRatio = 10.0;
-// Face-neighbour steps over which a cell without grains hands its exchange on.
-constexpr int kHandOver = 3;
+// Face-neighbour steps over which a cell without grains hands its exchange
+// on (a pass moves it one step; the wall cells of S4 need up to ~20).
+constexpr int kHandOver = 100;
 }  // namespace
 
 double use_contact_damping(DemEngine& e) {
@@ -164,7 +165,8 @@ void CoupledModel::fluid_update(bool rebuild) {
     // Cells without a grain (between the virtual wall vertices only, along
     // the cylinder's hull: S4 168 of 3,817 cells, 27 % of the exchange as
     // they sit in the fast wall layer) pass their exchange to the grains of
-    // their face neighbours, equally, over at most kHandOver cells.
+    // their face neighbours, equally (towards cells with grains when it has
+    // such neighbours), until it reaches grains.
     std::vector<Vec3> pending(nc);
     for (int c = 0; c < nc; ++c)
       if (!(S[c] > 0)) pending[c] = D[c];
