@@ -7,15 +7,65 @@
 namespace dfmdem {
 
 namespace {
-// Resistance drag: the coefficient a cell's grains feel at their own
-// relative velocity is the network's (drag along the water velocity over
-// the velocity), capped at this many times the cell's Kozeny-Carman value
+// Resistance drag: the regional ratio lambda of the cells' exchange to their
+// Kozeny-Carman/Ergun law (CoupledModel::cell_exchange) is capped at this
 // (cells where the reconstructed velocity is tiny or skewed); the rest of
-// the exchange stays a velocity-independent part, so the total is unchanged.
+// the exchange stays a held part, so the total is unchanged.
 constexpr double kMaxResistanceRatio = 10.0;
 // Face-neighbour steps over which a cell without grains hands its exchange
 // on (a pass moves it one step; the wall cells of S4 need up to ~20).
 constexpr int kHandOver = 100;
+
+// Fine k's parts as (cell, wetted surface) pairs: its booked parts, or its
+// whole surface in its centre's cell.
+template <class Fn>
+void for_each_part(const fluid::FinesBooking& fb, const std::vector<int>& cell, const std::vector<double>& fr,
+                   std::size_t k, Fn&& fn) {
+  if (fb.part_start.size() == fr.size() + 1) {
+    for (int q = fb.part_start[k]; q < fb.part_start[k + 1]; ++q) fn(fb.part_cell[q], fb.part_surface[q]);
+  } else if (cell[k] >= 0) {
+    fn(cell[k], 4.0 * std::numbers::pi * fr[k] * fr[k]);
+  }
+}
+
+// Cells without a grain (between the virtual wall vertices only, along
+// the cylinder's hull: S4 168 of 3,817 cells, 27 % of the exchange as
+// they sit in the fast wall layer) pass their exchange to the grains of
+// their face neighbours, equally (towards cells with grains when it has
+// such neighbours), until it reaches grains.
+std::vector<Vec3> hand_over(const fluid::TetMesh& m, const std::vector<double>& S, const std::vector<Vec3>& D) {
+  const int nc = m.cell_count();
+  std::vector<Vec3> pending(nc);
+  for (int c = 0; c < nc; ++c)
+    if (!(S[c] > 0)) pending[c] = D[c];
+  for (int pass = 0; pass < kHandOver; ++pass) {
+    bool moved = false;
+    std::vector<Vec3> next(nc);
+    for (int c = 0; c < nc; ++c) {
+      if (S[c] > 0 || !(dot(pending[c], pending[c]) > 0)) {
+        next[c] += pending[c];
+        continue;
+      }
+      int with = 0, any = 0;
+      for (int i = 0; i < 4; ++i)
+        if (const int nb = m.neighbour[c][i]; nb >= 0) {
+          ++any;
+          with += S[nb] > 0;
+        }
+      if (any == 0) {
+        next[c] += pending[c];
+        continue;
+      }
+      for (int i = 0; i < 4; ++i)
+        if (const int nb = m.neighbour[c][i]; nb >= 0 && (with == 0 || S[nb] > 0))
+          next[nb] += pending[c] / static_cast<double>(with > 0 ? with : any);
+      moved = true;
+    }
+    pending = std::move(next);
+    if (!moved) break;
+  }
+  return pending;
+}
 }  // namespace
 
 double use_contact_damping(DemEngine& e) {
@@ -33,26 +83,36 @@ CoupledModel::CoupledModel(DemEngine& dem, fluid::DfmSetup setup, CouplingOption
     throw std::invalid_argument("coupling: fluid_every and remesh_every must be >= 1");
 }
 
+// The grains of a fluid update in id order (the order is stable across the
+// engine's re-sorting, so a moved mesh keeps its vertex numbering): mesh
+// vertex k is coarse[k]; (id, slot) pairs, positions and radii.
+CoupledModel::Grains CoupledModel::grains_in_id_order(const ParticleStore& P) {
+  Grains g;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    (P.kind[i] == Kind::Fine ? g.fines : g.coarse).push_back({P.id[i], static_cast<std::uint32_t>(i)});
+  std::sort(g.coarse.begin(), g.coarse.end());
+  std::sort(g.fines.begin(), g.fines.end());
+  for (const auto& [id, i] : g.coarse) {
+    g.vx.push_back(P.x[i]);
+    g.vr.push_back(P.r[i]);
+  }
+  for (const auto& [id, i] : g.fines) {
+    g.fx.push_back(P.x[i]);
+    g.fr.push_back(P.r[i]);
+  }
+  return g;
+}
+
 void CoupledModel::fluid_update(bool rebuild) {
   const auto t0 = std::chrono::steady_clock::now();
   const ParticleStore& P = dem_.particles;
-  // Vertices and fines in id order: the order is stable across the engine's
-  // re-sorting, so a moved mesh keeps its vertex numbering.
-  std::vector<std::pair<std::int64_t, std::uint32_t>> coarse, fines;
-  for (std::size_t i = 0; i < P.size(); ++i)
-    (P.kind[i] == Kind::Fine ? fines : coarse).push_back({P.id[i], static_cast<std::uint32_t>(i)});
-  std::sort(coarse.begin(), coarse.end());
-  std::sort(fines.begin(), fines.end());
-  std::vector<Vec3> vx, fx;
-  std::vector<double> vr, fr;
-  for (const auto& [id, i] : coarse) {
-    vx.push_back(P.x[i]);
-    vr.push_back(P.r[i]);
-  }
-  for (const auto& [id, i] : fines) {
-    fx.push_back(P.x[i]);
-    fr.push_back(P.r[i]);
-  }
+  const Grains g = grains_in_id_order(P);
+  const auto& coarse = g.coarse;
+  const auto& fines = g.fines;
+  const std::vector<Vec3>& vx = g.vx;
+  const std::vector<double>& vr = g.vr;
+  const std::vector<Vec3>& fx = g.fx;
+  const std::vector<double>& fr = g.fr;
   const bool same_vertices = dfm_.mesh().particle_vertices == static_cast<int>(vx.size());
   if (rebuild || !same_vertices || dfm_.mesh().cell_count() == 0) {
     dfm_.rebuild(vx, vr, fx, fr);
@@ -61,20 +121,9 @@ void CoupledModel::fluid_update(bool rebuild) {
     dfm_.move(vx, fx, fr);
   }
   const bool resistance = opt_.drag == DragModel::Resistance;
-  const fluid::TetMesh& m = dfm_.mesh();
-  const int nc = m.cell_count();
   const fluid::FinesBooking& fb = dfm_.fines();
   const bool parts = fb.part_start.size() == fines.size() + 1;
   const std::vector<int>& cell = dfm_.fine_cells();
-  // Each fine's parts as (cell, wetted surface) pairs: its booked parts, or
-  // its whole surface in its centre's cell.
-  const auto for_parts = [&](std::size_t k, auto&& fn) {
-    if (parts) {
-      for (int q = fb.part_start[k]; q < fb.part_start[k + 1]; ++q) fn(fb.part_cell[q], fb.part_surface[q]);
-    } else if (cell[k] >= 0) {
-      fn(cell[k], 4.0 * std::numbers::pi * fr[k] * fr[k]);
-    }
-  };
   // The cells' resistance (the medium's; the solve leaves it unchanged).
   const fluid::DfmFluid::Resistance res = resistance ? dfm_.resistance() : fluid::DfmFluid::Resistance{};
   const double dt_f = opt_.fluid_every * dem_.dt();
@@ -94,177 +143,7 @@ void CoupledModel::fluid_update(bool rebuild) {
   a_by_id_.assign(resistance ? nid : 0, 0.0);
   b_by_id_.assign(resistance ? nid : 0, 0.0);
   const std::vector<double>& phi = dfm_.medium().porosity;
-  if (resistance) {
-    // One momentum exchange (docs/theory/coupling.md): each solid takes its
-    // wetted-surface share s_k of its cell's resistance at its own velocity
-    // relative to the cell's water, w_k = v - V_k. Per cell, the exchange
-    // D_c the network realizes (DfmFluid::drag_exchange) is written as
-    // kappa W + E with W = sum_k s_k (1 + b |w_k|) w_k / sum_k s_k over the
-    // cell's grains at their velocities now, kappa its projection on D_c and
-    // E the rest, shared as it is: at this moment the grains receive exactly
-    // D_c (whatever they move), and between fluid steps each grain's part
-    // kappa s_k (1 + b |w_k|) w_k follows its own velocity. Grains at rest
-    // give W = (1 + b |v|) v, the cell's own law.
-    const std::vector<Vec3> D = dfm_.drag_exchange(bc_, grad, by_cell);
-    const auto& vs = dfm_.cells().vertex_surface;
-    std::vector<Vec3> W(nc);
-    std::vector<double> S(nc, 0.0), S_coarse(nc, 0.0);
-    const auto add = [&](int c, double surface, const Vec3& velocity, bool is_coarse) {
-      if (!(surface > 0) || !(res.surface[c] > 0)) return;
-      const double share = surface / res.surface[c];
-      const Vec3 w = cv.interstitial[c] - velocity;
-      W[c] += (share * (1.0 + res.inertial[c] * norm(w))) * w;
-      S[c] += share;
-      if (is_coarse) S_coarse[c] += share;
-    };
-    for (int c = 0; c < nc; ++c)
-      for (int k = 0; k < 4; ++k) {
-        const int v = m.cells[c][k];
-        if (v < m.particle_vertices) add(c, vs[c][k], P.v[coarse[v].second], true);
-      }
-    for (const auto& f : dfm_.cells().foreign)
-      if (f.vertex < m.particle_vertices) add(f.cell, f.surface, P.v[coarse[f.vertex].second], true);
-    for (std::size_t k = 0; k < fines.size(); ++k) {
-      const Vec3& vk = P.v[fines[k].second];
-      for_parts(k, [&](int c, double surface) { add(c, surface, vk, false); });
-    }
-    // kappa_c = lambda_c k_c (k_c = res.linear, the cell's Kozeny-Carman or
-    // Ergun coefficient), lambda_c the least-squares ratio of the exchange to
-    // the law over the cell and its face neighbours,
-    //   lambda_c = max(0, sum D . W) / sum k |W|^2.
-    // Cell by cell, D_c scatters about the law (the pressure force on the
-    // coarse sectors of a cell may exceed the drop across it) and a
-    // projection clamped at zero overstated kappa: on ch3 the fines' part
-    // was 3.5x their net force, held back by an opposite rest.
-    std::vector<double> num(nc, 0.0), den(nc, 0.0);
-    for (int c = 0; c < nc; ++c) {
-      num[c] = dot(D[c], W[c]);
-      den[c] = res.linear[c] * dot(W[c], W[c]);
-    }
-    std::vector<double> kappa(nc);
-    std::vector<Vec3> rest(nc);
-    for (int c = 0; c < nc; ++c) {
-      double sn = num[c], sd = den[c];
-      for (int i = 0; i < 4; ++i)
-        if (const int nb = m.neighbour[c][i]; nb >= 0) {
-          sn += num[nb];
-          sd += den[nb];
-        }
-      // Still water: the Kozeny-Carman/Ergun coefficient of the cell itself.
-      const double lambda = sd > 0 ? std::clamp(sn / sd, 0.0, kMaxResistanceRatio) : 1.0;
-      kappa[c] = lambda * res.linear[c];
-      // What the grains' velocity-dependent parts leave of S_c D_c (the
-      // share of the cell's solid surface that belongs to grains): held for
-      // the fluid step and given to the cell's coarse grains, the skeleton
-      // whose shape makes the pressure field scatter; to its fines only
-      // where no grain of the skeleton touches the cell. A drifting fine
-      // thus feels its relative velocity alone and moves with the water
-      // when nothing else acts on it.
-      rest[c] = S[c] * D[c] - kappa[c] * W[c];
-    }
-    // Cells without a grain (between the virtual wall vertices only, along
-    // the cylinder's hull: S4 168 of 3,817 cells, 27 % of the exchange as
-    // they sit in the fast wall layer) pass their exchange to the grains of
-    // their face neighbours, equally (towards cells with grains when it has
-    // such neighbours), until it reaches grains.
-    std::vector<Vec3> pending(nc);
-    for (int c = 0; c < nc; ++c)
-      if (!(S[c] > 0)) pending[c] = D[c];
-    for (int pass = 0; pass < kHandOver; ++pass) {
-      bool moved = false;
-      std::vector<Vec3> next(nc);
-      for (int c = 0; c < nc; ++c) {
-        if (S[c] > 0 || !(dot(pending[c], pending[c]) > 0)) {
-          next[c] += pending[c];
-          continue;
-        }
-        int with = 0, any = 0;
-        for (int i = 0; i < 4; ++i)
-          if (const int nb = m.neighbour[c][i]; nb >= 0) {
-            ++any;
-            with += S[nb] > 0;
-          }
-        if (any == 0) {
-          next[c] += pending[c];
-          continue;
-        }
-        for (int i = 0; i < 4; ++i)
-          if (const int nb = m.neighbour[c][i]; nb >= 0 && (with == 0 || S[nb] > 0))
-            next[nb] += pending[c] / static_cast<double>(with > 0 ? with : any);
-        moved = true;
-      }
-      pending = std::move(next);
-      if (!moved) break;
-    }
-    for (int c = 0; c < nc; ++c)
-      if (S[c] > 0) rest[c] += pending[c];
-    // A coarse grain spans many cells: its velocity-dependent part,
-    // sum_c s_c kappa_c (1 + b_c |w_c|) (v_c - v), is linearized about its
-    // velocity now into A (U - v), A = sum_c s_c kappa_c (1 + b_c |w_c|),
-    // U = sum_c s_c kappa_c (1 + b_c |w_c|) v_c / A, and evaluated at every
-    // DEM step with the grain's current velocity, capped like the fines' at
-    // m / dt (a velocity-proportional force held for a whole fluid step is
-    // unstable where A dt_f > 2 m: grains against the walls, in cells of
-    // small permeability); the rest of the exchange is held.
-    const std::size_t nv = coarse.size();
-    std::vector<double> a_coarse(nv, 0.0);
-    std::vector<Vec3> au_coarse(nv);
-    const auto take = [&](int c, int v, double surface) {
-      if (v >= m.particle_vertices || !(surface > 0) || !(res.surface[c] > 0)) return;
-      const double share = surface / res.surface[c];
-      const Vec3 w = cv.interstitial[c] - P.v[coarse[v].second];
-      const double a = share * kappa[c] * (1.0 + res.inertial[c] * norm(w));
-      a_coarse[v] += a;
-      au_coarse[v] += a * cv.interstitial[c];
-      if (S_coarse[c] > 0) fp[v] += (share / S_coarse[c]) * rest[c];
-    };
-    for (int c = 0; c < nc; ++c)
-      for (int k = 0; k < 4; ++k) take(c, m.cells[c][k], vs[c][k]);  // the cell's own vertex spheres
-    for (const auto& f : dfm_.cells().foreign) take(f.cell, f.vertex, f.surface);  // spheres reaching in
-    for (std::size_t v = 0; v < nv; ++v) {
-      const auto id = static_cast<std::size_t>(coarse[v].first);
-      a_by_id_[id] = a_coarse[v];
-      b_by_id_[id] = 0.0;  // the inertial factor is in a
-      if (a_coarse[v] > 0) u_by_id_[id] = au_coarse[v] / a_coarse[v];
-    }
-    // A fine's share of each cell it overlaps is its surface booked there
-    // (fluid::FinesBooking), so that the shares of every cell's solids add
-    // up to one. Within one cell its inertial factor is evaluated at every
-    // DEM step (b); across several, as for the coarse, at its velocity now.
-    fine_rest_.assign(nid, Vec3{});
-    fine_u_.assign(nid, Vec3{});
-    for (std::size_t k = 0; k < fines.size(); ++k) {
-      const std::size_t id = static_cast<std::size_t>(fines[k].first);
-      const int c = cell[k];
-      const int p0 = parts ? fb.part_start[k] : 0, p1 = parts ? fb.part_start[k + 1] : 0;
-      if (p1 - p0 > 1) {
-        const Vec3& vk = P.v[fines[k].second];
-        double a = 0;
-        Vec3 au{}, fr_rest{};
-        for (int q = p0; q < p1; ++q) {
-          const int cq = fb.part_cell[q];
-          if (!(res.surface[cq] > 0)) continue;
-          const double share = fb.part_surface[q] / res.surface[cq];
-          const double aq = share * kappa[cq] * (1.0 + res.inertial[cq] * norm(cv.interstitial[cq] - vk));
-          a += aq;
-          au += aq * cv.interstitial[cq];
-          if (!(S_coarse[cq] > 0) && S[cq] > 0) fr_rest += (share / S[cq]) * rest[cq];
-        }
-        a_by_id_[id] = a;
-        b_by_id_[id] = 0.0;
-        fine_rest_[id] = fr_rest;
-        if (a > 0) fine_u_[id] = au / a;
-        continue;
-      }
-      if (c < 0 || !(res.surface[c] > 0) || (parts && p1 == p0)) continue;  // no cell, or wholly outside the hull
-      const double r = fr[k];
-      const double surface = parts ? fb.part_surface[p0] : 4.0 * std::numbers::pi * r * r;
-      const double share = surface / res.surface[c];
-      a_by_id_[id] = share * kappa[c];
-      b_by_id_[id] = res.inertial[c];
-      if (!(S_coarse[c] > 0) && S[c] > 0) fine_rest_[id] = (share / S[c]) * rest[c];
-    }
-  }
+  if (resistance) share_exchange(g, res, grad, by_cell, fp);
   Vec3 fc{};
   for (std::size_t k = 0; k < coarse.size(); ++k) {
     fp_by_id_[coarse[k].first] = fp[k];
@@ -295,6 +174,180 @@ void CoupledModel::fluid_update(bool rebuild) {
   ++stats_.fluid_steps;
   stats_.last_update_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stats_.fluid_wall_s += stats_.last_update_s;
+}
+
+// Per cell, from the exchange D_c the network realizes: the grains' share of
+// its solid surface, the coefficient kappa_c of their velocity-dependent
+// parts and the held rest (docs/theory/coupling.md §3).
+CoupledModel::CellExchange CoupledModel::cell_exchange(const Grains& g, const fluid::DfmFluid::Resistance& res,
+                                                      const std::vector<Vec3>& D) const {
+  const ParticleStore& P = dem_.particles;
+  const auto& coarse = g.coarse;
+  const auto& fines = g.fines;
+  const fluid::TetMesh& m = dfm_.mesh();
+  const int nc = m.cell_count();
+  const fluid::CellVelocities& cv = cv_;
+  const auto& vs = dfm_.cells().vertex_surface;
+  CellExchange x;
+  std::vector<Vec3> W(nc);
+  std::vector<double>& S = x.share;
+  std::vector<double>& S_coarse = x.share_coarse;
+  S.assign(nc, 0.0);
+  S_coarse.assign(nc, 0.0);
+  const auto add = [&](int c, double surface, const Vec3& velocity, bool is_coarse) {
+    if (!(surface > 0) || !(res.surface[c] > 0)) return;
+    const double share = surface / res.surface[c];
+    const Vec3 w = cv.interstitial[c] - velocity;
+    W[c] += (share * (1.0 + res.inertial[c] * norm(w))) * w;
+    S[c] += share;
+    if (is_coarse) S_coarse[c] += share;
+  };
+  for (int c = 0; c < nc; ++c)
+    for (int k = 0; k < 4; ++k) {
+      const int v = m.cells[c][k];
+      if (v < m.particle_vertices) add(c, vs[c][k], P.v[coarse[v].second], true);
+    }
+  for (const auto& f : dfm_.cells().foreign)
+    if (f.vertex < m.particle_vertices) add(f.cell, f.surface, P.v[coarse[f.vertex].second], true);
+  for (std::size_t k = 0; k < fines.size(); ++k) {
+    const Vec3& vk = P.v[fines[k].second];
+    for_each_part(dfm_.fines(), dfm_.fine_cells(), g.fr, k, [&](int c, double surface) { add(c, surface, vk, false); });
+  }
+  // kappa_c = lambda_c k_c (k_c = res.linear, the cell's Kozeny-Carman or
+  // Ergun coefficient), lambda_c the least-squares ratio of the exchange to
+  // the law over the cell and its face neighbours,
+  //   lambda_c = max(0, sum D . W) / sum k |W|^2.
+  // Cell by cell, D_c scatters about the law (the pressure force on the
+  // coarse sectors of a cell may exceed the drop across it) and a
+  // projection clamped at zero overstated kappa: on ch3 the fines' part
+  // was 3.5x their net force, held back by an opposite rest.
+  std::vector<double> num(nc, 0.0), den(nc, 0.0);
+  for (int c = 0; c < nc; ++c) {
+    num[c] = dot(D[c], W[c]);
+    den[c] = res.linear[c] * dot(W[c], W[c]);
+  }
+  std::vector<double>& kappa = x.kappa;
+  std::vector<Vec3>& rest = x.rest;
+  kappa.assign(nc, 0.0);
+  rest.assign(nc, Vec3{});
+  for (int c = 0; c < nc; ++c) {
+    double sn = num[c], sd = den[c];
+    for (int i = 0; i < 4; ++i)
+      if (const int nb = m.neighbour[c][i]; nb >= 0) {
+        sn += num[nb];
+        sd += den[nb];
+      }
+    // Still water: the Kozeny-Carman/Ergun coefficient of the cell itself.
+    const double lambda = sd > 0 ? std::clamp(sn / sd, 0.0, kMaxResistanceRatio) : 1.0;
+    kappa[c] = lambda * res.linear[c];
+    // What the grains' velocity-dependent parts leave of S_c D_c (the
+    // share of the cell's solid surface that belongs to grains): held for
+    // the fluid step and given to the cell's coarse grains, the skeleton
+    // whose shape makes the pressure field scatter; to its fines only
+    // where no grain of the skeleton touches the cell. A drifting fine
+    // thus feels its relative velocity alone and moves with the water
+    // when nothing else acts on it.
+    rest[c] = S[c] * D[c] - kappa[c] * W[c];
+  }
+  const std::vector<Vec3> pending = hand_over(m, S, D);
+  for (int c = 0; c < nc; ++c)
+    if (S[c] > 0) rest[c] += pending[c];
+  return x;
+}
+
+// One momentum exchange (drag = "resistance", docs/theory/coupling.md):
+// each grain takes its wetted-surface share s_k of its cell's exchange at
+// its own velocity relative to the cell's water, w_k = v - V_k, as
+// s_k kappa_c (1 + b |w_k|) w_k, evaluated at every DEM step (a fine in
+// one cell) or linearized about its velocity now (coarse grains and fines
+// spread over cells); the cells' held rest goes to their coarse grains. At
+// the fluid step the grains of a cell receive exactly its exchange.
+void CoupledModel::share_exchange(const Grains& g, const fluid::DfmFluid::Resistance& res,
+                                  const std::vector<Vec3>& grad, const std::vector<Vec3>& by_cell,
+                                  std::vector<Vec3>& fp) {
+  const ParticleStore& P = dem_.particles;
+  const auto& coarse = g.coarse;
+  const auto& fines = g.fines;
+  const std::vector<double>& fr = g.fr;
+  const fluid::TetMesh& m = dfm_.mesh();
+  const int nc = m.cell_count();
+  const fluid::FinesBooking& fb = dfm_.fines();
+  const bool parts = fb.part_start.size() == fines.size() + 1;
+  const std::vector<int>& cell = dfm_.fine_cells();
+  const fluid::CellVelocities& cv = cv_;
+  const std::size_t nid = static_cast<std::size_t>(P.next_id());
+  const auto& vs = dfm_.cells().vertex_surface;
+  const CellExchange x = cell_exchange(g, res, dfm_.drag_exchange(bc_, grad, by_cell));
+  const std::vector<double>& kappa = x.kappa;
+  const std::vector<double>& S = x.share;
+  const std::vector<double>& S_coarse = x.share_coarse;
+  const std::vector<Vec3>& rest = x.rest;
+  // A coarse grain spans many cells: its velocity-dependent part,
+  // sum_c s_c kappa_c (1 + b_c |w_c|) (v_c - v), is linearized about its
+  // velocity now into A (U - v), A = sum_c s_c kappa_c (1 + b_c |w_c|),
+  // U = sum_c s_c kappa_c (1 + b_c |w_c|) v_c / A, and evaluated at every
+  // DEM step with the grain's current velocity, capped like the fines' at
+  // m / dt (a velocity-proportional force held for a whole fluid step is
+  // unstable where A dt_f > 2 m: grains against the walls, in cells of
+  // small permeability); the rest of the exchange is held.
+  const std::size_t nv = coarse.size();
+  std::vector<double> a_coarse(nv, 0.0);
+  std::vector<Vec3> au_coarse(nv);
+  const auto take = [&](int c, int v, double surface) {
+    if (v >= m.particle_vertices || !(surface > 0) || !(res.surface[c] > 0)) return;
+    const double share = surface / res.surface[c];
+    const Vec3 w = cv.interstitial[c] - P.v[coarse[v].second];
+    const double a = share * kappa[c] * (1.0 + res.inertial[c] * norm(w));
+    a_coarse[v] += a;
+    au_coarse[v] += a * cv.interstitial[c];
+    if (S_coarse[c] > 0) fp[v] += (share / S_coarse[c]) * rest[c];
+  };
+  for (int c = 0; c < nc; ++c)
+    for (int k = 0; k < 4; ++k) take(c, m.cells[c][k], vs[c][k]);  // the cell's own vertex spheres
+  for (const auto& f : dfm_.cells().foreign) take(f.cell, f.vertex, f.surface);  // spheres reaching in
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto id = static_cast<std::size_t>(coarse[v].first);
+    a_by_id_[id] = a_coarse[v];
+    b_by_id_[id] = 0.0;  // the inertial factor is in a
+    if (a_coarse[v] > 0) u_by_id_[id] = au_coarse[v] / a_coarse[v];
+  }
+  // A fine's share of each cell it overlaps is its surface booked there
+  // (fluid::FinesBooking), so that the shares of every cell's solids add
+  // up to one. Within one cell its inertial factor is evaluated at every
+  // DEM step (b); across several, as for the coarse, at its velocity now.
+  fine_rest_.assign(nid, Vec3{});
+  fine_u_.assign(nid, Vec3{});
+  for (std::size_t k = 0; k < fines.size(); ++k) {
+    const std::size_t id = static_cast<std::size_t>(fines[k].first);
+    const int c = cell[k];
+    const int p0 = parts ? fb.part_start[k] : 0, p1 = parts ? fb.part_start[k + 1] : 0;
+    if (p1 - p0 > 1) {
+      const Vec3& vk = P.v[fines[k].second];
+      double a = 0;
+      Vec3 au{}, fr_rest{};
+      for (int q = p0; q < p1; ++q) {
+        const int cq = fb.part_cell[q];
+        if (!(res.surface[cq] > 0)) continue;
+        const double share = fb.part_surface[q] / res.surface[cq];
+        const double aq = share * kappa[cq] * (1.0 + res.inertial[cq] * norm(cv.interstitial[cq] - vk));
+        a += aq;
+        au += aq * cv.interstitial[cq];
+        if (!(S_coarse[cq] > 0) && S[cq] > 0) fr_rest += (share / S[cq]) * rest[cq];
+      }
+      a_by_id_[id] = a;
+      b_by_id_[id] = 0.0;
+      fine_rest_[id] = fr_rest;
+      if (a > 0) fine_u_[id] = au / a;
+      continue;
+    }
+    if (c < 0 || !(res.surface[c] > 0) || (parts && p1 == p0)) continue;  // no cell, or wholly outside the hull
+    const double r = fr[k];
+    const double surface = parts ? fb.part_surface[p0] : 4.0 * std::numbers::pi * r * r;
+    const double share = surface / res.surface[c];
+    a_by_id_[id] = share * kappa[c];
+    b_by_id_[id] = res.inertial[c];
+    if (!(S_coarse[c] > 0) && S[c] > 0) fine_rest_[id] = (share / S[c]) * rest[c];
+  }
 }
 
 void CoupledModel::refresh_particle_terms() {

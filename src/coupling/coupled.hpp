@@ -102,6 +102,26 @@ class CoupledModel {
   Vec3 pressure_force_of(std::int64_t id) const { return fp_by_id_.at(id); }
 
  private:
+  // The grains of a fluid update in id order (coupled.cpp).
+  struct Grains {
+    std::vector<std::pair<std::int64_t, std::uint32_t>> coarse, fines;  // (id, slot)
+    std::vector<Vec3> vx, fx;                                           // positions [m]
+    std::vector<double> vr, fr;                                         // radii [m]
+  };
+  // Per cell: the grains' share of its solid surface (all, coarse), the
+  // coefficient of their velocity-dependent part and the held rest.
+  struct CellExchange {
+    std::vector<double> share, share_coarse, kappa;
+    std::vector<Vec3> rest;
+  };
+  static Grains grains_in_id_order(const ParticleStore& P);
+  CellExchange cell_exchange(const Grains& g, const fluid::DfmFluid::Resistance& res,
+                             const std::vector<Vec3>& D) const;
+  // drag = "resistance": the cells' exchange shared out to the grains
+  // (a_by_id_, b_by_id_, u_by_id_ of the coarse, fine_rest_, fine_u_; fp
+  // gains the coarse grains' held parts).
+  void share_exchange(const Grains& g, const fluid::DfmFluid::Resistance& res, const std::vector<Vec3>& grad,
+                      const std::vector<Vec3>& by_cell, std::vector<Vec3>& fp);
   void apply_fluid_forces();
   void refresh_particle_terms();  // per-id constant forces and drag coefficients
   void map_slots();               // slots of the fines and per-slot base forces after a re-sort or removal
