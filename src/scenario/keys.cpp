@@ -483,12 +483,12 @@ const Key run_layer_numbering =
     choice(kCoupledRun, "layer_numbering", w("top-down"), {"top-down", "bottom-up"},
            "layer 1 at the top (top-down) or at the bottom (bottom-up)");
 const Key run_checkpoint_steps =
-    integer(kCoupledRun, "checkpoint_steps", v(0), 0, static_cast<double>(std::int64_t(1) << 50),
+    integer(kRun, "checkpoint_steps", v(0), 0, static_cast<double>(std::int64_t(1) << 50),
             "checkpoint every N DEM steps (0: by wall time only)");
-const Key run_checkpoint_wall = number(kCoupledRun, "checkpoint_wall", "s", v(60), 0, 1e7,
-                                       "checkpoint at least every T wall-clock seconds (0: off)");
-const Key run_checkpoint_keep = integer(kCoupledRun, "checkpoint_keep", v(2), 1, 1000,
-                                        "newest checkpoints kept in checkpoints/");
+const Key run_checkpoint_wall = number(kRun, "checkpoint_wall", "s", v(60), 0, 1e7,
+                                "checkpoint at least every T wall-clock seconds (0: off)");
+const Key run_checkpoint_keep = integer(kRun, "checkpoint_keep", v(2), 1, 1000,
+                                 "newest checkpoints kept in checkpoints/");
 const Key run_region = tables(kCoupledRun, "region", "none",
                               "monitor boxes for local fines density, porosity and fluid velocity");
 const Key region_name =

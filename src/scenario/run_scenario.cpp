@@ -11,6 +11,9 @@ RunSpec read_run_keys(Section& s) {
   r.vtk_interval = s.number(keys::run_vtk_interval, r.duration / 10);
   r.layers = static_cast<int>(s.integer(keys::run_layers));
   r.plots = s.boolean(keys::run_plots);
+  r.checkpoint_steps = static_cast<std::uint64_t>(s.integer(keys::run_checkpoint_steps));
+  r.checkpoint_wall = s.number(keys::run_checkpoint_wall);
+  r.checkpoint_keep = static_cast<int>(s.integer(keys::run_checkpoint_keep));
   return r;
 }
 

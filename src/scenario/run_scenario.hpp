@@ -2,7 +2,8 @@
 // Scenario sections of a run's time loop and outputs, and the loose "cloud"
 // of spheres a DEM-only run starts from.
 //
-//   [run]      duration, monitor_interval, vtk_interval, layers, plots
+//   [run]      duration, monitor_interval, vtk_interval, layers, plots,
+//              checkpoint_steps, checkpoint_wall, checkpoint_keep
 //   [[cloud]]  count, d_min, d_max, kind, material   (kind = "dem" runs)
 #include <cstdint>
 #include <string>
@@ -19,6 +20,9 @@ struct RunSpec {
   double vtk_interval = 1e-3;      // ParaView snapshot every [s] (0: first and last only)
   int layers = 5;                  // layers for fines shares
   bool plots = true;               // PNG plots at the end (needs /usr/bin/python3 + matplotlib)
+  std::uint64_t checkpoint_steps = 0;  // checkpoint every N DEM steps (0: by wall time only)
+  double checkpoint_wall = 60;         // ... and at least every T wall seconds (0: off)
+  int checkpoint_keep = 2;             // newest checkpoints kept
 };
 RunSpec read_run(Section s);
 // The same keys without finish() (a run kind that adds keys of its own).

@@ -105,9 +105,6 @@ void read_flow(Section s, const SpecimenScenario& sc, const FluidRunSpec& fluid,
 void read_coupled_run(Section s, CoupledRunSpec& out) {
   out.run = read_run_keys(s);
   out.layers_top_down = s.choice(keys::run_layer_numbering) == "top-down";
-  out.checkpoint_steps = static_cast<std::uint64_t>(s.integer(keys::run_checkpoint_steps));
-  out.checkpoint_wall = s.number(keys::run_checkpoint_wall);
-  out.checkpoint_keep = static_cast<int>(s.integer(keys::run_checkpoint_keep));
   int k = 0;
   for (Section r : s.subs(keys::run_region)) {
     RegionSpec reg;

@@ -48,11 +48,8 @@ struct RegionSpec {
 };
 
 struct CoupledRunSpec {
-  RunSpec run;                  // duration, intervals, layers, plots
+  RunSpec run;                  // duration, intervals, layers, plots, checkpoints
   bool layers_top_down = true;  // layer 1 at the top (inlet side of a downward flow)
-  std::uint64_t checkpoint_steps = 0;  // checkpoint every N DEM steps (0: by wall time only)
-  double checkpoint_wall = 60;         // ... and at least every T wall seconds (0: off)
-  int checkpoint_keep = 2;             // newest checkpoints kept
   std::vector<RegionSpec> regions;
 };
 

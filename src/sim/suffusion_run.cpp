@@ -238,7 +238,7 @@ void SuffusionRun::snapshot() {
 void SuffusionRun::write_checkpoint() {
   const auto t0 = Clock::now();
   const std::uint64_t step = model_->dem_steps();
-  out_->checkpoint(step, spec_.run.checkpoint_keep, [&](BinaryWriter& w) {
+  out_->checkpoint(step, spec_.run.run.checkpoint_keep, [&](BinaryWriter& w) {
     w.begin_section("run.scenario");
     w.str(text_);
     w.str(source_);
@@ -298,8 +298,8 @@ void SuffusionRun::begin() {
   const SpecimenScenario& s = sc();
   const DemEngine& e = *e_;
   const CouplingOptions& co = model_->options();
-  ckpt_.every_steps = spec_.run.checkpoint_steps;
-  ckpt_.every_seconds = spec_.run.checkpoint_wall;
+  ckpt_.every_steps = spec_.run.run.checkpoint_steps;
+  ckpt_.every_seconds = spec_.run.run.checkpoint_wall;
   const RunSpec& run = spec_.run.run;
   const double dt = e.dt();
   steps_total_ = static_cast<std::uint64_t>(std::llround(run.duration / dt));

@@ -41,7 +41,7 @@ TEST(SuffusionScenario, TheDefaultReadsAsDocumented) {
   EXPECT_DOUBLE_EQ(s.flow.length, 0.012);  // the container height
   EXPECT_TRUE(s.specimen.plate.enabled);
   EXPECT_TRUE(s.run.layers_top_down);
-  EXPECT_DOUBLE_EQ(s.run.checkpoint_wall, 60.0);  // at least one checkpoint per minute
+  EXPECT_DOUBLE_EQ(s.run.run.checkpoint_wall, 60.0);  // at least one checkpoint per minute
   // Number-weighted mean of the fines class 0.26-0.34 mm: its mean 0.30 mm.
   EXPECT_NEAR(s.fluid.options.fines_diameter, 0.30e-3, 1e-12);
 }
