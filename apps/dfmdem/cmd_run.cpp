@@ -7,9 +7,8 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "sim/dem_run.hpp"
 #include "sim/run_outputs.hpp"
-#include "sim/suffusion_run.hpp"
+#include "sim/simulation.hpp"
 #include "scenario/run_scenario.hpp"
 #include "scenario/scenario_reader.hpp"
 
@@ -50,24 +49,16 @@ int run_command(const std::string& scenario, const std::string& out, const std::
     if (!restart.empty()) {
       if (!scenario.empty())
         throw ScenarioError("--restart continues the scenario stored in the checkpoint; give no scenario file");
-      restart_suffusion_run(restart, out, so);
+      make_restart(restart, out, so)->run();
       return kExitOk;
     }
     const std::string kind = scenario_kind(scenario);
     const std::string source = scenario.empty() ? "<embedded default scenario>" : scenario;
-    if (kind == "suffusion") {
-      run_suffusion_scenario(apply_overrides(scenario_text(scenario), source, overrides), source, out, so);
-      return kExitOk;
-    }
     if (kind == "seepage") {
       if (!overrides.empty()) throw ScenarioError("--set is implemented for kind = \"suffusion\" and \"dem\" runs");
       return run_seepage_scenario(scenario, out);
     }
-    ScenarioReader r = overrides.empty()
-                           ? open_scenario(scenario)
-                           : ScenarioReader::from_string(apply_overrides(scenario_text(scenario), source, overrides),
-                                                         source);
-    run_dem_scenario(r, out, plot_script());
+    make_run(apply_overrides(scenario_text(scenario), source, overrides), source, out, so)->run();
     return kExitOk;
   } catch (const ScenarioError& e) {
     fmt::print(stderr, "dfmdem run: {}\n", e.what());

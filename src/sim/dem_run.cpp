@@ -4,10 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "dem/engine.hpp"
 #include "dfmdem/version.hpp"
+#include "io/archive.hpp"
+#include "io/checkpoint.hpp"
 #include "io/json_writer.hpp"
+#include "sim/checkpoint_dem.hpp"
 #include "sim/monitor_table.hpp"
 #include "sim/monitors.hpp"
 #include "sim/run_outputs.hpp"
@@ -55,7 +59,9 @@ const MonitorTable<DemSample>& dem_monitors() {
 
 class DemRun final : public Run {
  public:
-  DemRun(DemRunSpec spec, const std::string& file, const std::string& out_dir, const RunOptions& opt);
+  // restart: a checkpoint whose "run.scenario" section has been read (open_restart; null: a fresh run).
+  DemRun(std::string text, std::string source, const std::string& out_dir, const RunOptions& opt,
+         std::unique_ptr<BinaryReader> restart = nullptr);
   void begin() override;
   bool advance() override;
   RunOutcome finish() override;
@@ -67,23 +73,55 @@ class DemRun final : public Run {
     return kNames;
   }
 
+  // The run's own checkpointed state: section "run.state" (the engine's is "dem").
+  template <class Ar, class S>
+    requires state_of<S, DemRun>
+  friend void fields(Ar& ar, S& run) {
+    ar.begin("run.state");
+    double wall = run.wall_now();  // the run's wall seconds so far
+    ar.pod(wall);
+    if constexpr (Ar::loading) run.wall_offset_ = wall;
+    ar.pod(run.run_steps_);
+    ar.end();
+  }
+
  private:
   ContactStats monitor();
   void snapshot();
+  void write_checkpoint();
+  void resume(BinaryReader& r);
+  double wall_now() const { return wall_offset_ + (progress_ ? progress_->elapsed() : 0.0); }
 
-  DemRunSpec spec_;
-  std::string out_dir_;
+  std::string text_, source_, out_dir_;
   RunOptions opt_;
+  DemRunSpec spec_;
+  std::unique_ptr<BinaryReader> restart_;
   DemEngine e_;
   std::size_t placed_fine_ = 0;
   std::unique_ptr<RunOutputs> out_;
   CsvWriter *ts_ = nullptr, *layers_ = nullptr;
   std::unique_ptr<Progress> progress_;
-  std::uint64_t every_monitor_ = 1, every_vtk_ = 0;
+  CheckpointSchedule ckpt_;
+  double wall_offset_ = 0;  // wall seconds of the run before a restart
+  std::uint64_t run_steps_ = 0, every_monitor_ = 1, every_vtk_ = 0;
 };
 
-DemRun::DemRun(DemRunSpec spec, const std::string& file, const std::string& out_dir, const RunOptions& opt)
-    : spec_(std::move(spec)), out_dir_(out_dir), opt_(opt) {
+DemRunSpec read_dem_run_text(const std::string& text, const std::string& source) {
+  ScenarioReader reader = ScenarioReader::from_string(text, source);
+  return read_dem_run(reader);
+}
+
+// The engine is built as a fresh run starts (the cloud placed) for a restart
+// too: load_engine() then replaces the particles and restores the rest.
+DemRun::DemRun(std::string text, std::string source, const std::string& out_dir, const RunOptions& opt,
+               std::unique_ptr<BinaryReader> restart)
+    : text_(std::move(text)),
+      source_(std::move(source)),
+      out_dir_(out_dir),
+      opt_(opt),
+      spec_(read_dem_run_text(text_, source_)),  // bad input fails before any output is written
+      restart_(std::move(restart)) {
+  const std::string& file = source_;
   const ContainerSpec& box = spec_.box;
   const auto& mats = spec_.materials;
   if (spec_.cloud.empty()) throw ScenarioError(file + ": a \"dem\" run needs at least one [[cloud]] class");
@@ -113,12 +151,28 @@ DemRun::DemRun(DemRunSpec spec, const std::string& file, const std::string& out_
   e_.prepare();  // checks the time step
 }
 
+void DemRun::resume(BinaryReader& r) {
+  load_engine(r, e_);
+  LoadArchive ar(r);
+  fields(ar, *this);
+  out_->resume(r);  // the outputs cut back to the checkpoint's moment, then continued
+  fmt::print("{}: restarting from {} at t = {:.6g} s (step {})\n", spec_.sim.name, r.path(), e_.time(), e_.steps());
+}
+
 void DemRun::begin() {
-  out_ = std::make_unique<RunOutputs>(out_dir_, std::vector<std::string>{"particles", "walls", "contacts"}, false);
+  out_ = std::make_unique<RunOutputs>(out_dir_, std::vector<std::string>{"particles", "walls", "contacts"}, true);
+  const bool restarting = restart_ != nullptr;
+  if (restarting) {
+    resume(*restart_);
+    restart_.reset();
+  }
   ts_ = &out_->series("timeseries.csv", monitor_names());
   layers_ = &out_->series("layers.csv", layer_columns());
   const RunSpec& run = spec_.run;
   progress_ = std::make_unique<Progress>(spec_.sim.name, run.duration);
+  ckpt_.every_steps = run.checkpoint_steps;
+  ckpt_.every_seconds = run.checkpoint_wall;
+  ckpt_.written(e_.steps(), wall_now());
   fmt::print("{}: {} particles ({} coarse, {} fine), dt = {:.3g} s (limit {:.3g} s, {}), {} threads -> {}\n",
              spec_.sim.name, e_.particles.size(), e_.particles.size() - placed_fine_, placed_fine_, e_.settings.dt,
              e_.time_step_limit().dt_crit, e_.time_step_limit().pair, e_.settings.threads, out_dir_);
@@ -126,19 +180,38 @@ void DemRun::begin() {
   steps_total_ = static_cast<std::uint64_t>(std::llround(run.duration / dt));
   every_monitor_ = std::max<std::uint64_t>(1, std::llround(run.monitor_interval / dt));
   every_vtk_ = run.vtk_interval > 0 ? std::max<std::uint64_t>(1, std::llround(run.vtk_interval / dt)) : 0;
+  if (restarting) return;
   e_.step();  // forces of the initial state, so the first row has contacts
   monitor();
   snapshot();
 }
 
 bool DemRun::advance() {
+  if (ckpt_.due(e_.steps(), wall_now())) write_checkpoint();
   e_.step();
+  ++run_steps_;
   if (e_.steps() % every_monitor_ == 0) {
     monitor();
     progress_->update(e_.time(), e_.steps(), fmt::format("KE {:.3g} J", e_.kinetic_energy()));
   }
   if (every_vtk_ && e_.steps() % every_vtk_ == 0) snapshot();
+  if (opt_.stop_after_steps && run_steps_ >= opt_.stop_after_steps) {
+    fmt::print(stderr, "{}: stopped after {} steps (--stop-after-steps), as if interrupted\n", spec_.sim.name,
+               run_steps_);
+    return false;
+  }
   return true;
+}
+
+// Sections: run.scenario, dem, run.state, run.outputs (RunOutputs writes the first and the last).
+void DemRun::write_checkpoint() {
+  const std::uint64_t step = e_.steps();
+  out_->checkpoint(step, spec_.run.checkpoint_keep, {text_, source_}, [&](BinaryWriter& w) {
+    save_engine(w, e_);
+    SaveArchive ar(w);
+    fields(ar, std::as_const(*this));
+  });
+  ckpt_.written(step, wall_now());
 }
 
 ContactStats DemRun::monitor() {
@@ -148,7 +221,7 @@ ContactStats DemRun::monitor() {
   const Wall* base = nullptr;
   for (const auto& w : e_.walls)
     if (w.name == "zmin") base = &w;
-  const std::vector<double> values = row(dem_monitors(), DemSample{e_, st, mean_z, base, progress_->elapsed()});
+  const std::vector<double> values = row(dem_monitors(), DemSample{e_, st, mean_z, base, wall_now()});
   ts_->row(values);
   keep_row(values);
   layer_rows(*layers_, e_.time(), e_.particles, spec_.box, spec_.run.layers, true);
@@ -168,7 +241,7 @@ RunOutcome DemRun::finish() {
 
   RunOutcome out;
   out.sim_time = e_.time();
-  out.wall_time = progress_->elapsed();
+  out.wall_time = wall_now();
   out.steps = e_.steps();
   const ParticleStore& P = e_.particles;
   const ContainerSpec& box = spec_.box;
@@ -227,15 +300,14 @@ DemRunSpec read_dem_run(ScenarioReader& reader) {
   return spec;
 }
 
-std::unique_ptr<Run> make_dem_run(ScenarioReader& reader, const std::string& out_dir, const RunOptions& opt) {
-  DemRunSpec spec = read_dem_run(reader);  // bad input fails before any output is written
-  return std::make_unique<DemRun>(std::move(spec), reader.file(), out_dir, opt);
+std::unique_ptr<Run> make_dem_run(const std::string& toml_text, const std::string& source, const std::string& out_dir,
+                                  const RunOptions& opt) {
+  return std::make_unique<DemRun>(toml_text, source, out_dir, opt);
 }
 
-RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, const std::string& plot_script) {
-  RunOptions opt;
-  opt.plot_script = plot_script;
-  return make_dem_run(reader, out_dir, opt)->run();
+std::unique_ptr<Run> make_dem_restart(Restart restart, const std::string& out_dir, const RunOptions& opt) {
+  return std::make_unique<DemRun>(std::move(restart.scenario.text), std::move(restart.scenario.source), out_dir, opt,
+                                  std::move(restart.reader));
 }
 
 }  // namespace dfmdem

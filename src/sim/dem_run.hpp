@@ -2,7 +2,8 @@
 // A DEM-only run ([simulation] kind = "dem"): a loose cloud of spheres
 // settles in its container. Writes the run directory of SPEC §15:
 // summary.json, timeseries.csv, layers.csv, vtk/ (particles, contacts, walls; .pvd each),
-// view.py (ParaView), plots/.
+// checkpoints/ ([run] checkpoint_*: the engine and the run's state, for
+// `dfmdem run --restart`), view.py (ParaView), plots/.
 #include <memory>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "scenario/scenario_common.hpp"
 #include "scenario/scenario_reader.hpp"
 #include "sim/run.hpp"
+#include "sim/run_outputs.hpp"
 
 namespace dfmdem {
 
@@ -26,11 +28,13 @@ DemRunSpec read_dem_run(ScenarioReader& reader);
 
 // Reads every section of the scenario (unknown keys are errors) and builds
 // the engine (the cloud placed, the time step checked); begin() opens
-// out_dir. Throws ScenarioError / std::invalid_argument on bad input (before
-// anything is written).
-std::unique_ptr<Run> make_dem_run(ScenarioReader& reader, const std::string& out_dir, const RunOptions& opt);
-
-// make_dem_run(...)->run(): std::runtime_error on a failed run.
-RunOutcome run_dem_scenario(ScenarioReader& reader, const std::string& out_dir, const std::string& plot_script);
+// out_dir. `source` names the scenario in messages. Throws ScenarioError /
+// std::invalid_argument on bad input (before anything is written).
+std::unique_ptr<Run> make_dem_run(const std::string& toml_text, const std::string& source, const std::string& out_dir,
+                                  const RunOptions& opt);
+// The continuation of a checkpoint (open_restart(), sim/run_outputs.hpp):
+// its scenario, the engine and the run's state loaded, continued in out_dir,
+// whose outputs begin() cuts back to the checkpoint's moment first.
+std::unique_ptr<Run> make_dem_restart(Restart restart, const std::string& out_dir, const RunOptions& opt);
 
 }  // namespace dfmdem

@@ -44,6 +44,16 @@ void fields(Ar& ar, S& r) {
 
 }  // namespace
 
+Restart open_restart(const std::string& checkpoint) {
+  Restart r;
+  r.reader = std::make_unique<BinaryReader>(checkpoint);
+  r.reader->begin_section("run.scenario");
+  r.scenario.text = r.reader->str();
+  r.scenario.source = r.reader->str();
+  r.reader->end_section();
+  return r;
+}
+
 RunOutputs::RunOutputs(std::string dir, std::vector<std::string> pvd, bool checkpoints)
     : dir_(std::move(dir)), pvd_names_(std::move(pvd)) {
   make_directories(dir_);
@@ -76,8 +86,13 @@ void RunOutputs::snapshot(double t, std::initializer_list<std::function<void(con
   ++snapshots_;
 }
 
-void RunOutputs::checkpoint(std::uint64_t step, std::size_t keep, const std::function<void(BinaryWriter&)>& state) {
+void RunOutputs::checkpoint(std::uint64_t step, std::size_t keep, const RunScenario& scenario,
+                            const std::function<void(BinaryWriter&)>& state) {
   BinaryWriter w(checkpoint_path(dir_, step));
+  w.begin_section("run.scenario");
+  w.str(scenario.text);
+  w.str(scenario.source);
+  w.end_section();
   state(w);
   OutputsRecord rec;
   for (const auto& [file, writer] : series_)

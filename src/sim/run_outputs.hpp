@@ -2,16 +2,20 @@
 // The run directory of SPEC §15 as one component, the same for every run
 // kind: the layout (vtk/, plots/, checkpoints/), the growing CSV series, the
 // numbered ParaView snapshots with their .pvd series, checkpoint files (the
-// run's own sections, then this component's record of the outputs), the cut
-// back on a restart, summary.json and the plots.
+// scenario, the run's own sections, then this component's record of the
+// outputs), the cut back on a restart, summary.json and the plots.
 //
 //   RunOutputs out(dir, {"particles", "walls"}, /*checkpoints=*/true);
 //   if (restarting) out.resume(reader);  // cuts the series back to the checkpoint's moment
 //   CsvWriter& ts = out.series("timeseries.csv", columns);  // header, or continued after a resume
 //   out.snapshot(t, {[&](const std::string& p) { write_particles_vtu(p, P); },
 //                    [&](const std::string& p) { write_walls_vtu(p, walls, lo, hi); }});
-//   out.checkpoint(step, keep, [&](BinaryWriter& w) { save_engine(w, e); });
+//   out.checkpoint(step, keep, {text, source}, [&](BinaryWriter& w) { save_engine(w, e); });
 //   out.write_summary(summary);  out.plot(script);
+//
+//   Restart r = open_restart(path);       // r.scenario: what to rebuild; then the run's
+//   load_engine(*r.reader, e);            // sections in the order it wrote them,
+//   out.resume(*r.reader);                // then the outputs' record
 //
 // Owns its CsvWriter and PvdSeries objects; the references series() returns
 // live as long as the RunOutputs.
@@ -29,6 +33,23 @@
 #include "io/vtk_writer.hpp"
 
 namespace dfmdem {
+
+// The scenario a checkpoint continues: section "run.scenario", the first of
+// every run kind's checkpoint (its [simulation] kind picks the run that
+// restarts it).
+struct RunScenario {
+  std::string text;    // the scenario as the run read it (overrides applied)
+  std::string source;  // its name in messages; relative paths resolve against it
+};
+
+// A checkpoint opened for a restart: its scenario read, the reader standing
+// at the run's own sections.
+struct Restart {
+  std::unique_ptr<BinaryReader> reader;
+  RunScenario scenario;
+};
+// Throws (naming the file) when it is not a checkpoint of this format.
+Restart open_restart(const std::string& checkpoint);
 
 class RunOutputs {
  public:
@@ -52,12 +73,14 @@ class RunOutputs {
   void snapshot(double t, std::initializer_list<std::function<void(const std::string& path)>> write);
   std::uint64_t snapshots() const { return snapshots_; }
 
-  // Writes dir/checkpoints/step-<step>.ckpt: `state` adds the run's
-  // sections, then this component its section "run.outputs" (the size of
-  // every series, the snapshot count and the .pvd entries); keeps the
-  // newest `keep` checkpoint files.
-  void checkpoint(std::uint64_t step, std::size_t keep, const std::function<void(BinaryWriter&)>& state);
-  // Reads section "run.outputs" (after the run's sections), cuts each
+  // Writes dir/checkpoints/step-<step>.ckpt: section "run.scenario", then
+  // `state` adds the run's sections, then this component its section
+  // "run.outputs" (the size of every series, the snapshot count and the .pvd
+  // entries); keeps the newest `keep` checkpoint files.
+  void checkpoint(std::uint64_t step, std::size_t keep, const RunScenario& scenario,
+                  const std::function<void(BinaryWriter&)>& state);
+  // Reads section "run.outputs" (after the run's sections; the reader of
+  // open_restart()), cuts each
   // recorded series back to its size then and restores the .pvd series and
   // the snapshot count. Throws (naming the file) when a series is missing
   // or shorter than it was, or the .pvd series differ in number.

@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <stdexcept>
+#include <utility>
 
 #include "coupling/coupled.hpp"
 #include "scenario/keys.hpp"
 #include "scenario/scenario_reader.hpp"
 #include "sim/dem_run.hpp"
+#include "sim/run_outputs.hpp"
 #include "sim/suffusion_run.hpp"
 
 namespace dfmdem {
@@ -29,8 +31,15 @@ std::unique_ptr<Run> make_run(const std::string& toml_text, const std::string& s
   if (kind == "seepage")
     throw ScenarioError(fmt::format("{}: a \"seepage\" run (fluid only) is not stepped here; run it with `dfmdem run`",
                                     source));
-  ScenarioReader reader = ScenarioReader::from_string(toml_text, source);
-  return make_dem_run(reader, out_dir, opt);
+  return make_dem_run(toml_text, source, out_dir, opt);
+}
+
+std::unique_ptr<Run> make_restart(const std::string& checkpoint, const std::string& out_dir, const RunOptions& opt) {
+  Restart r = open_restart(checkpoint);
+  const std::string kind = scenario_kind(r.scenario.text, r.scenario.source);
+  if (kind == "suffusion") return make_suffusion_restart(std::move(r), out_dir, opt);
+  if (kind == "dem") return make_dem_restart(std::move(r), out_dir, opt);
+  throw ScenarioError(fmt::format("{}: a checkpoint of a \"{}\" run, which has none", checkpoint, kind));
 }
 
 // ---------------------------------------------------------------- Simulation

@@ -24,6 +24,12 @@ namespace dfmdem {
 // fluid-only run with no steps to drive: sim/seepage_run.hpp) and on bad input.
 std::unique_ptr<Run> make_run(const std::string& toml_text, const std::string& source, const std::string& out_dir,
                               const RunOptions& opt = {});
+// The continuation of a checkpoint (`dfmdem run --restart CKPT --out DIR`):
+// the run of the kind of the scenario stored in it, its engines and state
+// loaded; begin() cuts out_dir's outputs back to the checkpoint's moment.
+// Throws (naming the file) on a file that is no checkpoint of this format.
+std::unique_ptr<Run> make_restart(const std::string& checkpoint, const std::string& out_dir,
+                                  const RunOptions& opt = {});
 
 class Simulation {
  public:

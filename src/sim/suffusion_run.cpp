@@ -67,7 +67,7 @@ struct Profile {
 
 class SuffusionRun final : public Run {
  public:
-  // restart: a checkpoint whose "run.scenario" section has been read (null: a fresh run).
+  // restart: a checkpoint whose "run.scenario" section has been read (open_restart; null: a fresh run).
   SuffusionRun(const std::string& text, const std::string& source, const std::string& out_dir,
                const RunOptions& opt, std::unique_ptr<BinaryReader> restart = nullptr)
       : text_(text),
@@ -234,15 +234,12 @@ void SuffusionRun::snapshot() {
   prof_.output += seconds_since(t0);
 }
 
-// Sections: run.scenario, dem, fluid, coupled, run.state, run.erosion, run.outputs.
+// Sections: run.scenario, dem, fluid, coupled, run.state, run.erosion, run.outputs (RunOutputs writes the
+// first and the last).
 void SuffusionRun::write_checkpoint() {
   const auto t0 = Clock::now();
   const std::uint64_t step = model_->dem_steps();
-  out_->checkpoint(step, spec_.run.run.checkpoint_keep, [&](BinaryWriter& w) {
-    w.begin_section("run.scenario");
-    w.str(text_);
-    w.str(source_);
-    w.end_section();
+  out_->checkpoint(step, spec_.run.run.checkpoint_keep, {text_, source_}, [&](BinaryWriter& w) {
     save_engine(w, *e_);
     save_fluid(w, model_->fluid());
     save_coupled(w, *model_);
@@ -465,23 +462,14 @@ std::unique_ptr<Run> make_suffusion_run(const std::string& toml_text, const std:
   return std::make_unique<SuffusionRun>(toml_text, source, out_dir, opt);
 }
 
-std::unique_ptr<Run> make_suffusion_restart(const std::string& checkpoint, const std::string& out_dir,
-                                            const RunOptions& opt) {
-  auto in = std::make_unique<BinaryReader>(checkpoint);
-  in->begin_section("run.scenario");
-  const std::string text = in->str();
-  const std::string source = in->str();
-  in->end_section();
-  return std::make_unique<SuffusionRun>(text, source, out_dir, opt, std::move(in));
+std::unique_ptr<Run> make_suffusion_restart(Restart restart, const std::string& out_dir, const RunOptions& opt) {
+  return std::make_unique<SuffusionRun>(restart.scenario.text, restart.scenario.source, out_dir, opt,
+                                        std::move(restart.reader));
 }
 
 RunOutcome run_suffusion_scenario(const std::string& toml_text, const std::string& source,
                                   const std::string& out_dir, const RunOptions& opt) {
   return make_suffusion_run(toml_text, source, out_dir, opt)->run();
-}
-
-RunOutcome restart_suffusion_run(const std::string& checkpoint, const std::string& out_dir, const RunOptions& opt) {
-  return make_suffusion_restart(checkpoint, out_dir, opt)->run();
 }
 
 }  // namespace dfmdem

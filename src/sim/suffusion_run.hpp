@@ -12,6 +12,7 @@
 #include <string>
 
 #include "sim/run.hpp"
+#include "sim/run_outputs.hpp"
 
 namespace dfmdem {
 
@@ -21,15 +22,13 @@ namespace dfmdem {
 // relative paths.
 std::unique_ptr<Run> make_suffusion_run(const std::string& toml_text, const std::string& source,
                                         const std::string& out_dir, const RunOptions& opt);
-// The continuation of a checkpoint: its scenario, continued in out_dir,
-// whose outputs begin() cuts back to the checkpoint's moment first.
-std::unique_ptr<Run> make_suffusion_restart(const std::string& checkpoint, const std::string& out_dir,
-                                            const RunOptions& opt);
+// The continuation of a checkpoint (open_restart(), sim/run_outputs.hpp):
+// its scenario, continued in out_dir, whose outputs begin() cuts back to the
+// checkpoint's moment first.
+std::unique_ptr<Run> make_suffusion_restart(Restart restart, const std::string& out_dir, const RunOptions& opt);
 
 // make_suffusion_run(...)->run().
 RunOutcome run_suffusion_scenario(const std::string& toml_text, const std::string& source,
                                   const std::string& out_dir, const RunOptions& opt);
-// `dfmdem run --restart CHECKPOINT --out DIR`: make_suffusion_restart(...)->run().
-RunOutcome restart_suffusion_run(const std::string& checkpoint, const std::string& out_dir, const RunOptions& opt);
 
 }  // namespace dfmdem

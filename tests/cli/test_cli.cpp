@@ -1,11 +1,14 @@
 // End to end through the CLI: a DEM run writes the SPEC §15 run directory,
-// its VTK files read back with VTK's own reader, and bad input exits with 2
-// and a message naming the file and the key.
+// a DEM run interrupted and restarted from a checkpoint ends in the state of
+// the uninterrupted run, its VTK files read back with VTK's own reader, and
+// bad input exits with 2 and a message naming the file and the key.
 #include <gtest/gtest.h>
 
 #include "cli_util.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -45,6 +48,48 @@ TEST(Cli, DemRunWritesTheRunDirectory) {
   // No temporary files are left behind (atomic writes).
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+// dem-tiny runs 207,722 steps: checkpoints at 50,000 and 100,000, cut at 120,000.
+TEST(DemRun, RestartFromACheckpointEndsInTheUninterruptedState) {
+  const fs::path whole = fresh_dir("dem_whole"), cut = fresh_dir("dem_cut");
+  const std::string cmd = std::string(DFMDEM_CLI) + " run " DFMDEM_SOURCE_DIR
+                                                    "/tests/data/dem-tiny.toml --set run.checkpoint_steps=50000";
+  const Result a = run(cmd + " --out " + whole.string());
+  ASSERT_EQ(a.code, 0) << a.output;
+  const Result b = run(cmd + " --stop-after-steps 120000 --out " + cut.string());
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_FALSE(fs::exists(cut / "summary.json"));  // interrupted: no final outputs
+  std::vector<std::string> ckpts;
+  for (const auto& e : fs::directory_iterator(cut / "checkpoints")) ckpts.push_back(e.path().string());
+  std::sort(ckpts.begin(), ckpts.end());
+  ASSERT_EQ(ckpts.size(), 2u);  // checkpoint_keep = 2
+  EXPECT_NE(ckpts.back().find("step-000000100000.ckpt"), std::string::npos) << ckpts.back();
+  const Result c = run(std::string(DFMDEM_CLI) + " run --restart " + ckpts.back() + " --out " + cut.string());
+  ASSERT_EQ(c.code, 0) << c.output;
+  EXPECT_NE(c.output.find("restarting from"), std::string::npos) << c.output;
+
+  // Everything but the wall-clock columns is identical.
+  Columns x = read_csv(whole / "timeseries.csv"), y = read_csv(cut / "timeseries.csv");
+  ASSERT_EQ(x["time_s"].size(), y["time_s"].size());
+  for (const auto& [name, col] : x) {
+    if (name == "wall_s") continue;
+    for (std::size_t k = 0; k < col.size(); ++k) {
+      if (!(std::isnan(col[k]) && std::isnan(y[name][k]))) ASSERT_EQ(col[k], y[name][k]) << name << " row " << k;
+    }
+  }
+  for (const char* f : {"layers.csv", "vtk/particles.pvd", "vtk/contacts.pvd", "vtk/walls.pvd"})
+    EXPECT_EQ(slurp(whole / f), slurp(cut / f)) << f;
+  // The last snapshot: every particle array, bit for bit (as printed).
+  std::string last;
+  for (const auto& e : fs::directory_iterator(whole / "vtk"))
+    if (e.path().filename().string().rfind("particles_", 0) == 0) last = std::max(last, e.path().filename().string());
+  ASSERT_FALSE(last.empty());
+  EXPECT_EQ(slurp(whole / "vtk" / last), slurp(cut / "vtk" / last)) << last;
+  EXPECT_EQ(slurp(whole / "vtk" / ("contacts_" + last.substr(10))), slurp(cut / "vtk" / ("contacts_" + last.substr(10))));
+  const std::string s = slurp(cut / "summary.json");
+  EXPECT_EQ(json_number(slurp(whole / "summary.json"), "steps"), json_number(s, "steps"));
+  EXPECT_EQ(json_number(slurp(whole / "summary.json"), "kinetic_energy_J"), json_number(s, "kinetic_energy_J"));
 }
 
 TEST(Cli, VtkFilesReadBackWithVtk) {

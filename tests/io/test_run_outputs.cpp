@@ -81,7 +81,7 @@ TEST(RunOutputs, RestartCutsTheSeriesBackAndContinuesTheSnapshots) {
     CsvWriter& ts = out.series("timeseries.csv", {"time_s", "x"});
     ts.row({0.0, 1.0});
     out.snapshot(0.0, {[](const std::string& p) { std::ofstream(p) << "a"; }});
-    out.checkpoint(10, 2, [](BinaryWriter& w) {
+    out.checkpoint(10, 2, {"[simulation]\nkind = \"dem\"\n", "mine.toml"}, [](BinaryWriter& w) {
       w.begin_section("run.mine");
       w.pod(42);
       w.end_section();
@@ -91,7 +91,10 @@ TEST(RunOutputs, RestartCutsTheSeriesBackAndContinuesTheSnapshots) {
     out.snapshot(1.0, {[](const std::string& p) { std::ofstream(p) << "b"; }});
   }
   EXPECT_NE(slurp(dir / "timeseries.csv").find("1,2"), std::string::npos);
-  BinaryReader r(ckpt);
+  Restart restart = open_restart(ckpt);
+  EXPECT_EQ(restart.scenario.text, "[simulation]\nkind = \"dem\"\n");
+  EXPECT_EQ(restart.scenario.source, "mine.toml");
+  BinaryReader& r = *restart.reader;
   r.begin_section("run.mine");
   EXPECT_EQ(r.get<int>(), 42);
   r.end_section();
@@ -111,7 +114,7 @@ TEST(RunOutputs, RestartCutsTheSeriesBackAndContinuesTheSnapshots) {
 TEST(RunOutputs, KeepsTheNewestCheckpoints) {
   const fs::path dir = fresh_dir("keep");
   RunOutputs out(dir.string(), {}, true);
-  for (std::uint64_t s : {1, 2, 3}) out.checkpoint(s, 2, [](BinaryWriter&) {});
+  for (std::uint64_t s : {1, 2, 3}) out.checkpoint(s, 2, {}, [](BinaryWriter&) {});
   EXPECT_FALSE(fs::exists(checkpoint_path(dir.string(), 1)));
   EXPECT_TRUE(fs::exists(checkpoint_path(dir.string(), 2)));
   EXPECT_EQ(latest_checkpoint(dir.string()), checkpoint_path(dir.string(), 3));
