@@ -41,6 +41,16 @@ std::string value(const JsonValue& v) {
       for (std::size_t k = 0; k < a.size(); ++k) o += (k ? ", " : "") + number(a[k]);
       return o + "]";
     }
+    std::string operator()(const std::vector<JsonRecord>& a) const {
+      std::string o = "[";
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        o += k ? ", {" : "{";
+        for (std::size_t f = 0; f < a[k].size(); ++f)
+          o += fmt::format("{}{}: {}", f ? ", " : "", quote(a[k][f].first), number(a[k][f].second));
+        o += "}";
+      }
+      return o + "]";
+    }
   };
   return std::visit(V{}, v);
 }

@@ -1,7 +1,9 @@
 #pragma once
 // A small writer for flat JSON objects (summary.json of specimens and runs,
 // SPEC §15): an ordered list of key -> number | integer | string | boolean |
-// array of numbers. Non-finite numbers are written as null (JSON has no inf).
+// array of numbers | array of records (flat objects of numbers, e.g. a
+// seepage run's profile errors per output time). Non-finite numbers are
+// written as null (JSON has no inf).
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -10,7 +12,9 @@
 
 namespace dfmdem {
 
-using JsonValue = std::variant<double, std::int64_t, std::string, bool, std::vector<double>>;
+// One record of an array of records: key -> number, in the given order.
+using JsonRecord = std::vector<std::pair<std::string, double>>;
+using JsonValue = std::variant<double, std::int64_t, std::string, bool, std::vector<double>, std::vector<JsonRecord>>;
 using JsonObject = std::vector<std::pair<std::string, JsonValue>>;
 
 // The object as JSON text, keys in the given order, one key per line.

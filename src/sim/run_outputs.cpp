@@ -57,7 +57,7 @@ Restart open_restart(const std::string& checkpoint) {
 RunOutputs::RunOutputs(std::string dir, std::vector<std::string> pvd, bool checkpoints)
     : dir_(std::move(dir)), pvd_names_(std::move(pvd)) {
   make_directories(dir_);
-  make_directories(dir_ + "/vtk");
+  if (!pvd_names_.empty()) make_directories(dir_ + "/vtk");
   make_directories(dir_ + "/plots");
   if (checkpoints) make_directories(dir_ + "/checkpoints");
   for (const auto& name : pvd_names_) pvd_.push_back(std::make_unique<PvdSeries>(dir_ + "/vtk/" + name + ".pvd"));

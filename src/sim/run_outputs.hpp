@@ -53,8 +53,9 @@ Restart open_restart(const std::string& checkpoint);
 
 class RunOutputs {
  public:
-  // Creates dir, dir/vtk, dir/plots (and dir/checkpoints). `pvd`: the
-  // snapshot series, vtk/<name>.pvd of files vtk/<name>_<5-digit number>.vtu.
+  // Creates dir, dir/vtk (with snapshot series), dir/plots (and
+  // dir/checkpoints). `pvd`: the snapshot series, vtk/<name>.pvd of files
+  // vtk/<name>_<5-digit number>.vtu (none: a run without snapshots).
   RunOutputs(std::string dir, std::vector<std::string> pvd, bool checkpoints);
   ~RunOutputs();
   RunOutputs(const RunOutputs&) = delete;

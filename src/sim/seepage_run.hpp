@@ -1,7 +1,9 @@
 #pragma once
 // A fluid-only run ([simulation] kind = "seepage", S1): the 1D or 3D column
-// against the analytic consolidation solution. Writes profile.csv,
-// profile_analytic.csv, summary.json and plots/profile.png (SPEC §15).
+// against the analytic consolidation solution. Writes, through the run
+// directory of every run kind (sim/run_outputs.hpp), profile.csv,
+// profile_analytic.csv, summary.json and plots/profile.png (SPEC §15); a
+// one-shot solve, so no snapshots and no checkpoints.
 #include <cstdint>
 #include <string>
 

@@ -27,6 +27,18 @@ TEST(JsonWriter, WritesOrderedKeysAndRoundTripsNumbers) {
   EXPECT_EQ(std::strtod(j.c_str() + p, nullptr), x);  // shortest form reads back exactly
 }
 
+TEST(JsonWriter, WritesArraysOfRecords) {
+  const JsonObject o = {{"profile_errors", std::vector<JsonRecord>{{{"time_s", 1e-7}, {"max_error_rel", 0.25}},
+                                                                   {{"time_s", 5e-7}, {"max_error_rel", 0.125}}}},
+                        {"none", std::vector<JsonRecord>{}}};
+  const std::string j = to_json(o);
+  EXPECT_NE(j.find("\"profile_errors\": [{\"time_s\": 1e-07, \"max_error_rel\": 0.25}, "
+                   "{\"time_s\": 5e-07, \"max_error_rel\": 0.125}],"),
+            std::string::npos)
+      << j;
+  EXPECT_NE(j.find("\"none\": []"), std::string::npos) << j;
+}
+
 TEST(JsonWriter, WritesAtomically) {
   const std::string path = ::testing::TempDir() + "dfmdem_summary.json";
   write_json_atomically(path, {{"a", 1.5}});
