@@ -467,9 +467,4 @@ std::unique_ptr<Run> make_suffusion_restart(Restart restart, const std::string& 
                                         std::move(restart.reader));
 }
 
-RunOutcome run_suffusion_scenario(const std::string& toml_text, const std::string& source,
-                                  const std::string& out_dir, const RunOptions& opt) {
-  return make_suffusion_run(toml_text, source, out_dir, opt)->run();
-}
-
 }  // namespace dfmdem

@@ -27,8 +27,4 @@ std::unique_ptr<Run> make_suffusion_run(const std::string& toml_text, const std:
 // checkpoint's moment first.
 std::unique_ptr<Run> make_suffusion_restart(Restart restart, const std::string& out_dir, const RunOptions& opt);
 
-// make_suffusion_run(...)->run().
-RunOutcome run_suffusion_scenario(const std::string& toml_text, const std::string& source,
-                                  const std::string& out_dir, const RunOptions& opt);
-
 }  // namespace dfmdem
