@@ -38,9 +38,10 @@ std::vector<Vec3> hand_over(const fluid::TetMesh& m, const std::vector<double>& 
   std::vector<Vec3> pending(nc);
   for (int c = 0; c < nc; ++c)
     if (!(S[c] > 0)) pending[c] = D[c];
+  std::vector<Vec3> next(nc);
   for (int pass = 0; pass < kHandOver; ++pass) {
     bool moved = false;
-    std::vector<Vec3> next(nc);
+    std::fill(next.begin(), next.end(), Vec3{});
     for (int c = 0; c < nc; ++c) {
       if (S[c] > 0 || !(dot(pending[c], pending[c]) > 0)) {
         next[c] += pending[c];
@@ -61,7 +62,7 @@ std::vector<Vec3> hand_over(const fluid::TetMesh& m, const std::vector<double>& 
           next[nb] += pending[c] / static_cast<double>(with > 0 ? with : any);
       moved = true;
     }
-    pending = std::move(next);
+    std::swap(pending, next);
     if (!moved) break;
   }
   return pending;
