@@ -117,6 +117,8 @@ int bench_fluid(const BenchFluidArgs& a) {
              "pressure {:.4f} (analyze {:.4f}, factorize {:.4f}, solve {:.4f})\n",
              first_s, build.triangulate, build.geometry, build.fines, build.network, solve1, ph.analyze, ph.factorize,
              ph.solve);
+  fmt::print("factor: nnz(L) {} ({} per unknown)\n", fluid.solver().factor_nonzeros(),
+             fluid.solver().factor_nonzeros() / std::max(1, fluid.mesh().cell_count()));
   fmt::print("re-solve {:.5f} s (iterations {}); balance {:.1e} / {:.1e}; permeability {:.3e} m^2; clipped cells {}\n",
              resolve_s, r2.iterations, r1.balance_error, r2.balance_error, k, fluid.cells().clipped_count);
   fmt::print("moved-mesh update {:.4f} s: geometry {:.4f}, fines {:.4f}, permeability+network {:.4f}, pressure {:.4f} "

@@ -104,10 +104,27 @@ CoupledModel::Grains CoupledModel::grains_in_id_order(const ParticleStore& P) {
   return g;
 }
 
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+FluidProfile CoupledModel::profile() const {
+  FluidProfile p = profile_;
+  const auto& t = dfm_.solver().total_times();
+  p.analyze = t.analyze;
+  p.assemble = t.assemble;
+  p.factorize = t.factorize;
+  p.linear = t.solve;
+  return p;
+}
+
 void CoupledModel::fluid_update(bool rebuild) {
   const auto t0 = std::chrono::steady_clock::now();
   const ParticleStore& P = dem_.particles;
   const Grains g = grains_in_id_order(P);
+  profile_.grains += seconds_since(t0);
   const auto& coarse = g.coarse;
   const auto& fines = g.fines;
   const std::vector<Vec3>& vx = g.vx;
@@ -121,14 +138,25 @@ void CoupledModel::fluid_update(bool rebuild) {
   } else {
     dfm_.move(vx, fx, fr);
   }
+  {
+    const fluid::UpdateTimings& ut = dfm_.timings();
+    profile_.triangulate += ut.triangulate;
+    profile_.geometry += ut.geometry;
+    profile_.fines += ut.fines;
+    profile_.network += ut.network;
+  }
   const bool resistance = opt_.drag == DragModel::Resistance;
   const fluid::FinesBooking& fb = dfm_.fines();
   const bool parts = fb.part_start.size() == fines.size() + 1;
   const std::vector<int>& cell = dfm_.fine_cells();
   // The cells' resistance (the medium's; the solve leaves it unchanged).
+  auto tp = std::chrono::steady_clock::now();
   const fluid::DfmFluid::Resistance res = resistance ? dfm_.resistance() : fluid::DfmFluid::Resistance{};
+  profile_.exchange += seconds_since(tp);
   const double dt_f = opt_.fluid_every * dem_.dt();
   stats_.last_solve = dfm_.solve(bc_, dt_f);
+  profile_.solve += dfm_.timings().solve;
+  tp = std::chrono::steady_clock::now();
   stats_.flow_iterations += stats_.last_solve.flow_iterations;
   stats_.flow_iterations_max = std::max(stats_.flow_iterations_max, stats_.last_solve.flow_iterations);
   cv_ = dfm_.velocities(bc_);
@@ -144,7 +172,11 @@ void CoupledModel::fluid_update(bool rebuild) {
   a_by_id_.assign(resistance ? nid : 0, 0.0);
   b_by_id_.assign(resistance ? nid : 0, 0.0);
   const std::vector<double>& phi = dfm_.medium().porosity;
+  profile_.fields += seconds_since(tp);
+  tp = std::chrono::steady_clock::now();
   if (resistance) share_exchange(g, res, grad, by_cell, fp);
+  profile_.exchange += seconds_since(tp);
+  tp = std::chrono::steady_clock::now();
   Vec3 fc{};
   for (std::size_t k = 0; k < coarse.size(); ++k) {
     fp_by_id_[coarse[k].first] = fp[k];
@@ -171,6 +203,7 @@ void CoupledModel::fluid_update(bool rebuild) {
     if (resistance) fp_by_id_[id] += fine_rest_[id];
   }
   refresh_particle_terms();
+  profile_.particles += seconds_since(tp);
   updated_at_ = dem_steps_;
   ++stats_.fluid_steps;
   stats_.last_update_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

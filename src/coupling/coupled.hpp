@@ -59,6 +59,23 @@ struct FluidStepStats {
   double drag_wall_s = 0;     // total wall time in the per-step fluid forces (drag, buoyancy) [s]
 };
 
+// Where the wall time of the fluid updates goes, summed over this process's
+// updates [s] (not checkpointed: after a restart it counts from the restart).
+// The mesh phases are DfmFluid's UpdateTimings; the pressure solve's split is
+// the solver's (fluid::PressureSolver::total_times).
+struct FluidProfile {
+  double grains = 0;       // the grains' arrays in id order
+  double triangulate = 0;  // Delaunay (or the moved-vertices test) and the cell order
+  double geometry = 0;     // cell and face geometry, pressure transfer
+  double fines = 0;        // locating and booking the fines
+  double network = 0;      // porosity, permeability, conductances
+  double solve = 0;        // pressure solve, all Forchheimer iterations
+  double analyze = 0, assemble = 0, factorize = 0, linear = 0;  // ... of which
+  double fields = 0;       // cell velocities, pressure gradients, coarse pressure forces
+  double exchange = 0;     // drag = "resistance": the momentum exchange shared out
+  double particles = 0;    // the per-grain terms handed to the DEM
+};
+
 class CoupledModel {
  public:
   CoupledModel(DemEngine& dem, fluid::DfmSetup setup, CouplingOptions opt);
@@ -76,6 +93,7 @@ class CoupledModel {
   const fluid::DfmFluid& fluid() const { return dfm_; }
   fluid::DfmFluid& fluid() { return dfm_; }
   const FluidStepStats& stats() const { return stats_; }
+  FluidProfile profile() const;  // phases summed so far (with the solver's)
   const CouplingOptions& options() const { return opt_; }
   const fluid::BoundaryPressure& boundary() const { return bc_; }
   // Cell velocities of the last fluid step.
@@ -133,6 +151,7 @@ class CoupledModel {
   std::uint64_t dem_steps_ = 0;
   std::uint64_t updated_at_ = ~std::uint64_t{0};  // dem_steps_ of the last fluid update
   FluidStepStats stats_;
+  FluidProfile profile_;  // the solver's split is added by profile()
   // Per stable particle id (sized to next_id()).
   // fp_by_id_: the fluid force held for a fluid step, buoyancy excluded: on
   // a coarse particle pressure (+ drag), on a fine the pressure gradient force.

@@ -131,6 +131,7 @@ class DfmFluid {
   const TransferReport& last_transfer() const { return transfer_; }
   const UpdateTimings& timings() const { return timings_; }
   PressureSolver& solver() { return solver_; }
+  const PressureSolver& solver() const { return solver_; }
   const DfmSetup& setup() const { return setup_; }
 
   // Checkpoints. export_state() is valid after the first rebuild and changes

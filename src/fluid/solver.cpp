@@ -9,6 +9,7 @@
 #include <cmath>
 #include <dlfcn.h>
 #include <limits>
+#include <omp.h>
 #include <stdexcept>
 #include <string>
 
@@ -34,6 +35,28 @@ bool blas_is_openblas() {
 // Largest mass-balance error accepted from the stale-factor CG, or this many
 // times the balance of the last direct solve when that was worse (on
 // ill-conditioned networks a factorization itself stops above 1e-11).
+// CHOLMOD's supernodal numeric factorization opens OpenMP teams of a
+// compiled-in size (4 in Debian's build) around its small copy loops, one per
+// supernode, whatever the process's thread count: on S3's 7,900-cell mesh
+// 500 teams per factorization, whose wake-ups took 1/3 of its time on one
+// thread (docs/benchmarks.md). With one thread asked for (omp_get_max_threads
+// 1), this guard makes every region CHOLMOD or the BLAS open inactive for the
+// call (max active levels 0: one thread each); with more threads it does nothing.
+class SerialRegionsIfOneThread {
+ public:
+  SerialRegionsIfOneThread() : levels_(omp_get_max_threads() == 1 ? omp_get_max_active_levels() : -1) {
+    if (levels_ >= 0) omp_set_max_active_levels(0);
+  }
+  ~SerialRegionsIfOneThread() {
+    if (levels_ >= 0) omp_set_max_active_levels(levels_);
+  }
+  SerialRegionsIfOneThread(const SerialRegionsIfOneThread&) = delete;
+  SerialRegionsIfOneThread& operator=(const SerialRegionsIfOneThread&) = delete;
+
+ private:
+  int levels_;
+};
+
 constexpr double kStaleBalance = 1e-11;
 constexpr double kStaleBalanceOverDirect = 10.0;
 // Explicit scheme: refuse steps that need more sub-steps than this.
@@ -100,6 +123,7 @@ struct PressureSolver::Impl {
   const int cholmod_postorder0 = cholmod.cholmod().postorder;
   int analyses = 0, factorizations = 0;
   PressureSolver::PhaseTimes times;
+  PressureSolver::PhaseTimes total;  // summed over every call (not checkpointed)
   static double now() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   }
@@ -183,6 +207,7 @@ struct PressureSolver::Impl {
     }
     if (origin == OrderOrigin::Metis) metis_fill = static_cast<double>(last_lnz) / n;
     times.analyze = now() - t0;
+    total.analyze += times.analyze;
   }
 
   // The matrix pattern in the order q, and its symbolic analysis.
@@ -225,7 +250,10 @@ struct PressureSolver::Impl {
         c.nmethods = 1;
         c.method[0].ordering = CHOLMOD_METIS;
       }
-      cholmod.analyzePattern(A);
+      {
+        const SerialRegionsIfOneThread serial;
+        cholmod.analyzePattern(A);
+      }
       ++analyses;
       last_lnz = static_cast<std::int64_t>(c.lnz);
     } else if (backend == LinearBackend::EigenLDLT) {
@@ -259,6 +287,7 @@ struct PressureSolver::Impl {
   // preconditioner for the CG backend).
   void factorize() {
     if (backend == LinearBackend::Cholmod) {
+      const SerialRegionsIfOneThread serial;
       cholmod.factorize(A);
       if (cholmod.info() != Eigen::Success) throw std::runtime_error("pressure solve: CHOLMOD factorization failed (matrix not SPD?)");
     } else if (backend == LinearBackend::EigenLDLT) {
@@ -277,7 +306,10 @@ struct PressureSolver::Impl {
   bool direct() const { return backend == LinearBackend::Cholmod || backend == LinearBackend::EigenLDLT; }
 
   Vector factor_solve(const Vector& b) {
-    if (backend == LinearBackend::Cholmod) return cholmod.solve(b);
+    if (backend == LinearBackend::Cholmod) {
+      const SerialRegionsIfOneThread serial;
+      return cholmod.solve(b);
+    }
     if (permuted) return ldlt_nat.solve(b);
     return ldlt_amd.solve(b);
   }
@@ -330,6 +362,7 @@ struct PressureSolver::Impl {
         refactor_next = 4 * its > 3 * stale_iterations;  // drifting: refresh the factor next time
         used_stale = true;
         times.solve = now() - t0;
+        total.solve += times.solve;
         return;
       }
     }
@@ -342,6 +375,7 @@ struct PressureSolver::Impl {
     }
     const double t1 = now();
     times.factorize = t1 - t0;
+    total.factorize += times.factorize;
     if (direct()) {
       x = factor_solve(rhs);
     } else {
@@ -351,6 +385,7 @@ struct PressureSolver::Impl {
       if (cg.info() != Eigen::Success) throw std::runtime_error("pressure solve: CG did not converge");
     }
     times.solve = now() - t1;
+    total.solve += times.solve;
   }
   // True when the last solve's result r stands: a direct solve (its balance
   // becomes the stale CG's bar), or a stale-factor CG whose mass balance is
@@ -382,6 +417,7 @@ LinearBackend PressureSolver::backend() const { return impl_->backend; }
 int PressureSolver::analyses() const { return impl_->analyses; }
 int PressureSolver::factorizations() const { return impl_->factorizations; }
 const PressureSolver::PhaseTimes& PressureSolver::last_times() const { return impl_->times; }
+const PressureSolver::PhaseTimes& PressureSolver::total_times() const { return impl_->total; }
 
 SolverState PressureSolver::export_state() const {
   const Impl& m = *impl_;
@@ -469,6 +505,7 @@ void PressureSolver::restore(const SolverState& s) {
   m.analyses = s.analyses;
   m.factorizations = s.factorizations;
   m.times = {};
+  m.total = impl_->total;
   impl_ = std::move(fresh);
   cg_tolerance = s.cg_tolerance;
   stale_factor_iterations = s.stale_factor_iterations;
@@ -501,7 +538,12 @@ StepResult PressureSolver::implicit_step(const FlowNetwork& net, const BoundaryP
   if (!s.same_topology(net)) s.build_pattern(net);
   std::vector<double> storage(net.cells);
   for (int i = 0; i < net.cells; ++i) storage[i] = beta * net.pore_volume[i] / dt;
-  s.assemble(net, bc, &storage);
+  {
+    const double ta = Impl::now();
+    s.assemble(net, bc, &storage);
+    s.times.assemble = Impl::now() - ta;
+    s.total.assemble += s.times.assemble;
+  }
   const std::vector<int>& q = s.q;
   if (p_start && p_start->size() != p.size()) throw std::invalid_argument("implicit_step: p_start has the wrong size");
   const std::vector<double> p_old = p_start ? *p_start : p;
@@ -548,7 +590,12 @@ StepResult PressureSolver::steady(const FlowNetwork& net, const BoundaryPressure
   s.carry_above = carry_orderings_above;
   s.times = {};
   if (!s.same_topology(net)) s.build_pattern(net);
-  s.assemble(net, bc, nullptr);
+  {
+    const double ta = Impl::now();
+    s.assemble(net, bc, nullptr);
+    s.times.assemble = Impl::now() - ta;
+    s.total.assemble += s.times.assemble;
+  }
   const std::vector<int>& q = s.q;
   Vector rhs = Vector::Zero(net.cells), x(net.cells);
   for (int i = 0; i < net.cells; ++i) {

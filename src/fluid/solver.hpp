@@ -114,9 +114,13 @@ class PressureSolver {
   // nnz(L) of the current pattern's symbolic analysis when CHOLMOD made it
   // (-1: Eigen's LDL^T).
   std::int64_t factor_nonzeros() const;
-  // Wall seconds of the last call's phases (0 when skipped).
-  struct PhaseTimes { double analyze = 0, factorize = 0, solve = 0; };
+  // Wall seconds of the last call's phases (0 when skipped): symbolic
+  // analysis (with the ordering), matrix assembly, numeric factorization, and
+  // the solve (triangular solves, or the CG iterations).
+  struct PhaseTimes { double analyze = 0, assemble = 0, factorize = 0, solve = 0; };
   const PhaseTimes& last_times() const;
+  // The same summed over every call of this solver (kept across restore()).
+  const PhaseTimes& total_times() const;
 
   // Checkpoints. restore() throws std::runtime_error when the state was
   // exported by a solver constructed with another backend, or is

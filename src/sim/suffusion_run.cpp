@@ -389,6 +389,7 @@ JsonObject SuffusionRun::summary(const RunOutcome& out, std::size_t fines_left) 
   if (!phi.empty()) phi_mean /= phi.size();
   const auto& fs = model_->stats();
   const double fluid_s = fs.fluid_wall_s, drag_s = fs.drag_wall_s;
+  const FluidProfile fp = model_->profile();
   const fluid::DfmFluid& f = model_->fluid();
   using I = std::int64_t;
   JsonObject summary = {
@@ -445,6 +446,19 @@ JsonObject SuffusionRun::summary(const RunOutcome& out, std::size_t fines_left) 
       {"unbalanced_force_ratio", e.unbalanced_force_ratio()},
       {"profile_dem_s", std::max(0.0, prof_.step - fluid_s - drag_s)},
       {"profile_fluid_s", fluid_s},
+      {"profile_fluid_grains_s", fp.grains},
+      {"profile_fluid_triangulate_s", fp.triangulate},
+      {"profile_fluid_geometry_s", fp.geometry},
+      {"profile_fluid_fines_s", fp.fines},
+      {"profile_fluid_network_s", fp.network},
+      {"profile_fluid_solve_s", fp.solve},
+      {"profile_fluid_solve_analyze_s", fp.analyze},
+      {"profile_fluid_solve_assemble_s", fp.assemble},
+      {"profile_fluid_solve_factorize_s", fp.factorize},
+      {"profile_fluid_solve_linear_s", fp.linear},
+      {"profile_fluid_fields_s", fp.fields},
+      {"profile_fluid_exchange_s", fp.exchange},
+      {"profile_fluid_particles_s", fp.particles},
       {"profile_drag_s", drag_s},
       {"profile_monitors_s", prof_.monitor},
       {"profile_output_s", prof_.output}};
