@@ -111,9 +111,12 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     // cells moved to the current positions) still feeds dV_p/dt.
     const std::vector<double> vp_solved = vp_previous_, vc_solved = vc_previous_;
     if (mesh_.particle_vertices == static_cast<int>(vx.size())) {
-      const double tri = timings_.triangulate;
-      move(vx, fx, fr);
-      timings_.triangulate = tri;
+      const UpdateTimings before = timings_;
+      move(vx, fx, fr);  // (starts its own timings)
+      timings_.triangulate += before.triangulate;
+      timings_.geometry += before.geometry;
+      timings_.fines += before.fines;
+      timings_.network += before.network;
     }
     t0 = std::chrono::steady_clock::now();
     const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
@@ -129,10 +132,20 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     std::vector<int> old_cell;  // of each new cell: the old cell the state came from
     p_ = transfer_pressure(mesh_, cells_, p_old, new_centroids, setup_.options.transfer, &old_cell);
     solver_.carry_ordering(old_cell);  // the next pattern's unknowns in the old order
+    // The new cell of each old cell's centroid: where the fines of that old
+    // cell start their walks on the new mesh (a step or two, instead of a
+    // search from scratch), and where its storage change goes (below).
+    std::vector<int> into(old_centroids.size(), -1);
+    locate_all(fresh, old_centroids, into);
+    const bool hinted = fine_hint_.size() == fx.size();
+    if (hinted) {
+      for (int& h : fine_hint_) h = h >= 0 && h < static_cast<int>(into.size()) ? into[h] : -1;
+      kept_hints = fine_hint_;
+    }
     mesh_ = std::move(fresh);
     order_kept_ = false;
-    timings_.geometry = seconds_since(t0);
-    refresh_medium(fx, fr, true);
+    timings_.geometry += seconds_since(t0);
+    refresh_medium(fx, fr, true, hinted);
     transfer_ = transfer_report(vp_old, p_old, medium_.pore_volume, p_, setup_.options.compressibility);
     // Storage across the rebuild: the pore volume change of each old cell
     // since the last solve (the old cells moved to the current positions)
@@ -141,8 +154,6 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     // total is carried exactly (cells of the old mesh outside the new hull
     // go to the nearest hull cell, as the walk books them).
     if (vp_solved.size() == vp_old.size()) {
-      std::vector<int> into(old_centroids.size(), -1);
-      locate_all(mesh_, old_centroids, into);
       const auto carried = [&](const std::vector<double>& now_new, const std::vector<double>& solved_old,
                                const std::vector<double>& now_old) {
         std::vector<double> out = now_new;
@@ -170,7 +181,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     vc_previous_ = coarse_pore_volume();
   }  // a kept topology keeps the last solve's pore volumes of its (same) cells
   inputs_ = {};
-  if (order_kept_) inputs_.kept_hints = std::move(kept_hints);
+  inputs_.kept_hints = std::move(kept_hints);
   inputs_.rebuild_vx = vx;
   inputs_.rebuild_vr = vr;
   inputs_.rebuild_fx = fx;
@@ -259,6 +270,15 @@ void DfmFluid::restore(const DfmState& s) {
     refresh_medium(s.rebuild_fx, s.rebuild_fr, true, true);
     order_kept_ = true;
     inputs_.kept_hints = s.kept_hints;
+  } else if (!s.kept_hints.empty()) {
+    // A rebuild that transferred from an older mesh booked its fines by walks
+    // from their cells there: book them from the same cells (a walk's end
+    // outside the hull depends on where it started).
+    if (s.kept_hints.size() != s.rebuild_fx.size())
+      throw std::runtime_error("DfmFluid::restore: the checkpoint's fine hints do not match its fines");
+    fine_hint_ = s.kept_hints;
+    refresh_medium(s.rebuild_fx, s.rebuild_fr, true, true);
+    inputs_.kept_hints = s.kept_hints;
   }
   if (s.moved) {
     fine_hint_ = s.move_hints;
@@ -320,13 +340,13 @@ void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<dou
   } else {
     fines_ = {};
   }
-  timings_.fines = seconds_since(t0);
+  timings_.fines += seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   medium_ = compute_medium(mesh_, cells_, fx.empty() ? nullptr : &fines_, o);
   if (new_topology || !update_network(net_, mesh_, cells_, faces_, medium_, o)) {
     net_ = build_network(mesh_, cells_, faces_, medium_, o);
   }
-  timings_.network = seconds_since(t0);
+  timings_.network += seconds_since(t0);
 }
 
 StepResult DfmFluid::solve(const BoundaryPressure& bc, double dt) {

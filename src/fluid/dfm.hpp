@@ -46,7 +46,10 @@ struct DfmState {
   // the rebuild inputs (a rebuild that found the topology unchanged kept the
   // older order): cells and neighbours, installed on restore. Empty: fresh.
   std::vector<std::array<int, 4>> kept_cells, kept_neighbour;
-  std::vector<int> kept_hints;  // the fine cells its booking walked from
+  // The cells the last rebuild's fines booking walked from (a kept order: the
+  // fines' cells of the step before; a transfer: the new cells of their old
+  // cells' centroids). Empty: booked from scratch.
+  std::vector<int> kept_hints;
   int rebuilds_kept = 0;  // the counter rebuilds_kept()
   std::vector<double> p;                         // cell pressures [Pa]
   std::vector<double> vp_previous, vc_previous;  // pore volumes at the last solve [m^3]

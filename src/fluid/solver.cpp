@@ -37,24 +37,30 @@ bool blas_is_openblas() {
 // ill-conditioned networks a factorization itself stops above 1e-11).
 // CHOLMOD's supernodal numeric factorization opens OpenMP teams of a
 // compiled-in size (4 in Debian's build) around its small copy loops, one per
-// supernode, whatever the process's thread count: on S3's 7,900-cell mesh
-// 500 teams per factorization, whose wake-ups took 1/3 of its time on one
-// thread (docs/benchmarks.md). With one thread asked for (omp_get_max_threads
-// 1), this guard makes every region CHOLMOD or the BLAS open inactive for the
-// call (max active levels 0: one thread each); with more threads it does nothing.
-class SerialRegionsIfOneThread {
+// supernode, whatever the process's thread count, and the OpenMP OpenBLAS
+// under it opens its own: on S3's 7,900-cell mesh 500 teams per
+// factorization, whose wake-ups took 1/3 of its time on one thread and made
+// it 7x slower with two (docs/benchmarks.md). This guard makes every region
+// opened during a CHOLMOD call inactive (max active levels 0: one thread
+// each) and asks for one thread, which the OpenMP OpenBLAS follows (it sizes
+// its teams by omp_get_max_threads() and waits for every member it counted:
+// with inactive regions alone it hung); the pressure solve runs on the
+// calling thread.
+class SerialRegions {
  public:
-  SerialRegionsIfOneThread() : levels_(omp_get_max_threads() == 1 ? omp_get_max_active_levels() : -1) {
-    if (levels_ >= 0) omp_set_max_active_levels(0);
+  SerialRegions() : levels_(omp_get_max_active_levels()), threads_(omp_get_max_threads()) {
+    omp_set_num_threads(1);
+    omp_set_max_active_levels(0);
   }
-  ~SerialRegionsIfOneThread() {
-    if (levels_ >= 0) omp_set_max_active_levels(levels_);
+  ~SerialRegions() {
+    omp_set_max_active_levels(levels_);
+    omp_set_num_threads(threads_);
   }
-  SerialRegionsIfOneThread(const SerialRegionsIfOneThread&) = delete;
-  SerialRegionsIfOneThread& operator=(const SerialRegionsIfOneThread&) = delete;
+  SerialRegions(const SerialRegions&) = delete;
+  SerialRegions& operator=(const SerialRegions&) = delete;
 
  private:
-  int levels_;
+  int levels_, threads_;
 };
 
 constexpr double kStaleBalance = 1e-11;
@@ -251,7 +257,7 @@ struct PressureSolver::Impl {
         c.method[0].ordering = CHOLMOD_METIS;
       }
       {
-        const SerialRegionsIfOneThread serial;
+        const SerialRegions serial;
         cholmod.analyzePattern(A);
       }
       ++analyses;
@@ -287,7 +293,7 @@ struct PressureSolver::Impl {
   // preconditioner for the CG backend).
   void factorize() {
     if (backend == LinearBackend::Cholmod) {
-      const SerialRegionsIfOneThread serial;
+      const SerialRegions serial;
       cholmod.factorize(A);
       if (cholmod.info() != Eigen::Success) throw std::runtime_error("pressure solve: CHOLMOD factorization failed (matrix not SPD?)");
     } else if (backend == LinearBackend::EigenLDLT) {
@@ -307,7 +313,7 @@ struct PressureSolver::Impl {
 
   Vector factor_solve(const Vector& b) {
     if (backend == LinearBackend::Cholmod) {
-      const SerialRegionsIfOneThread serial;
+      const SerialRegions serial;
       return cholmod.solve(b);
     }
     if (permuted) return ldlt_nat.solve(b);
