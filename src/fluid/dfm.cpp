@@ -432,21 +432,44 @@ StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc, const SolveOnce
   // (S4 window: fluid 8.3 s with it, 5.4 s without).
   const int stale = solver_.stale_factor_iterations;
   solver_.stale_factor_iterations = 0;
+  // A Newton iteration factorizes its new tangent conductances. Once the
+  // fluxes are close (change below kChordBelow), the next iterations keep
+  // the last Newton tangents and move only the face sources (the chord
+  // method): the same matrix, so the solve reuses its factor (two triangular
+  // solves instead of a factorization), and every iterate still balances
+  // every cell exactly. Its error contracts by about the relative change of
+  // the tangents (1 - g_t(Q_k) / g_t(Q_newton)), small near the solution;
+  // where a chord iteration does not halve the change, Newton resumes.
+  constexpr double kChordBelow = 0.05;
+  bool chord = false;
+  double last_change = 0;
+  const auto law_drop = [](double g0, double c, double flux) {  // dp of the face law for a flux [Pa]
+    return flux * (1.0 + c * std::abs(flux)) / g0;
+  };
   while (true) {
     std::fill(source.begin(), source.end(), 0.0);
     for (int f = 0; f < nf; ++f) {
-      const double cq = net_.inertia[f] * std::abs(q[f]);
-      net_.g[f] = net_.g_darcy[f] / (1.0 + 2.0 * cq);
-      s_face[f] = cq * q[f] / (1.0 + 2.0 * cq);  // from face_a to face_b
+      if (chord) {  // Q = Q_k + g_t (dp - dp_law(Q_k)), g_t kept
+        s_face[f] = net_.g_darcy[f] > 0 ? q[f] - net_.g[f] * law_drop(net_.g_darcy[f], net_.inertia[f], q[f]) : 0.0;
+      } else {
+        const double cq = net_.inertia[f] * std::abs(q[f]);
+        net_.g[f] = net_.g_darcy[f] / (1.0 + 2.0 * cq);
+        s_face[f] = cq * q[f] / (1.0 + 2.0 * cq);  // from face_a to face_b
+      }
       source[net_.face_a[f]] += s_face[f];
       source[net_.face_b[f]] -= s_face[f];
     }
     sources = 0;
     for (int b = 0; b < nb; ++b) {
       if (!bc.is_prescribed(net_.bsurface[b])) continue;
-      const double cq = net_.binertia[b] * std::abs(bq[b]);
-      net_.bg[b] = net_.bg_darcy[b] / (1.0 + 2.0 * cq);
-      bs_face[b] = cq * bq[b] / (1.0 + 2.0 * cq);  // out of the domain
+      if (chord) {
+        bs_face[b] =
+            net_.bg_darcy[b] > 0 ? bq[b] - net_.bg[b] * law_drop(net_.bg_darcy[b], net_.binertia[b], bq[b]) : 0.0;
+      } else {
+        const double cq = net_.binertia[b] * std::abs(bq[b]);
+        net_.bg[b] = net_.bg_darcy[b] / (1.0 + 2.0 * cq);
+        bs_face[b] = cq * bq[b] / (1.0 + 2.0 * cq);  // out of the domain
+      }
       source[net_.bcell[b]] += bs_face[b];
       sources += bs_face[b];
     }
@@ -468,6 +491,8 @@ StepResult DfmFluid::nonlinear_solve(const BoundaryPressure& bc, const SolveOnce
     }
     change = total > 0 ? dev / total : 0.0;
     if (change <= o.forchheimer_tolerance || it >= max_it) break;
+    chord = o.forchheimer_chord && change < kChordBelow && (!chord || change < 0.5 * last_change);
+    last_change = change;
   }
   solver_.stale_factor_iterations = stale;
   // The last solve's fluxes as conductances of its drops (a face without a

@@ -4,10 +4,17 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <omp.h>
 
 #include "fluid/sphere_tet.hpp"
 
 namespace dfmdem::fluid {
+
+namespace {
+// Threads for a loop of n independent items: the process's, above a size
+// where the team's start-up (~10 us) is paid back.
+int threads_for(int n) { return n >= 2000 ? std::max(1, omp_get_max_threads()) : 1; }
+}  // namespace
 
 double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3 u = b - a, v = c - a, w = d - a;
@@ -37,13 +44,16 @@ CellGeometry cell_geometry(const TetMesh& m, double porosity_min) {
   // sector (Omega r^3 / 3 minus the part inside) lies beyond that face and
   // is booked to the cell across it (pass 2).
   std::vector<std::array<double, 4>> beyond_volume(nc, {0.0, 0.0, 0.0, 0.0}), beyond_surface = beyond_volume;
+  int inverted = 0;
+  // Cells are independent here: on the process's threads (bitwise as one).
+#pragma omp parallel for num_threads(threads_for(nc)) if (threads_for(nc) > 1) schedule(static) reduction(+ : inverted)
   for (int c = 0; c < nc; ++c) {
     const auto& v = m.cells[c];
     const Vec3 p[4] = {m.x[v[0]], m.x[v[1]], m.x[v[2]], m.x[v[3]]};
     const double vol = signed_volume(p[0], p[1], p[2], p[3]);
     g.volume[c] = vol;
     g.centroid[c] = (p[0] + p[1] + p[2] + p[3]) * 0.25;
-    if (vol <= 0) ++g.inverted_count;
+    if (vol <= 0) ++inverted;
     for (int k = 0; k < 4; ++k) {
       const Vec3 &a = p[(k + 1) % 4], &b = p[(k + 2) % 4], &d = p[(k + 3) % 4];
       const double om = solid_angle(p[k], a, b, d);
@@ -69,6 +79,7 @@ CellGeometry cell_geometry(const TetMesh& m, double porosity_min) {
       g.vertex_surface[c][k] = in_surface;
     }
   }
+  g.inverted_count += inverted;
   // Pass 2: a ball that reaches past the face opposite its vertex puts the
   // rest of its sector into cells that do not have it as a vertex: found by
   // a walk across faces from the cells beyond those faces, each cell's part
@@ -141,6 +152,7 @@ FaceGeometry face_geometry(const TetMesh& m, double open_area_min_fraction) {
   g.open_area.resize(nf);
   g.centroid.resize(nf);
   g.normal.resize(nf);
+#pragma omp parallel for num_threads(threads_for(nf)) if (threads_for(nf) > 1) schedule(static)
   for (int f = 0; f < nf; ++f) {
     const Face& face = m.faces[f];
     const auto& cv = m.cells[face.cell[0]];

@@ -2,6 +2,8 @@
 // triangulation": visibility walk, remembering the previous cell).
 #include "fluid/locate.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <utility>
@@ -122,16 +124,20 @@ std::vector<int> spatial_order(const std::vector<Vec3>& points) {
 int locate_all(const TetMesh& m, const std::vector<Vec3>& points, std::vector<int>& hint) {
   hint.resize(points.size(), -1);
   int outside = 0;
-  std::vector<int> fresh;  // points without a usable previous cell
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  // Walks from usable previous cells: independent, on the process's threads.
+  const long n = static_cast<long>(points.size());
+  const int T = n >= 4096 ? std::max(1, omp_get_max_threads()) : 1;
+#pragma omp parallel for num_threads(T) if (T > 1) schedule(static) reduction(+ : outside)
+  for (long i = 0; i < n; ++i) {
     if (hint[i] >= 0 && hint[i] < m.cell_count()) {
       const Location l = locate_walk(m, points[i], hint[i]);
       hint[i] = l.cell;
       if (!l.inside) ++outside;
-    } else {
-      fresh.push_back(static_cast<int>(i));
     }
   }
+  std::vector<int> fresh;  // points without a usable previous cell
+  for (long i = 0; i < n; ++i)
+    if (!(hint[i] >= 0 && hint[i] < m.cell_count())) fresh.push_back(static_cast<int>(i));
   if (fresh.empty()) return outside;
   std::vector<Vec3> pts(fresh.size());
   for (std::size_t k = 0; k < fresh.size(); ++k) pts[k] = points[fresh[k]];

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <omp.h>
 
 #include "fluid/locate.hpp"
 #include "fluid/sphere_tet.hpp"
@@ -131,75 +132,108 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
   b.volume.assign(m.cell_count(), 0.0);
   b.surface.assign(m.cell_count(), 0.0);
   b.outside = locate_all(m, centres, hint);
-  std::vector<int> cells;
-  std::vector<BallPart> parts;
-  b.part_start.reserve(centres.size() + 1);
-  b.part_cell.reserve(centres.size());
-  b.part_volume.reserve(centres.size());
-  b.part_surface.reserve(centres.size());
-  const auto book = [&b](int cell, double volume, double surface) {
-    b.volume[cell] += volume;
-    b.surface[cell] += surface;
-    b.part_cell.push_back(cell);
-    b.part_volume.push_back(volume);
-    b.part_surface.push_back(surface);
+  const std::size_t n = centres.size();
+  // The parts of fines [lo, hi) in fine order (one list per thread).
+  struct Parts {
+    std::vector<int> start, cell;
+    std::vector<double> volume, surface;
   };
-  for (std::size_t i = 0; i < centres.size(); ++i) {
-    b.part_start.push_back(static_cast<int>(b.part_cell.size()));
-    const double r = radii[i];
-    const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    const double s = 4.0 * std::numbers::pi * r * r;
-    const Vec3& x = centres[i];
-    const int c = hint[i];
-    if (rule == FinesBookingRule::Centre) {
-      book(c, v, s);
-      continue;
-    }
-    // By overlap: the cells reached from the centre's across faces whose
-    // planes the ball crosses, each with its exact part. What lies beyond
-    // the hull is outside the fluid (as for the coarse): a fine leaving
-    // through the outlet takes its volume out of the mesh as it goes, and one
-    // wholly outside (its centre booked to the nearest hull cell) books nothing.
-    // The centre's own part comes last: where the ball reaches no hull face
-    // of the cells it meets, it lies wholly inside, and the centre's cell
-    // holds the rest of it (this saves the dearest evaluation: the centre's
-    // cell is where most crossed planes meet).
-    cells.assign(1, c);
-    parts.assign(1, BallPart{});
-    bool reaches_hull = false;
-    for (std::size_t q = 0; q < cells.size(); ++q) {
-      const int cell = cells[q];
-      if (q > 0) {
-        parts.push_back(ball_part(m, cell, x, r));
-        if (parts.back().volume <= 0) continue;
+  const auto book_range = [&](std::size_t lo, std::size_t hi, Parts& out) {
+    std::vector<int> cells;
+    std::vector<BallPart> parts;
+    out.start.reserve(hi - lo);
+    out.cell.reserve(hi - lo);
+    out.volume.reserve(hi - lo);
+    out.surface.reserve(hi - lo);
+    const auto book = [&out](int cell, double volume, double surface) {
+      out.cell.push_back(cell);
+      out.volume.push_back(volume);
+      out.surface.push_back(surface);
+    };
+    for (std::size_t i = lo; i < hi; ++i) {
+      out.start.push_back(static_cast<int>(out.cell.size()));
+      const double r = radii[i];
+      const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      const double s = 4.0 * std::numbers::pi * r * r;
+      const Vec3& x = centres[i];
+      const int c = hint[i];
+      if (rule == FinesBookingRule::Centre) {
+        book(c, v, s);
+        continue;
       }
-      const auto& cv = m.cells[cell];
-      for (int k = 0; k < 4; ++k) {
-        const int nb = m.neighbour[cell][k];
-        if (nb >= 0 && std::find(cells.begin(), cells.end(), nb) != cells.end()) continue;
-        const auto loc = face_locals(k);
-        const Vec3& a = m.x[cv[loc[0]]];
-        const Vec3 nk = cross(m.x[cv[loc[1]]] - a, m.x[cv[loc[2]]] - a);
-        if (!(std::abs(dot(x - a, nk)) < r * norm(nk)) && norm(nk) > 0) continue;
-        if (nb >= 0)
-          cells.push_back(nb);
-        else
-          reaches_hull = true;
+      // By overlap: the cells reached from the centre's across faces whose
+      // planes the ball crosses, each with its exact part. What lies beyond
+      // the hull is outside the fluid (as for the coarse): a fine leaving
+      // through the outlet takes its volume out of the mesh as it goes, and one
+      // wholly outside (its centre booked to the nearest hull cell) books nothing.
+      // The centre's own part comes last: where the ball reaches no hull face
+      // of the cells it meets, it lies wholly inside, and the centre's cell
+      // holds the rest of it (this saves the dearest evaluation: the centre's
+      // cell is where most crossed planes meet).
+      cells.assign(1, c);
+      parts.assign(1, BallPart{});
+      bool reaches_hull = false;
+      for (std::size_t q = 0; q < cells.size(); ++q) {
+        const int cell = cells[q];
+        if (q > 0) {
+          parts.push_back(ball_part(m, cell, x, r));
+          if (parts.back().volume <= 0) continue;
+        }
+        const auto& cv = m.cells[cell];
+        for (int k = 0; k < 4; ++k) {
+          const int nb = m.neighbour[cell][k];
+          if (nb >= 0 && std::find(cells.begin(), cells.end(), nb) != cells.end()) continue;
+          const auto loc = face_locals(k);
+          const Vec3& a = m.x[cv[loc[0]]];
+          const Vec3 nk = cross(m.x[cv[loc[1]]] - a, m.x[cv[loc[2]]] - a);
+          if (!(std::abs(dot(x - a, nk)) < r * norm(nk)) && norm(nk) > 0) continue;
+          if (nb >= 0)
+            cells.push_back(nb);
+          else
+            reaches_hull = true;
+        }
       }
-    }
-    if (reaches_hull) {
-      parts[0] = ball_part(m, c, x, r);
-    } else {
-      parts[0] = {v, s};
-      for (std::size_t q = 1; q < parts.size(); ++q) {
-        parts[0].volume -= parts[q].volume;
-        parts[0].surface -= parts[q].surface;
+      if (reaches_hull) {
+        parts[0] = ball_part(m, c, x, r);
+      } else {
+        parts[0] = {v, s};
+        for (std::size_t q = 1; q < parts.size(); ++q) {
+          parts[0].volume -= parts[q].volume;
+          parts[0].surface -= parts[q].surface;
+        }
+        parts[0].volume = std::max(parts[0].volume, 0.0);
+        parts[0].surface = std::max(parts[0].surface, 0.0);
       }
-      parts[0].volume = std::max(parts[0].volume, 0.0);
-      parts[0].surface = std::max(parts[0].surface, 0.0);
+      for (std::size_t q = 0; q < cells.size(); ++q)
+        if (parts[q].volume > 0 || parts[q].surface > 0) book(cells[q], parts[q].volume, parts[q].surface);
     }
-    for (std::size_t q = 0; q < cells.size(); ++q)
-      if (parts[q].volume > 0 || parts[q].surface > 0) book(cells[q], parts[q].volume, parts[q].surface);
+  };
+  // The fines' parts are independent: computed in contiguous ranges on the
+  // process's threads, then joined and summed into the cells in fine order,
+  // so the booking is bitwise that of one thread.
+  const int T = n >= 2048 ? std::max(1, omp_get_max_threads()) : 1;
+  std::vector<Parts> by_thread(T);
+#pragma omp parallel num_threads(T) if (T > 1)
+  {
+    const int t = omp_get_thread_num();
+    book_range(n * t / T, n * (t + 1) / T, by_thread[t]);
+  }
+  std::size_t total = 0;
+  for (const Parts& p : by_thread) total += p.cell.size();
+  b.part_start.reserve(n + 1);
+  b.part_cell.reserve(total);
+  b.part_volume.reserve(total);
+  b.part_surface.reserve(total);
+  for (const Parts& p : by_thread) {
+    const int offset = static_cast<int>(b.part_cell.size());
+    for (int st : p.start) b.part_start.push_back(offset + st);
+    for (std::size_t q = 0; q < p.cell.size(); ++q) {
+      b.volume[p.cell[q]] += p.volume[q];
+      b.surface[p.cell[q]] += p.surface[q];
+    }
+    b.part_cell.insert(b.part_cell.end(), p.cell.begin(), p.cell.end());
+    b.part_volume.insert(b.part_volume.end(), p.volume.begin(), p.volume.end());
+    b.part_surface.insert(b.part_surface.end(), p.surface.begin(), p.surface.end());
   }
   b.part_start.push_back(static_cast<int>(b.part_cell.size()));
   return b;

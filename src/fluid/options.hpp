@@ -61,6 +61,9 @@ struct FluidOptions {
   // the face law by less than this (relative, summed over the faces) [-] ...
   double forchheimer_tolerance = 1e-3;
   int forchheimer_max_iterations = 50;  // ... or this many solves
+  // Near the solution, iterations that keep the last Newton tangents (the
+  // chord method: no new factorization) instead of Newton's (DfmFluid).
+  bool forchheimer_chord = true;
   double ergun_inertial = 1.75;         // Ergun's inertial constant (B = this rho (1-phi)/(phi^3 d)) [-]
   ForceModel force = ForceModel::Linear;
   Scheme scheme = Scheme::Implicit;

@@ -90,3 +90,35 @@ TEST(FluidForchheimer, SecantConductanceSolvesTheFaceLaw) {
   }
   EXPECT_EQ(secant_conductance(3e-9, 0.0, 5.0), 3e-9);
 }
+
+// The chord iterations (FluidOptions::forchheimer_chord) reach the face law
+// like Newton's: on shared/bench/packing-ch3.txt in its box, fines held,
+// steady flow at i = 10, 12, 14 (each warm-started from the last), the
+// inflow agrees with Newton's within twice the law tolerance and both
+// balance at round-off, with fewer factorizations for the chord.
+TEST(FluidForchheimer, ChordIterationsSolveLikeNewtonWithFewerFactorizations) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  FluidOptions chord = fluid_preset("dfmdem");
+  chord.scheme = Scheme::Steady;
+  FluidOptions newton = chord;
+  newton.forchheimer_chord = false;
+  ASSERT_TRUE(chord.forchheimer_chord);
+  DfmFluid fc({pk.box, chord, {}}), fn({pk.box, newton, {}});
+  fc.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  fn.rebuild(pk.coarse_x, pk.coarse_r, pk.fine_x, pk.fine_r);
+  int solves_c = 0, solves_n = 0;
+  for (double i : {10.0, 12.0, 14.0}) {
+    const double dp = i * chord.density * chord.gravity * pk.box.height();
+    const StepResult rc = fc.solve(BoundaryPressure::top_bottom(dp, 0.0), 0.0);
+    const StepResult rn = fn.solve(BoundaryPressure::top_bottom(dp, 0.0), 0.0);
+    EXPECT_NEAR(rc.inflow / rn.inflow, 1.0, 2 * chord.forchheimer_tolerance) << "i = " << i;
+    EXPECT_LE(rc.flow_change, chord.forchheimer_tolerance);
+    EXPECT_LT(rc.balance_error, 1e-10);
+    EXPECT_LT(rn.balance_error, 1e-10);
+    solves_c += rc.flow_iterations;
+    solves_n += rn.flow_iterations;
+  }
+  std::printf("solves chord %d, newton %d; factorizations chord %d, newton %d\n", solves_c, solves_n,
+              fc.solver().factorizations(), fn.solver().factorizations());
+  EXPECT_LT(fc.solver().factorizations(), fn.solver().factorizations());
+}
