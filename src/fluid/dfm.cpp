@@ -111,12 +111,10 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     // cells moved to the current positions) still feeds dV_p/dt.
     const std::vector<double> vp_solved = vp_previous_, vc_solved = vc_previous_;
     if (mesh_.particle_vertices == static_cast<int>(vx.size())) {
-      const UpdateTimings before = timings_;
-      move(vx, fx, fr);  // (starts its own timings)
-      timings_.triangulate += before.triangulate;
-      timings_.geometry += before.geometry;
-      timings_.fines += before.fines;
-      timings_.network += before.network;
+      // The old cells at the current positions: their geometry, fines and
+      // pore volumes (no faces or network: the new mesh's follow).
+      for (int i = 0; i < mesh_.particle_vertices; ++i) mesh_.x[i] = vx[i];
+      refresh_medium(fx, fr, false, false, true);
     }
     t0 = std::chrono::steady_clock::now();
     const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
@@ -327,11 +325,11 @@ void DfmFluid::reset_solver() {
 }
 
 void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology,
-                              bool keep_hints) {
+                              bool keep_hints, bool pores_only) {
   const FluidOptions& o = setup_.options;
   auto t0 = std::chrono::steady_clock::now();
   cells_ = cell_geometry(mesh_, o.porosity_min);
-  faces_ = face_geometry(mesh_, o.open_area_min_fraction);
+  if (!pores_only) faces_ = face_geometry(mesh_, o.open_area_min_fraction);
   timings_.geometry += seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   if (new_topology && !keep_hints) fine_hint_.assign(fx.size(), -1);
@@ -343,6 +341,10 @@ void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<dou
   timings_.fines += seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   medium_ = compute_medium(mesh_, cells_, fx.empty() ? nullptr : &fines_, o);
+  if (pores_only) {
+    timings_.network += seconds_since(t0);
+    return;
+  }
   if (new_topology || !update_network(net_, mesh_, cells_, faces_, medium_, o)) {
     net_ = build_network(mesh_, cells_, faces_, medium_, o);
   }
