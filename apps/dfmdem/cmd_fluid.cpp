@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <memory>
@@ -32,6 +33,8 @@ struct BenchFluidArgs {
   double rcut = 0.0;
   double dp = 1e4;
   int threads = 1;
+  std::string flow_law = "darcy";
+  double remesh_move = 1e-4;  // vertex displacement of the running remesh, in radii
 };
 
 double now_s() {
@@ -68,6 +71,7 @@ int bench_fluid(const BenchFluidArgs& a) {
                                           b.lo.z, b.hi.z);
   }
   setup.options.scheme = Scheme::Steady;
+  setup.options.flow_law = a.flow_law == "darcy" ? FlowLaw::Darcy : FlowLaw::Forchheimer;
   setup.options.viscosity = 1e-3;
   setup.options.backend = a.backend == "auto"   ? LinearBackend::Auto
                           : a.backend == "ldlt" ? LinearBackend::EigenLDLT
@@ -117,8 +121,9 @@ int bench_fluid(const BenchFluidArgs& a) {
              "pressure {:.4f} (analyze {:.4f}, factorize {:.4f}, solve {:.4f})\n",
              first_s, build.triangulate, build.geometry, build.fines, build.network, solve1, ph.analyze, ph.factorize,
              ph.solve);
-  fmt::print("factor: nnz(L) {} ({} per unknown)\n", fluid.solver().factor_nonzeros(),
-             fluid.solver().factor_nonzeros() / std::max(1, fluid.mesh().cell_count()));
+  if (fluid.solver().factor_nonzeros() >= 0)
+    fmt::print("CHOLMOD factor: nnz(L) {} ({} per unknown)\n", fluid.solver().factor_nonzeros(),
+               fluid.solver().factor_nonzeros() / std::max(1, fluid.mesh().cell_count()));
   fmt::print("re-solve {:.5f} s (iterations {}); balance {:.1e} / {:.1e}; permeability {:.3e} m^2; clipped cells {}\n",
              resolve_s, r2.iterations, r1.balance_error, r2.balance_error, k, fluid.cells().clipped_count);
   fmt::print("moved-mesh update {:.4f} s: geometry {:.4f}, fines {:.4f}, permeability+network {:.4f}, pressure {:.4f} "
@@ -126,8 +131,47 @@ int bench_fluid(const BenchFluidArgs& a) {
              move_s, mt.geometry, mt.fines, mt.network, mt.solve, mph.factorize, mph.solve, r3.iterations,
              r3.refactorized ? ", refactorized" : "", r3.balance_error);
   const int cells = fluid.mesh().cell_count();
+  // A remesh in a running simulation: the vertices have moved on (by
+  // remesh_move radii, in a fixed pseudo-random direction each) and the mesh
+  // is rebuilt as a suffusion run rebuilds it at a fluid step: the moved
+  // triangulation is tried first, a Delaunay one whose cells are the current
+  // ones keeps the cell order, the solver's analysis and its factor (as the
+  // stale-factor CG's preconditioner); otherwise CGAL triangulates anew and
+  // the state is transferred.
+  // Two such remeshes; the second is timed: the first new pattern after the
+  // first mesh is ordered by METIS, later ones carry that order over (as in
+  // a running simulation after its first rebuild).
+  const auto drift = [&](const std::vector<Vec3>& from, int seed) {
+    std::vector<Vec3> out = from;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const double k = static_cast<double>(i + 1 + seed * 1000003);
+      const double u = std::sin(12.9898 * k) * 43758.5453, w = std::sin(78.233 * k) * 12345.6789;
+      const double th = 2 * M_PI * (u - std::floor(u)), ph = std::acos(2 * (w - std::floor(w)) - 1);
+      out[i] += (a.remesh_move * vr[i]) * Vec3{std::sin(ph) * std::cos(th), std::sin(ph) * std::sin(th), std::cos(ph)};
+    }
+    return out;
+  };
+  const std::vector<Vec3> drifted1 = drift(vx, 1);
+  fluid.rebuild(drifted1, vr, fx, fr);
+  fluid.solve(bc, 0.0);
+  const std::vector<Vec3> drifted = drift(drifted1, 2);
+  const int kept0 = fluid.rebuilds_kept(), fact0 = fluid.solver().factorizations(), an0 = fluid.solver().analyses();
+  const double t4 = now_s();
+  fluid.rebuild(drifted, vr, fx, fr);
+  const StepResult r4 = fluid.solve(bc, 0.0);
+  const double running_s = now_s() - t4;
+  const UpdateTimings rt = fluid.timings();
+  const auto rph = fluid.solver().last_times();
+  fmt::print("second remesh in a running simulation (vertices moved {:g} radii each time) {:.4f} s: {}; triangulate {:.4f}, geometry "
+             "{:.4f}, fines {:.4f}, permeability+network {:.4f}, pressure {:.4f} (analyses {}, factorizations {}, "
+             "{} stale-factor CG iterations; last call: analyze {:.4f}, factorize {:.4f}, solve {:.4f}); balance {:.1e}\n",
+             a.remesh_move, running_s, fluid.rebuilds_kept() > kept0 ? "topology kept" : "new topology, state transferred",
+             rt.triangulate, rt.geometry, rt.fines, rt.network, rt.solve, fluid.solver().analyses() - an0,
+             fluid.solver().factorizations() - fact0, r4.iterations, rph.analyze, rph.factorize, rph.solve,
+             r4.balance_error);
   // The same full update once more in this process, after the first fluid is
-  // gone (its memory reused, as at a remesh in a running simulation).
+  // gone (its memory reused): a rebuild from scratch, without the running
+  // mesh's history.
   fluid_owner.reset();
   double warm_s = 0;
   {
@@ -136,10 +180,16 @@ int bench_fluid(const BenchFluidArgs& a) {
     again.rebuild(vx, vr, fx, fr);
     again.solve(bc, 0.0);
     warm_s = now_s() - t3;
+    const UpdateTimings wt = again.timings();
+    const auto wph = again.solver().last_times();
+    fmt::print("full update from scratch, warm process {:.4f} s: triangulate {:.4f}, geometry {:.4f}, fines {:.4f}, "
+               "permeability+network {:.4f}, pressure {:.4f} (analyze {:.4f}, factorize {:.4f}, solve {:.4f})\n",
+               warm_s, wt.triangulate, wt.geometry, wt.fines, wt.network, wt.solve, wph.analyze, wph.factorize,
+               wph.solve);
   }
-  fmt::print("full update again, warm process {:.4f} s (the cost of a remesh in a running simulation)\n", warm_s);
-  fmt::print("RESULT tool=dfmdem kind=fluid vertices={} cells={} first_s={:.6f} resolve_s={:.6f} warm_update_s={:.6f}\n",
-             a.vertices, cells, first_s, resolve_s, warm_s);
+  fmt::print("RESULT tool=dfmdem kind=fluid vertices={} cells={} first_s={:.6f} resolve_s={:.6f} warm_update_s={:.6f} "
+             "remesh_running_s={:.6f}\n",
+             a.vertices, cells, first_s, resolve_s, warm_s, running_s);
   return kExitOk;
 }
 
@@ -173,7 +223,11 @@ void register_bench_fluid(CLI::App& bench, int* exit_code) {
   sub->add_option("--container", args->container, "box (default) or cylinder (vertical, inscribed in the box)")
       ->check(CLI::IsMember({"box", "cylinder"}));
   sub->add_option("--dp", args->dp, "pressure difference top - bottom [Pa]")->check(CLI::PositiveNumber);
-  sub->add_option("--threads", args->threads, "OpenMP threads (also those of the OpenMP BLAS)")->check(CLI::Range(1, 256));
+  sub->add_option("--threads", args->threads, "OpenMP threads (the mesh and fines loops; CHOLMOD runs on one)")->check(CLI::Range(1, 256));
+  sub->add_option("--flow-law", args->flow_law, "darcy (default: the protocol's linear problem, as YADE's FlowEngine) or forchheimer")
+      ->check(CLI::IsMember({"darcy", "forchheimer"}));
+  sub->add_option("--remesh-move", args->remesh_move, "vertex displacement before the running remesh [radii] (default 1e-4)")
+      ->check(CLI::NonNegativeNumber);
   sub->callback([args, exit_code] {
     try {
       *exit_code = bench_fluid(*args);

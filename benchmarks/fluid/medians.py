@@ -6,7 +6,7 @@ import re
 import statistics
 import sys
 
-KEYS = ("first_s", "resolve_s", "warm_update_s")
+KEYS = ("first_s", "resolve_s", "warm_update_s", "remesh_running_s")
 runs = collections.defaultdict(lambda: collections.defaultdict(list))
 case = None
 for line in open(sys.argv[1]):
@@ -26,3 +26,9 @@ for case, tools in runs.items():
     for y, d in (("yade", "dfmdem"), ("yade-huge", "dfmdem"), ("yade", "dfmdem-4k")):
         if y in med and d in med:
             print(f"  {y}/{d}: " + "  ".join(f"{k} {med[y][k] / med[d][k]:.2f}x" for k in KEYS if k in med[y] and k in med[d]))
+            # A remesh in a running simulation: YADE re-triangulates and
+            # refactorizes (its warm update) where dfmdem rebuilds a mesh whose
+            # vertices moved on (remesh_running_s).
+            if "warm_update_s" in med[y] and "remesh_running_s" in med[d]:
+                print(f"  {y} warm_update_s / {d} remesh_running_s: "
+                      f"{med[y]['warm_update_s'] / med[d]['remesh_running_s']:.2f}x")

@@ -2,7 +2,9 @@
 # Fluid benchmark, dfmdem vs YADE FlowEngine, run alternately, N runs each
 # (shared/bench/PROTOCOL.md). One thread everywhere.
 #   benchmarks/fluid/side_by_side.sh [N] [packing names...]
-# Prints every RESULT line (first_s, resolve_s, warm_update_s); take medians.
+# Prints every RESULT line (first_s, resolve_s, warm_update_s, and dfmdem's
+# remesh_running_s); take medians with medians.py. PLAIN=1 skips the malloc
+# variants below.
 # Each run also times dfmdem without its huge-page malloc (DFMDEM_NO_HUGE_PAGES=1)
 # and YADE with the same glibc malloc tunables dfmdem sets for itself
 # (apps/dfmdem/main.cpp), so that both codes are compared either way.
@@ -19,10 +21,10 @@ for p in $PACKINGS; do
     for i in $(seq "$N"); do
       echo "# $p $v run $i"
       echo -n "dfmdem      "; ./build/dfmdem bench fluid --packing "$f" --vertices "$v" | grep '^RESULT'
-      echo -n "dfmdem-4k   "; DFMDEM_NO_HUGE_PAGES=1 ./build/dfmdem bench fluid --packing "$f" --vertices "$v" | grep '^RESULT'
+      [ -n "${PLAIN:-}" ] || { echo -n "dfmdem-4k   "; DFMDEM_NO_HUGE_PAGES=1 ./build/dfmdem bench fluid --packing "$f" --vertices "$v" | grep '^RESULT'; }
       if command -v yade > /dev/null; then
         echo -n "yade        "; yade -j1 -n -x benchmarks/fluid/yade_flow_bench.py "$f" "$v" 2>/dev/null | grep '^RESULT'
-        echo -n "yade-huge   "; GLIBC_TUNABLES=$TUNABLES yade -j1 -n -x benchmarks/fluid/yade_flow_bench.py "$f" "$v" 2>/dev/null | grep '^RESULT'
+        [ -n "${PLAIN:-}" ] || { echo -n "yade-huge   "; GLIBC_TUNABLES=$TUNABLES yade -j1 -n -x benchmarks/fluid/yade_flow_bench.py "$f" "$v" 2>/dev/null | grep '^RESULT'; }
       fi
     done
   done

@@ -187,8 +187,7 @@ struct PressureSolver::Impl {
         permuted = true;
         origin = given_origin;
       }
-    } else if (requested == LinearBackend::Auto && backend == LinearBackend::EigenLDLT && n > carry_above &&
-               had_pattern && blas_is_openblas()) {
+    } else if (requested == LinearBackend::Auto && n > carry_above && had_pattern && blas_is_openblas()) {
       if (static_cast<int>(carry_key.size()) == n && metis_fill > 0) {
         q = carried_order(n);
         origin = OrderOrigin::Carried;

@@ -95,16 +95,18 @@ class PressureSolver {
   // the last direct solve's; otherwise, or when it does not converge (or
   // needed more than 3/4 of them last time), refactorize. 0: always refactorize.
   int stale_factor_iterations = 20;
-  // Auto backend, patterns of more cells than this but few enough for
-  // Eigen's LDL^T (20,000): the first new pattern after the first one (a
-  // rebuild that changed the topology) is ordered by METIS, and later ones
-  // carry that order over (each new cell takes the place of the old cell
-  // named by carry_ordering) while their factor has at most 1.25x the
-  // nonzeros per unknown of the last METIS order's (else METIS again at
-  // once); with OpenBLAS as the BLAS only. These orders are factorized by
-  // CHOLMOD's supernodal Cholesky. On S3's 7,900-cell mesh, re-analysed at
-  // 9 of 10 rebuilds: factorization 93 -> 40 ms against AMD + Eigen's LDL^T
-  // (docs/benchmarks.md). Smaller meshes gained nothing (S4: 3,800 cells).
+  // Auto backend, patterns of more cells than this: the first new pattern
+  // after the first one (a rebuild that changed the topology) is ordered by
+  // METIS, and later ones carry that order over (each new cell takes the
+  // place of the old cell named by carry_ordering) while their factor has at
+  // most 1.25x the nonzeros per unknown of the last METIS order's (else
+  // METIS again at once); with OpenBLAS as the BLAS only. These orders are
+  // factorized by CHOLMOD's supernodal Cholesky. On S3's 7,900-cell mesh,
+  // re-analysed at 9 of 10 rebuilds: factorization 93 -> 40 ms against AMD +
+  // Eigen's LDL^T (docs/benchmarks.md). Smaller meshes gained nothing (S4:
+  // 3,800 cells). Above 20,000 cells (CHOLMOD's METIS before) the carried
+  // order saves the ordering: the large packing's 42,000-cell mesh, a
+  // rebuild after moved vertices: analysis 0.22 -> 0.014 s.
   int carry_orderings_above = 6000;
   // The next pattern's order from the current one's: old_cell_of_new[i] is
   // the current pattern's cell that new cell i came from (-1: none). Used

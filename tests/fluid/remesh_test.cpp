@@ -127,6 +127,36 @@ TEST(FluidRemesh, PerturbedPackingTransferErrorIsBounded) {
   }
 }
 
+// A rebuild that changes the topology books the fines by walks from their
+// old cells' new cells: the same fines volume and surface per cell as a
+// booking from scratch on a fresh mesh of the same positions.
+TEST(FluidRemesh, TransferringRebuildBooksTheFinesAsAFreshMesh) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  DfmFluid fluid = loaded_fluid(TransferRule::Containing);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Vec3> x = pk.coarse_x, fx = pk.fine_x;
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] += Vec3{n(rng), n(rng), n(rng)} * (0.02 * pk.coarse_r[i]);
+  for (std::size_t i = 0; i < fx.size(); ++i) fx[i] += Vec3{n(rng), n(rng), n(rng)} * (0.1 * pk.fine_r[i]);
+  fluid.rebuild(x, pk.coarse_r, fx, pk.fine_r);
+  ASSERT_EQ(fluid.rebuilds_kept(), 0) << "the perturbation must change the topology";
+  DfmFluid fresh(fluid.setup());
+  fresh.rebuild(x, pk.coarse_r, fx, pk.fine_r);
+  ASSERT_EQ(fresh.mesh().cells, fluid.mesh().cells);
+  const auto& a = fluid.fines();
+  const auto& b = fresh.fines();
+  double vmax = 0, dv = 0, ds = 0;
+  for (std::size_t c = 0; c < a.volume.size(); ++c) {
+    vmax = std::max(vmax, b.volume[c]);
+    dv = std::max(dv, std::abs(a.volume[c] - b.volume[c]));
+    ds = std::max(ds, std::abs(a.surface[c] - b.surface[c]));
+  }
+  EXPECT_GT(vmax, 0.0);
+  EXPECT_LE(dv, 1e-12 * vmax);
+  EXPECT_LE(ds, 1e-12 * vmax / pk.fine_r[0]);
+  EXPECT_EQ(a.outside, b.outside);
+}
+
 TEST(FluidRemesh, Triggers) {
   RemeshPolicy p;
   p.interval = 3;
