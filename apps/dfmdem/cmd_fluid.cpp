@@ -151,7 +151,7 @@ int bench_fluid(const BenchFluidArgs& a) {
     }
     return out;
   };
-  const std::vector<Vec3> drifted1 = drift(vx, 1);
+  const std::vector<Vec3> drifted1 = drift(moved, 1);  // from where the moved-mesh step left the vertices
   fluid.rebuild(drifted1, vr, fx, fr);
   fluid.solve(bc, 0.0);
   const std::vector<Vec3> drifted = drift(drifted1, 2);

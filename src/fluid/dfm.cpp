@@ -71,6 +71,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     std::vector<double> vp_moved, vc_moved;  // vp_moved empty: the coarse pores' shift stands for the whole
     kept_hints = fine_hint_;  // the fines walk from their cells of the last step
     if (virtual_moved && vp_previous_.size() == static_cast<std::size_t>(mesh_.cell_count())) {
+      const auto tg = std::chrono::steady_clock::now();
       // Pore volumes only (no faces, no network): the cells' solids and fines.
       for (int i = 0; i < mesh_.particle_vertices && i < static_cast<int>(vx.size()); ++i) mesh_.x[i] = vx[i];
       const CellGeometry cg = cell_geometry(mesh_, setup_.options.porosity_min);
@@ -86,6 +87,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
         const FinesBooking fb = book_fines(mesh_, fx, fr, hints, FinesBookingRule::Centre);
         vp_moved = compute_medium(mesh_, cg, &fb, setup_.options).pore_volume;
       }
+      timings_.geometry += seconds_since(tg);
     }
     t0 = std::chrono::steady_clock::now();
     keep_topology(std::move(fresh));

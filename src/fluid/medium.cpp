@@ -215,8 +215,9 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
   std::vector<Parts> by_thread(T);
 #pragma omp parallel num_threads(T) if (T > 1)
   {
-    const int t = omp_get_thread_num();
-    book_range(n * t / T, n * (t + 1) / T, by_thread[t]);
+    // Every range is booked even when the team is smaller than asked for.
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads())
+      book_range(n * t / T, n * (t + 1) / T, by_thread[t]);
   }
   std::size_t total = 0;
   for (const Parts& p : by_thread) total += p.cell.size();

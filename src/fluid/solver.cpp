@@ -32,9 +32,7 @@ bool blas_is_openblas() {
   static const bool yes = dlsym(RTLD_DEFAULT, "openblas_get_config") != nullptr;
   return yes;
 }
-// Largest mass-balance error accepted from the stale-factor CG, or this many
-// times the balance of the last direct solve when that was worse (on
-// ill-conditioned networks a factorization itself stops above 1e-11).
+
 // CHOLMOD's supernodal numeric factorization opens OpenMP teams of a
 // compiled-in size (4 in Debian's build) around its small copy loops, one per
 // supernode, whatever the process's thread count, and the OpenMP OpenBLAS
@@ -63,6 +61,9 @@ class SerialRegions {
   int levels_, threads_;
 };
 
+// Largest mass-balance error accepted from the stale-factor CG, or this many
+// times the balance of the last direct solve when that was worse (on
+// ill-conditioned networks a factorization itself stops above 1e-11).
 constexpr double kStaleBalance = 1e-11;
 constexpr double kStaleBalanceOverDirect = 10.0;
 // Explicit scheme: refuse steps that need more sub-steps than this.

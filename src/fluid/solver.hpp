@@ -121,7 +121,8 @@ class PressureSolver {
   // the solve (triangular solves, or the CG iterations).
   struct PhaseTimes { double analyze = 0, assemble = 0, factorize = 0, solve = 0; };
   const PhaseTimes& last_times() const;
-  // The same summed over every call of this solver (kept across restore()).
+  // The same summed over every call of this solver object (restore() keeps
+  // them; DfmFluid::restore starts a new solver, so they count from there).
   const PhaseTimes& total_times() const;
 
   // Checkpoints. restore() throws std::runtime_error when the state was
