@@ -4,17 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <omp.h>
 
 #include "fluid/sphere_tet.hpp"
+#include "fluid/threads.hpp"
 
 namespace dfmdem::fluid {
-
-namespace {
-// Threads for a loop of n independent items: the process's, above a size
-// where the team's start-up (~10 us) is paid back.
-int threads_for(int n) { return n >= 2000 ? std::max(1, omp_get_max_threads()) : 1; }
-}  // namespace
 
 double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3 u = b - a, v = c - a, w = d - a;
@@ -46,7 +40,8 @@ CellGeometry cell_geometry(const TetMesh& m, double porosity_min) {
   std::vector<std::array<double, 4>> beyond_volume(nc, {0.0, 0.0, 0.0, 0.0}), beyond_surface = beyond_volume;
   int inverted = 0;
   // Cells are independent here: on the process's threads (bitwise as one).
-#pragma omp parallel for num_threads(threads_for(nc)) if (threads_for(nc) > 1) schedule(static) reduction(+ : inverted)
+  const int threads = loop_threads(nc);
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static) reduction(+ : inverted)
   for (int c = 0; c < nc; ++c) {
     const auto& v = m.cells[c];
     const Vec3 p[4] = {m.x[v[0]], m.x[v[1]], m.x[v[2]], m.x[v[3]]};
@@ -152,7 +147,8 @@ FaceGeometry face_geometry(const TetMesh& m, double open_area_min_fraction) {
   g.open_area.resize(nf);
   g.centroid.resize(nf);
   g.normal.resize(nf);
-#pragma omp parallel for num_threads(threads_for(nf)) if (threads_for(nf) > 1) schedule(static)
+  const int threads = loop_threads(nf);
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (int f = 0; f < nf; ++f) {
     const Face& face = m.faces[f];
     const auto& cv = m.cells[face.cell[0]];

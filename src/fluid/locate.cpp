@@ -2,11 +2,11 @@
 // triangulation": visibility walk, remembering the previous cell).
 #include "fluid/locate.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <utility>
+
+#include "fluid/threads.hpp"
 
 namespace dfmdem::fluid {
 
@@ -126,7 +126,7 @@ int locate_all(const TetMesh& m, const std::vector<Vec3>& points, std::vector<in
   int outside = 0;
   // Walks from usable previous cells: independent, on the process's threads.
   const long n = static_cast<long>(points.size());
-  const int T = n >= 4096 ? std::max(1, omp_get_max_threads()) : 1;
+  const int T = loop_threads(points.size());
 #pragma omp parallel for num_threads(T) if (T > 1) schedule(static) reduction(+ : outside)
   for (long i = 0; i < n; ++i) {
     if (hint[i] >= 0 && hint[i] < m.cell_count()) {

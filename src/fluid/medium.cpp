@@ -10,6 +10,7 @@
 
 #include "fluid/locate.hpp"
 #include "fluid/sphere_tet.hpp"
+#include "fluid/threads.hpp"
 
 namespace dfmdem::fluid {
 
@@ -211,7 +212,7 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
   // The fines' parts are independent: computed in contiguous ranges on the
   // process's threads, then joined and summed into the cells in fine order,
   // so the booking is bitwise that of one thread.
-  const int T = n >= 2048 ? std::max(1, omp_get_max_threads()) : 1;
+  const int T = loop_threads(n);
   std::vector<Parts> by_thread(T);
 #pragma omp parallel num_threads(T) if (T > 1)
   {
