@@ -73,12 +73,16 @@ material = "fine"
 
 [specimen]
 method = "grow"
+rest = true   # settle under gravity and buoyancy on the run's base before the run (docs/specimen.md)
 {note}porosity = {por}
 wall_material = "coarse"   # walls with the particles' properties
 
 [dem]
 dt = "1e-7 s"
-damping = 0.01
+# Contact dashpots of damping ratio 0.45 (restitution 0.2) in place of the thesis'
+# 1 % global damping (SPEC §3.5), which held grains in water at half their settling
+# speed; immersed grains rebound little (docs/theory/dem.md "Damping").
+damping = 0.45
 
 [fluid]
 model = "dfmdem"
@@ -173,6 +177,7 @@ fraction = {fc / 100:.2f}
 
 [specimen]
 method = "grow"
+rest = true   # settle under gravity and buoyancy on the run's base before the run (docs/specimen.md)
 {specimen_n0(n0)}
 # Outlet plate: square openings 10 x 10 mm; pitch not given in the thesis:
 # 12 mm assumed (2 mm bars, like the lab column's perforated plates).
@@ -182,7 +187,10 @@ pitch = "12 mm"
 
 [dem]
 dt = "1e-6 s"
-damping = 0.01
+# Contact dashpots of damping ratio 0.45 (restitution 0.2) in place of the thesis'
+# 1 % global damping (SPEC §3.5), which held grains in water at half their settling
+# speed; immersed grains rebound little (docs/theory/dem.md "Damping").
+damping = 0.45
 """ + FLOW_S3.format(flow=flow))
 
 
@@ -253,6 +261,7 @@ fraction = {fc / 100:.2f}
 
 [specimen]
 method = "grow"
+rest = true   # settle under gravity and buoyancy on the run's base before the run (docs/specimen.md)
 porosity = 0.40
 
 # Bottom plate fixed, holes 2.5 x 2.5 mm evenly spaced; pitch not given: 3.5 mm assumed.
@@ -262,7 +271,10 @@ pitch = "3.5 mm"
 
 [dem]
 dt = "2e-7 s"
-damping = 0.01
+# Contact dashpots of damping ratio 0.45 (restitution 0.2) in place of the thesis'
+# 1 % global damping (SPEC §3.5), which held grains in water at half their settling
+# speed; immersed grains rebound little (docs/theory/dem.md "Damping").
+damping = 0.45
 """ + (FLOW_S4 if flow else ""))
 
 
@@ -281,7 +293,7 @@ def main():
                 f"# p' = {p} kPa, FC = {fc} %, {mat} material; thesis particle count {count}.\n"
                 "# Flow: stress-controlled consolidation to p' (needs the confinement issue),\n"
                 "# then i = 10 downward; fluid dt = 2e-5 s, mesh rebuilt every 100 DEM steps;\n"
-                "# mu_f = 1e-3 Pa s; damping 1 % of optimal; duration 0.12 s; five layers\n"
+                "# mu_f = 1e-3 Pa s; duration 0.12 s; five layers\n"
                 "# numbered from the bottom (outlet).\n")
     for s3kpa in ("025", "050", "100"):
         s4_like(f"s5-triaxial-{s3kpa}.toml", "S5 - triaxial calibration (SPEC §12): S4 grading, hard material.",

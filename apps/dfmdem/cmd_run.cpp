@@ -31,14 +31,6 @@ std::string scenario_kind(const std::string& path) {
   return sim.choice(keys::simulation_kind);
 }
 
-std::string scenario_text(const std::string& path) {
-  if (path.empty()) return default_scenario_toml();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(fmt::format("cannot read scenario file {}", path));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 int run_command(const std::string& scenario, const std::string& out, const std::string& restart,
                 std::uint64_t stop_after, const std::vector<std::string>& overrides) {
@@ -74,6 +66,15 @@ int run_command(const std::string& scenario, const std::string& out, const std::
 }
 
 }  // namespace
+
+std::string scenario_text(const std::string& path) {
+  if (path.empty()) return default_scenario_toml();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(fmt::format("cannot read scenario file {}", path));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 void register_run(CLI::App& app, int* exit_code) {
   auto* sub = app.add_subcommand("run", "run a scenario (no file: the embedded default)");

@@ -1,12 +1,15 @@
 // `dfmdem specimen SCENARIO.toml --out DIR`: builds a specimen (SPEC §4) and
-// writes DIR/specimen.txt and DIR/summary.json. Exit 0: done; 2: bad input
+// writes DIR/specimen.txt and DIR/summary.json (--set KEY=VALUE overrides a key). Exit 0: done; 2: bad input
 // (message names file, key and range); 1: runtime failure (e.g. unreachable
 // porosity: the densest porosity reached is printed and written to summary.json).
 #include <chrono>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "scenario/scenario_reader.hpp"
 #include "scenario/specimen_scenario.hpp"
 #include "sim/specimen_generate.hpp"
 #include "sim/specimen_output.hpp"
@@ -16,13 +19,17 @@ namespace dfmdem::cli {
 void register_specimen(CLI::App& app, int* exit_code) {
   auto* sub = app.add_subcommand("specimen", "build a specimen from a grading curve (SPEC §4)");
   static std::string scenario, out;
+  static std::vector<std::string> overrides;
   sub->add_option("scenario", scenario, "scenario file (TOML)")->required();
   sub->add_option("--out", out, "specimen directory (specimen.txt, summary.json)")->required();
+  sub->add_option("--set", overrides,
+                  "override a scenario key, KEY=VALUE in TOML syntax (repeatable), e.g. --set specimen.rest=false");
   sub->callback([exit_code] {
     const auto t0 = std::chrono::steady_clock::now();
     SpecimenScenario sc;
     try {
-      sc = read_specimen_scenario(scenario);
+      ScenarioReader reader = ScenarioReader::from_string(apply_overrides(scenario_text(scenario), scenario, overrides), scenario);
+      sc = read_specimen_scenario(reader);
     } catch (const std::exception& e) {  // ScenarioError, invalid_argument: bad input
       fmt::print(stderr, "dfmdem specimen: {}\n", e.what());
       *exit_code = kExitBadInput;

@@ -26,6 +26,9 @@ void register_describe(CLI::App& app, int* exit_code);          // cmd_describe.
 std::string data_file(const std::string& name);
 std::string plot_script();  // data_file("dfmdem_plot.py")
 
+// The text of a scenario file; "" gives the embedded default.  cmd_run.cpp
+std::string scenario_text(const std::string& path);
+
 // Runs a fluid-only scenario ([simulation] kind = "seepage", e.g. S1); called
 // by `dfmdem run`. Returns an exit code.                        // cmd_fluid.cpp
 int run_seepage_scenario(const std::string& scenario_path, const std::string& out_dir);

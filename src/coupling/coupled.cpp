@@ -69,15 +69,6 @@ std::vector<Vec3> hand_over(const fluid::TetMesh& m, const std::vector<double>& 
 }
 }  // namespace
 
-double use_contact_damping(DemEngine& e) {
-  const double zeta = std::clamp(e.settings.damping_fraction, 0.0, 0.99);
-  e.settings.damping_fraction = 0.0;
-  if (!(zeta > 0)) return 0.0;
-  const double rest = restitution_of_ratio(zeta);
-  for (Material& m : e.materials) m.restitution = std::min(m.restitution, rest);
-  return zeta;
-}
-
 CoupledModel::CoupledModel(DemEngine& dem, fluid::DfmSetup setup, CouplingOptions opt)
     : dem_(dem), dfm_(std::move(setup)), opt_(opt) {
   if (opt_.fluid_every < 1 || opt_.remesh_every < 1)

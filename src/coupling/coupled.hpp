@@ -21,17 +21,6 @@
 
 namespace dfmdem {
 
-// Damping of a coupled run: global viscous damping acts on the absolute
-// velocity, so in water it adds to the drag (S3's fines fell at 0.10 m/s
-// against a terminal speed of 0.29 m/s). This turns the engine's global
-// damping fraction zeta_g into a normal contact dashpot of damping ratio
-// zeta_g on every material (restitution exp(-pi zeta / sqrt(1 - zeta^2)),
-// unless the material's own restitution damps more) and switches global
-// damping off. Not yet used by the suffusion runs: with it the full S3 blew
-// apart 4 ms after its flow started (docs/theory/dem.md). Call before
-// DemEngine::prepare(); returns the dashpot ratio used (0: none).
-double use_contact_damping(DemEngine& e);
-
 struct CouplingOptions {
   int fluid_every = 100;   // DEM steps per fluid step
   int remesh_every = 1;    // fluid steps per mesh rebuild (between: the mesh moves)

@@ -18,6 +18,15 @@ namespace dfmdem {
 
 void set_process_threads(int threads) { omp_set_num_threads(std::max(1, threads)); }
 
+double use_contact_damping(DemEngine& e) {
+  const double zeta = std::clamp(e.settings.damping_fraction, 0.0, 0.99);
+  e.settings.damping_fraction = 0.0;
+  if (!(zeta > 0)) return 0.0;
+  const double rest = restitution_of_ratio(zeta);
+  for (Material& m : e.materials) m.restitution = std::min(m.restitution, rest);
+  return zeta;
+}
+
 void DemEngine::prepare() {
   if (materials.empty()) throw std::invalid_argument("DemEngine: no materials defined");
   for (std::size_t i = 0; i < particles.size(); ++i)

@@ -29,9 +29,24 @@ struct DemSettings {
   double skin = 6.5e-5;         // Verlet distance [m]; 0: 20 % of the smallest radius
   int threads = 1;              // OpenMP threads
   double damping_fraction = 0;  // zeta_g: global damping as a fraction of optimal [-]
+  // The scenario's choice (`[dem] damping_form = "contacts"`): a front end
+  // turns zeta_g into contact dashpots before prepare() (use_contact_damping
+  // in coupling/coupled.hpp). Not read by the engine itself.
+  bool damping_on_contacts = false;
   double model_volume = 0;      // V in eta_opt [m^3]; 0: bounding box of the particles
   int sort_every = 8;           // spatially re-sort particles every N list builds (0: never)
 };
+
+// `[dem] damping_form = "contacts"` (docs/theory/dem.md "Damping"): global
+// viscous damping acts on the absolute velocity, so in water it adds to the
+// drag (S3's fines fell at 0.10 m/s against a terminal speed of 0.29 m/s).
+// This turns the engine's global damping fraction zeta_g into a normal
+// contact dashpot of damping ratio zeta_g on every material (restitution
+// exp(-pi zeta / sqrt(1 - zeta^2)), unless the material's own restitution
+// damps more) and switches global damping off. Call before prepare();
+// returns the dashpot ratio used (0: none).
+class DemEngine;
+double use_contact_damping(DemEngine& e);
 
 // Stability limit of the time step (SPEC §3.6): min over pairs of particle
 // classes (material x kind) and class-wall pairs of 2 sqrt(m_light / k_n),

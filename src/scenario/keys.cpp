@@ -451,7 +451,14 @@ const Key plate_material =
 const Key dem_dt = number(kDem, "dt", "s", w("auto"), 0, 1, kDtHelp, "auto");
 const Key dem_damping =
     number(kDem, "damping", "-", v(0.01), 0, 10,
-           "global viscous damping as a fraction of optimal damping (SPEC §3.5)");
+           "damping ratio: of the global viscous damping as a fraction of optimal (SPEC §3.5), or of the "
+           "contact dashpots (damping_form)");
+const Key dem_damping_form = choice(
+    kDem, "damping_form", derived("\"contacts\" in kind = \"suffusion\", else \"velocity\""),
+    {"velocity", "contacts"},
+    "where `damping` acts in a run: \"velocity\" a global viscous force on each grain's absolute velocity "
+    "(SPEC §3.5; in water it adds to the drag), \"contacts\" a normal dashpot of damping ratio `damping` on "
+    "every contact (unless the material's restitution damps more), global damping off (docs/theory/dem.md)");
 const Key dem_skin =
     number(kDem, "skin", "m", v(0), 0, 1, "Verlet distance; 0: 20 % of the smallest radius");
 const Key dem_gravity =
@@ -683,7 +690,7 @@ const std::vector<const Key*>& all() {
       &specimen_rest_ufr, &specimen_rest_max_drop, &specimen_rest_free_fines,
       &specimen_overlap_limit, &specimen_max_steps, &specimen_progress, &specimen_layers,
       &plate_hole, &plate_pitch, &plate_offset, &plate_material,
-      &dem_dt, &dem_damping, &dem_skin, &dem_gravity, &dem_sort_every,
+      &dem_dt, &dem_damping, &dem_damping_form, &dem_skin, &dem_gravity, &dem_sort_every,
       &cloud_count, &cloud_d_min, &cloud_d_max, &cloud_kind, &cloud_material,
       &run_duration, &run_monitor_interval, &run_vtk_interval, &run_layers, &run_plots,
       &run_layer_numbering, &run_checkpoint_steps, &run_checkpoint_wall, &run_checkpoint_keep,

@@ -75,7 +75,7 @@ extern const Key specimen_method, specimen_porosity, specimen_porosity_tolerance
 // [plate]
 extern const Key plate_hole, plate_pitch, plate_offset, plate_material;
 // [dem]
-extern const Key dem_dt, dem_damping, dem_skin, dem_gravity, dem_sort_every;
+extern const Key dem_dt, dem_damping, dem_damping_form, dem_skin, dem_gravity, dem_sort_every;
 // [[cloud]] (kind = "dem")
 extern const Key cloud, cloud_count, cloud_d_min, cloud_d_max, cloud_kind, cloud_material;
 // [run], [[run.region]]

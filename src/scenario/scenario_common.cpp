@@ -94,11 +94,12 @@ std::uint16_t material_index(const std::vector<MaterialSpec>& mats, const std::s
   throw ScenarioError(fmt::format("{}: unknown material '{}' (defined: {})", where, name, known));
 }
 
-DemSettings read_dem_settings(Section s, int threads) {
+DemSettings read_dem_settings(Section s, int threads, bool coupled) {
   DemSettings d;
   d.threads = threads;
   d.dt = s.number_or_word(keys::dem_dt).value_or(0.0);  // 0: "auto"
   d.damping_fraction = s.number(keys::dem_damping);
+  d.damping_on_contacts = s.choice_index(keys::dem_damping_form, coupled ? 1 : 0) == 1;
   d.skin = s.number(keys::dem_skin);
   const auto g = s.numbers(keys::dem_gravity);
   if (g.size() != 3) throw ScenarioError(fmt::format("{}: needs three components", s.where(keys::dem_gravity)));

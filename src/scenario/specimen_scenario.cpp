@@ -175,7 +175,7 @@ SpecimenScenario read_specimen_sections(Section& root) {
   read_grading(root.sub("grading"), sc.materials, sc);
   read_specimen(root.sub("specimen"), sc.materials, sc);
   if (root.has_table("plate")) read_plate(root.sub("plate"), sc.materials, sc);
-  sc.dem = read_dem_settings(root.sub("dem"), sc.simulation.threads);
+  sc.dem = read_dem_settings(root.sub("dem"), sc.simulation.threads, sc.simulation.kind == "suffusion");
   cross_check(root, sc);
   if (!sc.specimen.densest && sc.specimen.method != SpecimenSpec::Method::File) {
     // Every class needs room: the largest particle must fit the container.

@@ -148,6 +148,7 @@ DemRun::DemRun(std::string text, std::string source, const std::string& out_dir,
   dem.model_volume = box.volume();
   e_.settings = dem;
   set_process_threads(dem.threads);
+  if (e_.settings.damping_on_contacts) use_contact_damping(e_);
   e_.prepare();  // checks the time step
 }
 
@@ -294,7 +295,7 @@ DemRunSpec read_dem_run(ScenarioReader& reader) {
   spec.box = read_container(root.sub("container"));
   spec.materials = read_materials(root);
   spec.cloud = read_cloud(root, spec.materials);
-  spec.dem = read_dem_settings(root.sub("dem"), spec.sim.threads);
+  spec.dem = read_dem_settings(root.sub("dem"), spec.sim.threads, false);
   spec.run = read_run(root.sub("run"));
   root.finish();
   return spec;

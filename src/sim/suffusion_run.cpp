@@ -47,6 +47,7 @@ void configure_engine(DemEngine& e, const SpecimenScenario& sc) {
   e.settings.model_volume = sc.container.volume();
   e.walls = sc.container.walls(sm.wall);
   if (sc.plate.enabled) install_outlet_plate(sc, e.walls, e.materials);
+  if (e.settings.damping_on_contacts) use_contact_damping(e);
   e.prepare();
 }
 

@@ -171,7 +171,7 @@ TEST(Cli, DescribeListsTheKeysWithUnitsAndRanges) {
   const Result all = run(std::string(DFMDEM_CLI) + " describe");
   ASSERT_EQ(all.code, 0) << all.output;
   for (const char* s : {"[simulation]", "[container]", "[[materials]]", "[dem]", "[run]", "[fluid]", "damping",
-                        "fraction of optimal damping"})
+                        "as a fraction of optimal", "damping_form"})
     EXPECT_NE(all.output.find(s), std::string::npos) << s;
   const Result dem = run(std::string(DFMDEM_CLI) + " describe dem");
   ASSERT_EQ(dem.code, 0);

@@ -195,7 +195,7 @@ TEST(TerminalVelocity, DiFeliceReachesTheDragBalance) {
 }
 
 // The scenarios' 1 % damping on (issue 13) as a contact dashpot
-// (use_contact_damping, not yet the suffusion runs' default): a grain
+// (use_contact_damping: the suffusion runs' default, [dem] damping_form): a grain
 // settling in still water, touching nothing, reaches the drag balance as
 // without damping. Global viscous damping of the same fraction holds it back
 // (printed).

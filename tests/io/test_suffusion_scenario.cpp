@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
+#include "dem/engine.hpp"
 #include "scenario/run_scenario.hpp"
 #include "scenario/suffusion_scenario.hpp"
 
@@ -67,6 +69,27 @@ TEST(SuffusionScenario, FluidStepAndPressureDropConvert) {
   EXPECT_EQ(s.fluid.options.force, fluid::ForceModel::Plain);
   s = read_with({"fluid.model=\"thesis\"", "fluid.pressure_force=\"linear\""});  // one option back
   EXPECT_EQ(s.fluid.options.force, fluid::ForceModel::Linear);
+}
+
+// Issue 13: in water, `[dem] damping` is a contact dashpot by default (global
+// damping on the absolute velocity would add a second drag); "velocity"
+// keeps the thesis' global form. The dashpot replaces the global damping.
+TEST(SuffusionScenario, CoupledRunsDampAtTheContactsByDefault) {
+  EXPECT_TRUE(read_with({}).specimen.dem.damping_on_contacts);
+  EXPECT_FALSE(read_with({"dem.damping_form=\"velocity\""}).specimen.dem.damping_on_contacts);
+  expect_error({"dem.damping_form=\"viscous\""}, "dem.damping_form");
+
+  DemEngine e;
+  e.materials.resize(2);
+  e.materials[0].restitution = 1.0;
+  e.materials[1].restitution = 0.1;  // damps more than the dashpot: kept
+  e.settings.damping_fraction = 0.45;
+  EXPECT_DOUBLE_EQ(use_contact_damping(e), 0.45);
+  EXPECT_EQ(e.settings.damping_fraction, 0.0);
+  const double e045 = std::exp(-std::numbers::pi * 0.45 / std::sqrt(1 - 0.45 * 0.45));  // 0.205
+  EXPECT_NEAR(e.materials[0].restitution, e045, 1e-12);
+  EXPECT_NEAR(e045, 0.205, 5e-4);
+  EXPECT_DOUBLE_EQ(e.materials[1].restitution, 0.1);
 }
 
 TEST(SuffusionScenario, BadInputNamesTheKey) {
