@@ -191,7 +191,7 @@ class DemEngine {
   void forces_and_motion();
   template <bool kDashpot, bool kDefer>
   void pair_kernel(std::size_t lo, std::size_t hi, std::vector<DeferredForce>* deferred);
-  void wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force, std::size_t* wall_contacts);
+  void wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force, std::size_t* wall_contacts, double* wall_normal);
   void sum_wall_forces();
 
   ContactTable table_;
@@ -221,6 +221,7 @@ class DemEngine {
   std::vector<std::vector<DeferredForce>> deferred_;
   std::vector<std::vector<Vec3>> wall_force_buf_;
   std::vector<std::vector<std::size_t>> wall_count_buf_;
+  std::vector<std::vector<double>> wall_normal_buf_;  // per thread: normal force sums per wall [N]
 };
 
 }  // namespace dfmdem

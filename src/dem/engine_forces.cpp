@@ -69,7 +69,7 @@ void DemEngine::pair_kernel(std::size_t lo, std::size_t hi, std::vector<Deferred
 }
 
 void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force,
-                            std::size_t* wall_count) {
+                            std::size_t* wall_count, double* wall_normal) {
   const double dt = settings.dt;
   Vec3* F = particles.f.data();
   Vec3* Tq = particles.t.data();
@@ -100,6 +100,7 @@ void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force,
     F[i] -= fb;
     Tq[i] -= ri * cross(p.n, wft_[e]);
     wall_force[wl_w_[e]] += fb;
+    wall_normal[wl_w_[e]] += dot(fb, p.n);
     ++wall_count[wl_w_[e]];
   }
 }
@@ -108,9 +109,11 @@ void DemEngine::sum_wall_forces() {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     walls[w].force = Vec3{};
     walls[w].contacts = 0;
+    walls[w].normal_force = 0;
     for (std::size_t t = 0; t < wall_force_buf_.size(); ++t) {
       walls[w].force += wall_force_buf_[t][w];
       walls[w].contacts += wall_count_buf_[t][w];
+      walls[w].normal_force += wall_normal_buf_[t][w];
     }
   }
 }
@@ -189,7 +192,8 @@ void DemEngine::forces_and_motion() {
     std::fill(particles.t.begin(), particles.t.end(), Vec3{});
     std::fill(wall_force_buf_[0].begin(), wall_force_buf_[0].end(), Vec3{});
     std::fill(wall_count_buf_[0].begin(), wall_count_buf_[0].end(), 0);
-    wall_kernel(0, wl_i_.size(), wall_force_buf_[0].data(), wall_count_buf_[0].data());
+    std::fill(wall_normal_buf_[0].begin(), wall_normal_buf_[0].end(), 0.0);
+    wall_kernel(0, wl_i_.size(), wall_force_buf_[0].data(), wall_count_buf_[0].data(), wall_normal_buf_[0].data());
     if (dashpot)
       pair_kernel<true, false>(0, n, nullptr);
     else
@@ -210,9 +214,10 @@ void DemEngine::forces_and_motion() {
       std::fill(particles.t.begin() + lo, particles.t.begin() + hi, Vec3{});
       std::fill(wall_force_buf_[t].begin(), wall_force_buf_[t].end(), Vec3{});
       std::fill(wall_count_buf_[t].begin(), wall_count_buf_[t].end(), 0);
+      std::fill(wall_normal_buf_[t].begin(), wall_normal_buf_[t].end(), 0.0);
       deferred_[t].clear();
       wall_kernel(wall_lo_[t], wall_lo_[t + 1], wall_force_buf_[t].data(),
-                  wall_count_buf_[t].data());
+                  wall_count_buf_[t].data(), wall_normal_buf_[t].data());
       if (dashpot)
         pair_kernel<true, true>(lo, hi, &deferred_[t]);
       else

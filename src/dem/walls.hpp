@@ -45,6 +45,7 @@ struct Wall {
   double radial_velocity = 0;  // cylinder only: dR/dt [m/s]
   Vec3 force;                  // sum of the particles' forces on the wall, last step [N]
   std::size_t contacts = 0;    // touching particles, last step
+  double normal_force = 0;     // sum of the contacts' normal forces on the wall, last step [N]
 };
 
 // Closest-point query of one wall for a sphere centre x.

@@ -27,6 +27,7 @@ constexpr Place kGrading{"grading", Specimen | Suffusion};
 constexpr Place kClass{"grading.class[]", Specimen | Suffusion};
 constexpr Place kSpecimen{"specimen", Specimen | Suffusion};
 constexpr Place kPlate{"plate", Specimen | Suffusion};
+constexpr Place kConfinement{"confinement", Specimen | Suffusion};
 constexpr Place kDem{"dem", Dem | Specimen | Suffusion};
 constexpr Place kCloudTop{"", Dem};
 constexpr Place kCloud{"cloud[]", Dem};
@@ -447,6 +448,26 @@ const Key plate_offset =
 const Key plate_material =
     text(kPlate, "material", derived("[specimen] wall_material"), "plate material");
 
+// ---------------------------------------------------------------- [confinement]
+const Key confinement_stress =
+    number(kConfinement, "stress", "Pa", required("with [confinement]"), 1, 1e8,
+           "effective confining stress p' the servo walls consolidate the specimen to and hold during the run "
+           "(docs/specimen.md \"Confinement\")");
+const Key confinement_mode = choice(kConfinement, "mode", w("isotropic"), {"isotropic", "k0"},
+                                    "\"isotropic\": top platen and side walls under the stress; \"k0\": the "
+                                    "top platen under it, the sides fixed (no lateral strain: a K0 loading)");
+const Key confinement_tolerance =
+    number(kConfinement, "tolerance", "-", v(0.02), 1e-4, 0.5,
+           "consolidated when every controlled wall's stress, averaged over `hold`, is within this of the target");
+const Key confinement_hold = number(kConfinement, "hold", "s", v(1e-3), 1e-6, 10,
+                                    "window over which the wall stresses are averaged to judge the consolidation");
+const Key confinement_max_speed =
+    number(kConfinement, "max_speed", "m/s", v(0.02), 1e-6, 10, "cap on the servo walls' speed");
+const Key confinement_alpha = number(kConfinement, "alpha", "-", v(0.5), 0.01, 0.99,
+                                     "servo relaxation factor: the gain is alpha A / (k_n N_c dt)");
+const Key confinement_max_steps = integer(kConfinement, "max_steps", v(2000000), 1000, 1e9,
+                                          "step budget of the consolidation (it fails beyond)");
+
 // ---------------------------------------------------------------- [dem]
 const Key dem_dt = number(kDem, "dt", "s", w("auto"), 0, 1, kDtHelp, "auto");
 const Key dem_damping =
@@ -690,6 +711,8 @@ const std::vector<const Key*>& all() {
       &specimen_rest_ufr, &specimen_rest_max_drop, &specimen_rest_free_fines,
       &specimen_overlap_limit, &specimen_max_steps, &specimen_progress, &specimen_layers,
       &plate_hole, &plate_pitch, &plate_offset, &plate_material,
+      &confinement_stress, &confinement_mode, &confinement_tolerance, &confinement_hold, &confinement_max_speed,
+      &confinement_alpha, &confinement_max_steps,
       &dem_dt, &dem_damping, &dem_damping_form, &dem_skin, &dem_gravity, &dem_sort_every,
       &cloud_count, &cloud_d_min, &cloud_d_max, &cloud_kind, &cloud_material,
       &run_duration, &run_monitor_interval, &run_vtk_interval, &run_layers, &run_plots,

@@ -147,6 +147,19 @@ void read_plate(Section s, const std::vector<MaterialSpec>& mats, SpecimenScenar
   s.finish();
 }
 
+void read_confinement(Section s, SpecimenScenario& sc) {
+  ConfinementSpec& c = sc.confinement;
+  c.enabled = true;
+  c.stress = s.number(keys::confinement_stress);
+  c.isotropic = s.choice(keys::confinement_mode) == "isotropic";
+  c.tolerance = s.number(keys::confinement_tolerance);
+  c.hold = s.number(keys::confinement_hold);
+  c.max_speed = s.number(keys::confinement_max_speed);
+  c.alpha = s.number(keys::confinement_alpha);
+  c.max_steps = static_cast<std::uint64_t>(s.integer(keys::confinement_max_steps));
+  s.finish();
+}
+
 void cross_check(Section root, SpecimenScenario& sc) {
   if (!sc.plate.enabled) return;
   Section plate = root.sub("plate");
@@ -175,6 +188,7 @@ SpecimenScenario read_specimen_sections(Section& root) {
   read_grading(root.sub("grading"), sc.materials, sc);
   read_specimen(root.sub("specimen"), sc.materials, sc);
   if (root.has_table("plate")) read_plate(root.sub("plate"), sc.materials, sc);
+  if (root.has_table("confinement")) read_confinement(root.sub("confinement"), sc);
   sc.dem = read_dem_settings(root.sub("dem"), sc.simulation.threads, sc.simulation.kind == "suffusion");
   cross_check(root, sc);
   if (!sc.specimen.densest && sc.specimen.method != SpecimenSpec::Method::File) {

@@ -31,6 +31,19 @@ struct PlateSpec {
   std::uint16_t material = 0;    // index into [[materials]]
 };
 
+// [confinement]: servo walls consolidate the specimen to p' after the
+// generation (and the rest stage) and hold it during the run.
+struct ConfinementSpec {
+  bool enabled = false;
+  double stress = 0;          // p' [Pa]
+  bool isotropic = true;      // false: K0 (sides fixed)
+  double tolerance = 0.02;    // relative
+  double hold = 1e-3;         // averaging window [s]
+  double max_speed = 0.02;    // [m/s]
+  double alpha = 0.5;
+  std::uint64_t max_steps = 2000000;
+};
+
 struct SpecimenSpec {
   enum class Method { Grow, Deposit, File };
   Method method = Method::Grow;
@@ -88,6 +101,7 @@ struct SpecimenScenario {
   std::string grading_source;   // "classes" or the table path
   SpecimenSpec specimen;
   PlateSpec plate;
+  ConfinementSpec confinement;
   DemSettings dem;
 };
 

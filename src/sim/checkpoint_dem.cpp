@@ -16,7 +16,7 @@ namespace {
 // Version of the "dem" section's layout, stored in its first sub-section
 // "dem.format". 1 (no "dem.format"): contact history keyed by ids, lists
 // rebuilt on load. 2: the neighbour lists exactly as they were.
-constexpr std::uint32_t kDemFormat = 2;
+constexpr std::uint32_t kDemFormat = 3;  // 3: walls carry their normal force (servo walls)
 
 const char* geom_name(std::size_t index) {
   static const char* kNames[] = {"plane", "cylinder", "plate"};
@@ -132,6 +132,7 @@ void motion(Ar& ar, S& w) {
   ar.pod(w.radial_velocity);
   ar.pod(w.force);
   ar.u64(w.contacts);
+  ar.pod(w.normal_force);
 }
 
 // A list of whole walls (loading: replaces the list).

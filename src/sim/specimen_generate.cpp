@@ -13,6 +13,7 @@
 
 #include "fluid/options.hpp"
 #include "core/packing.hpp"
+#include "dem/servo.hpp"
 #include "specimen/grading.hpp"
 #include "specimen/force_biased.hpp"
 #include "specimen/placement.hpp"
@@ -105,6 +106,7 @@ class Generator {
   std::string balance_breakdown() const;
   void to_true_masses();
   void settle_at_rest();
+  void consolidate();
   std::vector<double> z_lowest_;  // rest stage: lowest centre height of a landing, by id [m]
   std::optional<Material> plate_material_;  // set by settle_at_rest when the plate replaced the base
   void finish_engine();
@@ -546,6 +548,91 @@ void Generator::settle_at_rest() {
   e_.invalidate_neighbors();
 }
 
+// Consolidation ([confinement]; docs/specimen.md "Confinement"): servo walls
+// (dem/servo.hpp) load the specimen to p' under gravity and, in suffusion
+// scenarios, buoyancy: the top platen and the sides (isotropic) or the top
+// alone with the sides fixed (K0). Consolidated when the stress of every
+// controlled wall, averaged over the hold window, lies within the tolerance
+// of p'. The walls then stay where they are; the run's servo holds the stress.
+void Generator::consolidate() {
+  auto& P = e_.particles;
+  const ConfinementSpec& c = sc_.confinement;
+  // The top platen where the specimen's top is (the rest stage put it above
+  // the highest sphere; otherwise at the container's top).
+  bool has_top = false;
+  for (const Wall& w : e_.walls) has_top |= w.name == "zmax";
+  if (!has_top)
+    for (const Wall& w : sc_.container.walls(mats_.wall))
+      if (w.name == "zmax") e_.walls.push_back(w);
+  // The materials as the relaxation or the rest stage left them (with the
+  // generation's dashpots and, after the rest stage, the plate's material).
+  prepare_generation(sp_.damping);
+  const double rho_f = specimen_fluid_density(sc_);
+  const Vec3 g = e_.settings.gravity;
+  for (std::size_t i = 0; i < P.size(); ++i) P.f_ext[i] = (-rho_f * kVolumeFactor * P.r[i] * P.r[i] * P.r[i]) * g;
+  P.external_forces_active = rho_f > 0;
+  set_damping_touching(sp_.damping, false);
+  ServoSettings ss;
+  ss.axial_stress = c.stress;
+  ss.lateral_stress = c.isotropic ? c.stress : 0.0;
+  ss.alpha = c.alpha;
+  ss.max_speed = c.max_speed;
+  WallServo servo(e_, ss);
+  double vs = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) vs += kVolumeFactor * P.r[i] * P.r[i] * P.r[i];
+  e_.invalidate_neighbors();
+  step(1);  // wall forces of the start
+  const double V0 = servo.measure(e_).volume;
+  const auto window = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.hold / e_.settings.dt)));
+  say(fmt::format("specimen: consolidating to p' = {:.4g} kPa ({}), servo walls, hold window {} steps",
+                  1e-3 * c.stress, c.isotropic ? "isotropic" : "K0: sides fixed", window));
+  while (st_.steps_consolidation < c.max_steps) {
+    double axial = 0, lateral = 0;
+    for (std::uint64_t k = 0; k < window; ++k) {
+      const ServoReading r = servo.update(e_);
+      axial += r.axial;
+      lateral += r.lateral;
+      e_.step();
+    }
+    st_.steps_consolidation += window;
+    for (std::size_t i = P.size(); i-- > 0;)
+      if (P.x[i].z + P.r[i] < sc_.container.lo().z) {
+        e_.remove_particle(i);
+        ++st_.rest_fell_through;
+      }
+    st_.consolidation_axial = axial / static_cast<double>(window);
+    st_.consolidation_lateral = lateral / static_cast<double>(window);
+    const bool axial_ok = std::abs(st_.consolidation_axial / c.stress - 1.0) < c.tolerance;
+    const bool lateral_ok = !c.isotropic || std::abs(st_.consolidation_lateral / c.stress - 1.0) < c.tolerance;
+    const ServoReading now = servo.measure(e_);
+    st_.consolidation_volumetric_strain = V0 > 0 ? (V0 - now.volume) / V0 : 0.0;
+    maybe_progress("consolidating", fmt::format("axial {:.4g} kPa, lateral {:.4g} kPa (target {:.4g}), volumetric "
+                                                "strain {:.3e}, kinetic energy {:.3e} J",
+                                                1e-3 * st_.consolidation_axial, 1e-3 * st_.consolidation_lateral,
+                                                1e-3 * c.stress, st_.consolidation_volumetric_strain,
+                                                e_.kinetic_energy()));
+    if (axial_ok && lateral_ok) {
+      st_.consolidated = true;
+      break;
+    }
+  }
+  vs = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) vs += kVolumeFactor * P.r[i] * P.r[i] * P.r[i];
+  const ServoReading end = servo.measure(e_);
+  st_.consolidation_porosity = end.volume > 0 ? 1.0 - vs / end.volume : 0.0;
+  servo.stop(e_);
+  say(fmt::format("specimen: {} after {} steps: axial {:.4g} kPa, lateral {:.4g} kPa (K = {:.3f}), volumetric strain "
+                  "{:.3e}, porosity {:.4f} in the enclosed volume",
+                  st_.consolidated ? "consolidated" : "NOT consolidated (budget [confinement] max_steps)",
+                  st_.steps_consolidation, 1e-3 * st_.consolidation_axial, 1e-3 * st_.consolidation_lateral,
+                  st_.consolidation_axial > 0 ? st_.consolidation_lateral / st_.consolidation_axial : 0.0,
+                  st_.consolidation_volumetric_strain, st_.consolidation_porosity));
+  for (auto& f : P.f_ext) f = Vec3{};
+  P.external_forces_active = false;
+  for (std::size_t i = 0; i < P.size(); ++i) P.v[i] = P.w[i] = Vec3{};
+  e_.invalidate_neighbors();
+}
+
 // The engine a run starts from: scenario materials and [dem] settings.
 void Generator::finish_engine() {
   e_.materials = mats_.materials;
@@ -768,6 +855,7 @@ Specimen Generator::grow_method() {
   st_.dt_relax = e_.settings.dt;
   relax("relaxation", 2000, true);
   if (sp_.rest) settle_at_rest();
+  if (sc_.confinement.enabled) consolidate();
   finish_engine();
   return result();
 }
@@ -838,6 +926,7 @@ Specimen Generator::deposit_method() {
   st_.porosity_target = sp_.porosity;
   e_.walls = sc_.container.walls(mats_.wall);
   e_.invalidate_neighbors();
+  if (sc_.confinement.enabled) consolidate();
   finish_engine();
   return result();
 }
@@ -865,9 +954,13 @@ Specimen Generator::file_method() {
     prepare_generation(sp_.damping);
     st_.dt_relax = e_.settings.dt;
     relax("relaxation", 2000);
+    if (sc_.confinement.enabled) consolidate();
     finish_engine();
     return result();
   }
+  if (sc_.confinement.enabled)
+    throw std::invalid_argument(fmt::format("{}: [confinement] needs the packing relaxed (key 'specimen.relax' = true)",
+                                            sc_.file));
   // One force evaluation at the loaded positions (for the balance report), positions restored.
   set_materials(-1, false);
   prepare_generation(0);

@@ -69,6 +69,13 @@ struct GenerationStats {
   double rest_radius_shrink = 0;      // largest relative radius reduction that released the growth overlaps [-]
   double rest_porosity_change = 0;    // porosity increase it made [-]
   bool at_rest = false;            // the rest criterion held within the budget
+  // [confinement]: consolidation by servo walls.
+  std::uint64_t steps_consolidation = 0;
+  bool consolidated = false;          // every controlled wall within the tolerance over the hold window
+  double consolidation_axial = 0;     // top platen stress, mean over the last hold window [Pa]
+  double consolidation_lateral = 0;   // side walls [Pa]
+  double consolidation_volumetric_strain = 0;  // -(V - V0) / V0 of the enclosed volume (compression positive) [-]
+  double consolidation_porosity = 0;  // porosity in the enclosed volume at the end [-]
   double wall_time = 0;            // [s]
 };
 

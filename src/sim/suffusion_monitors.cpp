@@ -104,6 +104,8 @@ void measure(SuffusionSample& s, MonitorMemory& memory) {
   s.darcy = s.q / s.area;
   measure_particles(s);
   measure_cells(s);
+  if (std::isnan(memory.wall_volume_initial)) memory.wall_volume_initial = s.walls.volume;
+  s.wall_volume0 = memory.wall_volume_initial;
   if (s.spec.fluid.options.flow_law == fluid::FlowLaw::Darcy && s.re_p_max > 10 && !memory.warned_darcy) {
     memory.warned_darcy = true;
     fmt::print(stderr, "warning: t = {:.6g} s: flow_law = \"darcy\" at a pore Reynolds number of {:.3g} (mean {:.3g}): "
@@ -160,6 +162,10 @@ const MonitorTable<SuffusionSample>& suffusion_monitors() {
        {"volumetric_strain",
         [](const S& s) { return s.origin.height > 0 ? (s.origin.height - s.height) / s.origin.height : 0.0; }},
        {"height_m", [](const S& s) { return s.height; }},
+       {"wall_stress_axial_Pa", [](const S& s) { return s.walls.axial; }},
+       {"wall_stress_lateral_Pa", [](const S& s) { return s.walls.lateral; }},
+       {"wall_volumetric_strain",
+        [](const S& s) { return s.wall_volume0 > 0 ? (s.wall_volume0 - s.walls.volume) / s.wall_volume0 : 0.0; }},
        {"fluid_velocity_mean_m_s", [](const S& s) { return s.vp_sum > 0 ? s.speed / s.vp_sum : 0.0; }},
        {"re_max", [](const S& s) { return s.model.stats().re_max; }},
        {"re_mean", [](const S& s) { return s.model.stats().re_mean; }},

@@ -10,6 +10,7 @@
 
 #include "analysis/contact_stats.hpp"
 #include "coupling/coupled.hpp"
+#include "dem/servo.hpp"
 #include "io/archive.hpp"
 #include "io/csv_writer.hpp"
 #include "scenario/suffusion_scenario.hpp"
@@ -34,6 +35,7 @@ struct MonitorMemory {
   double porosity_initial = std::numeric_limits<double>::quiet_NaN();  // the first row's mean cell porosity
   double strain_energy = std::numeric_limits<double>::quiet_NaN();     // the last row's [J], and its time [s]
   double strain_time = 0;
+  double wall_volume_initial = std::numeric_limits<double>::quiet_NaN();  // the first row's enclosed volume [m^3]
   bool warned_darcy = false;  // the Darcy-law warning is printed once per process (not checkpointed)
 };
 
@@ -55,6 +57,7 @@ void fields(Ar& ar, S& m) {
   ar.pod(m.porosity_initial);
   ar.pod(m.strain_energy);
   ar.pod(m.strain_time);
+  ar.pod(m.wall_volume_initial);
 }
 
 // One row's worth of the coupled model: the inputs, then the aggregates
@@ -79,6 +82,8 @@ struct SuffusionSample {
   double re_p_mean = 0, re_p_max = 0;                   // pore Reynolds number
   double dir = 1;                                       // +1: flow upward, -1: downward
   double strain_rate = 0, m_e_fines = 0;                // [W], [-]
+  ServoReading walls;                                   // wall stresses and enclosed volume (set by the run)
+  double wall_volume0 = 0;                              // the first row's enclosed volume [m^3]
 };
 
 // Fills the aggregates of s and moves `memory` on to this row.

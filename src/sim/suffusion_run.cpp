@@ -45,8 +45,20 @@ void configure_engine(DemEngine& e, const SpecimenScenario& sc) {
   set_process_threads(e.settings.threads);
   if (e.settings.skin <= 0) e.settings.skin = skin;
   e.settings.model_volume = sc.container.volume();
-  e.walls = sc.container.walls(sm.wall);
-  if (sc.plate.enabled) install_outlet_plate(sc, e.walls, e.materials);
+  std::vector<Wall> walls = sc.container.walls(sm.wall);
+  if (sc.plate.enabled) install_outlet_plate(sc, walls, e.materials);
+  // Walls the specimen's engine has under the same name keep its geometry:
+  // the top wall the rest stage put above the specimen, the servo walls
+  // where a consolidation left them.
+  for (Wall& w : walls)
+    for (const Wall& o : e.walls)
+      if (o.name == w.name && o.geom.index() == w.geom.index()) {
+        w.geom = o.geom;
+        w.force = o.force;  // the last step's loads: the servo and the first monitor row read them
+        w.contacts = o.contacts;
+        w.normal_force = o.normal_force;
+      }
+  e.walls = std::move(walls);
   if (e.settings.damping_on_contacts) use_contact_damping(e);
   e.prepare();
 }
@@ -145,6 +157,7 @@ class SuffusionRun final : public Run {
   Erosion erosion_;
   SpecimenOrigin origin_;
   MonitorMemory memory_;
+  std::unique_ptr<WallServo> walls_;  // wall stresses; with [confinement] also their control
   ContactStats last_contacts_;  // of the last monitor row
   Profile prof_;
   CheckpointSchedule ckpt_;
@@ -177,6 +190,14 @@ void SuffusionRun::build_specimen() {
 }
 
 void SuffusionRun::make_model() {
+  ServoSettings ss;  // targets 0: the walls measured, not moved
+  if (const ConfinementSpec& c = sc().confinement; c.enabled) {
+    ss.axial_stress = c.stress;
+    ss.lateral_stress = c.isotropic ? c.stress : 0.0;
+    ss.alpha = c.alpha;
+    ss.max_speed = c.max_speed;
+  }
+  walls_ = std::make_unique<WallServo>(*e_, ss);
   fluid::DfmSetup setup;
   setup.container = fluid_container(sc().container);
   setup.options = spec_.fluid.options;
@@ -204,6 +225,7 @@ void SuffusionRun::open_outputs() {
 void SuffusionRun::monitor() {
   const auto t0 = Clock::now();
   SuffusionSample s(*e_, *model_, spec_, erosion_, origin_, gradient_at(time()));
+  s.walls = walls_->measure(*e_);
   measure(s, memory_);
   s.wall_s = wall_now();
   last_contacts_ = s.contacts;
@@ -319,6 +341,7 @@ bool SuffusionRun::advance() {
     model_->set_boundary(boundary_at(time()));
   }
   const auto ts0 = Clock::now();
+  if (sc().confinement.enabled) walls_->update(*e_);
   model_->step();
   prof_.step += seconds_since(ts0);
   const std::uint64_t k = model_->dem_steps();

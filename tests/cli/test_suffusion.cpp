@@ -184,4 +184,37 @@ TEST(SuffusionRun, BadOverridesAndRestartsAreNamed) {
   EXPECT_NE(r.output.find(junk.string()), std::string::npos) << r.output;
 }
 
+// Issue 15 (V12 on the default): [confinement] consolidates the specimen by
+// servo walls to p' = 100 kPa (isotropic), and the servo holds the stress on
+// the top platen and the sides through the run, flow included (i = 5 from
+// 2 ms, fines leaving through the plate): within 2 % at the end of the
+// consolidation, within 5 % on every row of the run.
+TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
+  const fs::path out = fresh_dir("suffusion_confined");
+  const double p = 1e5;
+  const Result r = run(kCli + " run --set 'run.duration=\"3 ms\"' --set run.plots=false --set "
+                              "'confinement.stress=\"100 kPa\"' --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string spec = slurp(out / "specimen" / "summary.json");
+  EXPECT_NE(spec.find("\"consolidated\": true"), std::string::npos) << spec;
+  EXPECT_NEAR(json_number(spec, "consolidation_axial_stress_Pa") / p, 1.0, 0.02);
+  EXPECT_NEAR(json_number(spec, "consolidation_lateral_stress_Pa") / p, 1.0, 0.02);
+  Columns ts = read_csv(out / "timeseries.csv");
+  const auto& axial = ts["wall_stress_axial_Pa"];
+  const auto& lateral = ts["wall_stress_lateral_Pa"];
+  ASSERT_GT(axial.size(), 5u);
+  double worst = 0;
+  for (std::size_t k = 0; k < axial.size(); ++k) {
+    EXPECT_NEAR(axial[k] / p, 1.0, 0.05) << "row " << k;
+    EXPECT_NEAR(lateral[k] / p, 1.0, 0.05) << "row " << k;
+    worst = std::max({worst, std::abs(axial[k] / p - 1), std::abs(lateral[k] / p - 1)});
+  }
+  std::printf("confined default: largest wall stress error over the run %.4f (volumetric strain at the end %.3e)\n",
+              worst, ts["wall_volumetric_strain"].back());
+  // Bad input names the key and its range.
+  const Result bad = run(kCli + " run --set 'confinement.stress=\"-5 kPa\"' --out " + out.string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("confinement.stress"), std::string::npos) << bad.output;
+}
+
 }  // namespace

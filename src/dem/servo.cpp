@@ -1,0 +1,149 @@
+#include "dem/servo.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <variant>
+
+namespace dfmdem {
+
+namespace {
+
+std::optional<std::size_t> find_wall(const DemEngine& e, const std::string& name) {
+  for (std::size_t k = 0; k < e.walls.size(); ++k)
+    if (e.walls[k].name == name) return k;
+  return std::nullopt;
+}
+
+const PlaneGeom& plane(const DemEngine& e, std::size_t k) { return std::get<PlaneGeom>(e.walls[k].geom); }
+
+double clamp_speed(double v, double cap) { return std::clamp(v, -cap, cap); }
+
+}  // namespace
+
+WallServo::WallServo(const DemEngine& e, ServoSettings s) : s_(s) {
+  if (!(s_.axial_stress >= 0) || !(s_.lateral_stress >= 0))
+    throw std::invalid_argument("servo: target stresses must be >= 0 Pa");
+  if (!(s_.alpha > 0 && s_.alpha < 1)) throw std::invalid_argument("servo: alpha must lie in (0, 1)");
+  if (!(s_.max_speed > 0)) throw std::invalid_argument("servo: max_speed must be > 0 m/s");
+  auto base = find_wall(e, "plate");
+  if (!base) base = find_wall(e, "zmin");
+  if (!base) throw std::invalid_argument("servo: no base wall (\"zmin\" or \"plate\")");
+  base_ = *base;
+  top_ = find_wall(e, "zmax");
+  mantle_ = find_wall(e, "mantle");
+  xmin_ = find_wall(e, "xmin");
+  xmax_ = find_wall(e, "xmax");
+  ymin_ = find_wall(e, "ymin");
+  ymax_ = find_wall(e, "ymax");
+  const bool box = xmin_ && xmax_ && ymin_ && ymax_;
+  if (!top_ || !std::holds_alternative<PlaneGeom>(e.walls[*top_].geom))
+    throw std::invalid_argument("servo: no top platen (a plane wall \"zmax\")");
+  if (!mantle_ && !box) throw std::invalid_argument("servo: no side walls (a cylinder \"mantle\" or four box planes)");
+  if (mantle_ && !std::holds_alternative<CylinderGeom>(e.walls[*mantle_].geom))
+    throw std::invalid_argument("servo: wall \"mantle\" is not a cylinder");
+  heaviest_.assign(e.materials.size(), 0.0);
+  const ParticleStore& P = e.particles;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.mat[i] < heaviest_.size()) heaviest_[P.mat[i]] = std::max(heaviest_[P.mat[i]], P.m[i]);
+}
+
+double WallServo::base_z(const DemEngine& e) const {
+  const Wall& b = e.walls[base_];
+  if (const auto* p = std::get_if<PlaneGeom>(&b.geom)) return p->point.z;
+  if (const auto* p = std::get_if<PlateGeom>(&b.geom)) return p->point.z;
+  return 0.0;
+}
+
+ServoReading WallServo::measure(const DemEngine& e) const {
+  ServoReading r;
+  const double top = plane(e, *top_).point.z;
+  r.height = top - base_z(e);
+  double top_area = 0;
+  if (mantle_) {
+    const double R = std::get<CylinderGeom>(e.walls[*mantle_].geom).radius;
+    top_area = std::numbers::pi * R * R;
+    const double side = 2 * std::numbers::pi * R * r.height;
+    r.lateral = side > 0 ? e.walls[*mantle_].normal_force / side : 0.0;
+    r.lateral_x = r.lateral_y = r.lateral;
+  } else {
+    const double wx = plane(e, *xmax_).point.x - plane(e, *xmin_).point.x;
+    const double wy = plane(e, *ymax_).point.y - plane(e, *ymin_).point.y;
+    top_area = wx * wy;
+    const double ax = wy * r.height, ay = wx * r.height;
+    r.lateral_x = ax > 0 ? 0.5 * (e.walls[*xmin_].normal_force + e.walls[*xmax_].normal_force) / ax : 0.0;
+    r.lateral_y = ay > 0 ? 0.5 * (e.walls[*ymin_].normal_force + e.walls[*ymax_].normal_force) / ay : 0.0;
+    r.lateral = 0.5 * (r.lateral_x + r.lateral_y);
+  }
+  r.axial = top_area > 0 ? e.walls[*top_].normal_force / top_area : 0.0;
+  r.volume = top_area * r.height;
+  return r;
+}
+
+// alpha A / (k_w N_c dt) [m/(s Pa)], a wall without contacts: infinite
+// (capped). k_w = k_n + c_n / dt: one step of wall motion dx changes a
+// contact's force by k_n dx through its spring and by c_n dx / dt through its
+// dashpot (c_n = 2 zeta sqrt(m k_n)), which the measured stress includes;
+// without the dashpot term a servo pressing into dashpot contacts overshoots
+// every step (loop gain alpha c_n / (k_n dt), 2.5 on a lattice with
+// restitution 0.3). The stiffest pair of the wall's material and its
+// heaviest particle: the gain errs low.
+double WallServo::gain(const DemEngine& e, std::size_t wall, double area) const {
+  const Wall& w = e.walls[wall];
+  if (w.contacts == 0) return std::numeric_limits<double>::infinity();
+  const double dt = e.settings.dt;
+  double kw = 0;
+  for (std::size_t m = 0; m < e.materials.size() && m < heaviest_.size(); ++m) {
+    const ContactParams& c = e.contact_table()(static_cast<std::uint16_t>(m), w.material);
+    kw = std::max(kw, c.kn + 2 * c.zeta * std::sqrt(heaviest_[m] * c.kn) / dt);
+  }
+  if (!(kw > 0)) return std::numeric_limits<double>::infinity();
+  return s_.alpha * area / (kw * static_cast<double>(w.contacts) * dt);
+}
+
+ServoReading WallServo::update(DemEngine& e) {
+  const ServoReading r = measure(e);
+  const double cap = s_.max_speed;
+  // Speed into the specimen for a stress error (target - measured) on a
+  // wall of that area; a wall without contacts approaches at the cap.
+  const auto speed = [&](std::size_t wall, double area, double target, double measured) {
+    const double G = gain(e, wall, area);
+    if (!std::isfinite(G)) return cap;
+    return clamp_speed(G * (target - measured), cap);
+  };
+  if (s_.axial_stress > 0) {
+    Wall& t = e.walls[*top_];
+    const double area = r.height > 0 ? r.volume / r.height : 0.0;
+    t.velocity = plane(e, *top_).normal * speed(*top_, area, s_.axial_stress, r.axial);
+  }
+  if (s_.lateral_stress > 0) {
+    if (mantle_) {
+      const double R = std::get<CylinderGeom>(e.walls[*mantle_].geom).radius;
+      e.walls[*mantle_].radial_velocity = -speed(*mantle_, 2 * std::numbers::pi * R * r.height, s_.lateral_stress, r.lateral);
+    } else {
+      const double wx = plane(e, *xmax_).point.x - plane(e, *xmin_).point.x;
+      const double wy = plane(e, *ymax_).point.y - plane(e, *ymin_).point.y;
+      // Each pair moves symmetrically at the speed of its softer-loaded wall pair's mean stress.
+      const double vx = std::min(speed(*xmin_, wy * r.height, s_.lateral_stress, r.lateral_x),
+                                 speed(*xmax_, wy * r.height, s_.lateral_stress, r.lateral_x));
+      const double vy = std::min(speed(*ymin_, wx * r.height, s_.lateral_stress, r.lateral_y),
+                                 speed(*ymax_, wx * r.height, s_.lateral_stress, r.lateral_y));
+      for (const auto& [k, v] : {std::pair{*xmin_, vx}, {*xmax_, vx}, {*ymin_, vy}, {*ymax_, vy}})
+        e.walls[k].velocity = plane(e, k).normal * v;
+    }
+  }
+  return r;
+}
+
+void WallServo::stop(DemEngine& e) const {
+  for (const auto& k : {top_, mantle_, xmin_, xmax_, ymin_, ymax_})
+    if (k) {
+      e.walls[*k].velocity = Vec3{};
+      e.walls[*k].radial_velocity = 0;
+    }
+}
+
+}  // namespace dfmdem

@@ -1,0 +1,79 @@
+#pragma once
+// Stress-controlled walls (servo walls; issue 15, SPEC §3.7): before each
+// step the servo measures the normal stress on its walls from the last
+// step's contact forces and sets their velocities so that the stress moves
+// towards its target:
+//
+//   v = G (sigma_target - sigma),   G = alpha A / (k_n N_c dt),
+//
+// v positive into the specimen, A the wall's area in contact with the
+// specimen, k_n N_c the stiffness of its N_c contacts (k_n: the stiffest
+// particle-wall pair, with its dashpot's c_n / dt added), alpha < 1 the relaxation factor: alpha = 1 would
+// remove the whole stress error in one step if the contacts were the only
+// springs, so alpha = 0.5 keeps the loop stable with margin. This is the
+// servo of PFC (Itasca, PFC3D manual, "servo-control of walls") and of YADE's
+// TriaxialStressController (its wall velocity from the stress error over the
+// stiffness of the wall's contacts). The speed is capped at max_speed (and a
+// wall without contacts approaches at max_speed), so that the specimen stays
+// quasi-static: with a cap v_max the inertial number of the loading stays
+// near v_max / (H sqrt(sigma / rho)).
+//
+// Walls by name (ContainerSpec::walls): the top platen "zmax" (a plane)
+// carries the axial stress; the lateral stress acts on the cylinder "mantle"
+// (its radius moves) or on the box's "xmin", "xmax", "ymin", "ymax" (each
+// pair moves symmetrically, x and y controlled separately). The base
+// ("zmin" or the outlet "plate") stays fixed. A target of 0 leaves that wall
+// fixed: the top alone under control with fixed sides is an oedometric (K0)
+// loading, top and sides under the same stress an isotropic one.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem/engine.hpp"
+
+namespace dfmdem {
+
+struct ServoSettings {
+  double axial_stress = 0;    // target on the top platen [Pa]; 0: the platen is fixed
+  double lateral_stress = 0;  // target on the side walls [Pa]; 0: the sides are fixed
+  double alpha = 0.5;         // relaxation factor of the gain, in (0, 1)
+  double max_speed = 0.05;    // cap on any wall's speed [m/s]
+};
+
+// The wall stresses and the enclosed geometry, as measured on the last step.
+struct ServoReading {
+  double axial = 0;     // top platen normal stress [Pa]
+  double lateral = 0;   // mean normal stress on the side walls [Pa]
+  double lateral_x = 0, lateral_y = 0;  // box: per axis [Pa]
+  double height = 0;    // platen to base [m]
+  double volume = 0;    // between base, platen and sides [m^3]
+};
+
+class WallServo {
+ public:
+  // Finds the walls by name in e.walls; throws std::invalid_argument naming
+  // the missing wall when a target has no wall to act on.
+  WallServo(const DemEngine& e, ServoSettings s);
+
+  // Measures (from the walls' normal forces of the last step) and sets the
+  // velocities of the controlled walls for the next step.
+  ServoReading update(DemEngine& e);
+  // Measures without changing anything.
+  ServoReading measure(const DemEngine& e) const;
+  // Stops every controlled wall (e.g. to hold the geometry).
+  void stop(DemEngine& e) const;
+
+  const ServoSettings& settings() const { return s_; }
+
+ private:
+  double gain(const DemEngine& e, std::size_t wall, double area) const;
+  double base_z(const DemEngine& e) const;
+
+  ServoSettings s_;
+  std::size_t base_ = 0;
+  std::optional<std::size_t> top_, mantle_, xmin_, xmax_, ymin_, ymax_;
+  std::vector<double> heaviest_;  // heaviest particle of each material at construction [kg]
+};
+
+}  // namespace dfmdem
