@@ -191,7 +191,8 @@ class DemEngine {
   void forces_and_motion();
   template <bool kDashpot, bool kDefer>
   void pair_kernel(std::size_t lo, std::size_t hi, std::vector<DeferredForce>* deferred);
-  void wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force, std::size_t* wall_contacts, double* wall_normal);
+  void wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force, std::size_t* wall_contacts, double* wall_normal,
+                   double* wall_stiff);
   void sum_wall_forces();
 
   ContactTable table_;
@@ -222,6 +223,7 @@ class DemEngine {
   std::vector<std::vector<Vec3>> wall_force_buf_;
   std::vector<std::vector<std::size_t>> wall_count_buf_;
   std::vector<std::vector<double>> wall_normal_buf_;  // per thread: normal force sums per wall [N]
+  std::vector<std::vector<double>> wall_stiff_buf_;   // per thread: contact stiffness sums per wall [N/m]
 };
 
 }  // namespace dfmdem

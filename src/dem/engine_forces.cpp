@@ -69,7 +69,7 @@ void DemEngine::pair_kernel(std::size_t lo, std::size_t hi, std::vector<Deferred
 }
 
 void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force,
-                            std::size_t* wall_count, double* wall_normal) {
+                            std::size_t* wall_count, double* wall_normal, double* wall_stiff) {
   const double dt = settings.dt;
   Vec3* F = particles.f.data();
   Vec3* Tq = particles.t.data();
@@ -94,13 +94,13 @@ void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force,
     }
     const Vec3 vrel = p.vel - particles.v[i] - ri * cross(particles.w[i], p.n);
     Vec3 fb;
-    if (!linear_contact(table_(particles.mat[i], wall.material), p.n, ri - p.dist, vrel,
-                        particles.m[i], dt, wft_[e], wstate_[e], fb))
-      continue;
+    const ContactParams& cp = table_(particles.mat[i], wall.material);
+    if (!linear_contact(cp, p.n, ri - p.dist, vrel, particles.m[i], dt, wft_[e], wstate_[e], fb)) continue;
     F[i] -= fb;
     Tq[i] -= ri * cross(p.n, wft_[e]);
     wall_force[wl_w_[e]] += fb;
     wall_normal[wl_w_[e]] += dot(fb, p.n);
+    wall_stiff[wl_w_[e]] += cp.kn + 2.0 * cp.zeta * std::sqrt(particles.m[i] * cp.kn) / dt;
     ++wall_count[wl_w_[e]];
   }
 }
@@ -110,10 +110,12 @@ void DemEngine::sum_wall_forces() {
     walls[w].force = Vec3{};
     walls[w].contacts = 0;
     walls[w].normal_force = 0;
+    walls[w].stiffness = 0;
     for (std::size_t t = 0; t < wall_force_buf_.size(); ++t) {
       walls[w].force += wall_force_buf_[t][w];
       walls[w].contacts += wall_count_buf_[t][w];
       walls[w].normal_force += wall_normal_buf_[t][w];
+      walls[w].stiffness += wall_stiff_buf_[t][w];
     }
   }
 }
@@ -193,7 +195,9 @@ void DemEngine::forces_and_motion() {
     std::fill(wall_force_buf_[0].begin(), wall_force_buf_[0].end(), Vec3{});
     std::fill(wall_count_buf_[0].begin(), wall_count_buf_[0].end(), 0);
     std::fill(wall_normal_buf_[0].begin(), wall_normal_buf_[0].end(), 0.0);
-    wall_kernel(0, wl_i_.size(), wall_force_buf_[0].data(), wall_count_buf_[0].data(), wall_normal_buf_[0].data());
+    std::fill(wall_stiff_buf_[0].begin(), wall_stiff_buf_[0].end(), 0.0);
+    wall_kernel(0, wl_i_.size(), wall_force_buf_[0].data(), wall_count_buf_[0].data(), wall_normal_buf_[0].data(),
+                wall_stiff_buf_[0].data());
     if (dashpot)
       pair_kernel<true, false>(0, n, nullptr);
     else
@@ -215,9 +219,10 @@ void DemEngine::forces_and_motion() {
       std::fill(wall_force_buf_[t].begin(), wall_force_buf_[t].end(), Vec3{});
       std::fill(wall_count_buf_[t].begin(), wall_count_buf_[t].end(), 0);
       std::fill(wall_normal_buf_[t].begin(), wall_normal_buf_[t].end(), 0.0);
+      std::fill(wall_stiff_buf_[t].begin(), wall_stiff_buf_[t].end(), 0.0);
       deferred_[t].clear();
       wall_kernel(wall_lo_[t], wall_lo_[t + 1], wall_force_buf_[t].data(),
-                  wall_count_buf_[t].data(), wall_normal_buf_[t].data());
+                  wall_count_buf_[t].data(), wall_normal_buf_[t].data(), wall_stiff_buf_[t].data());
       if (dashpot)
         pair_kernel<true, true>(lo, hi, &deferred_[t]);
       else

@@ -264,6 +264,7 @@ void DemEngine::partition_rows() {
   wall_force_buf_.assign(T, std::vector<Vec3>(walls.size()));
   wall_count_buf_.assign(T, std::vector<std::size_t>(walls.size()));
   wall_normal_buf_.assign(T, std::vector<double>(walls.size()));
+  wall_stiff_buf_.assign(T, std::vector<double>(walls.size()));
 }
 
 }  // namespace dfmdem

@@ -22,6 +22,10 @@ const PlaneGeom& plane(const DemEngine& e, std::size_t k) { return std::get<Plan
 
 double clamp_speed(double v, double cap) { return std::clamp(v, -cap, cap); }
 
+constexpr double kLead = 0.2;    // isotropic loading: largest lead of one axis' stress over the other's [-]
+constexpr double kFloor = 0.25;  // ... plus this share of the target: both start from zero (with 0.1 the test's loose
+                                 // cylinder packing was at 2 % of its target after 0.25 s: small errors, small speeds)
+
 }  // namespace
 
 WallServo::WallServo(const DemEngine& e, ServoSettings s) : s_(s) {
@@ -45,10 +49,6 @@ WallServo::WallServo(const DemEngine& e, ServoSettings s) : s_(s) {
   if (!mantle_ && !box) throw std::invalid_argument("servo: no side walls (a cylinder \"mantle\" or four box planes)");
   if (mantle_ && !std::holds_alternative<CylinderGeom>(e.walls[*mantle_].geom))
     throw std::invalid_argument("servo: wall \"mantle\" is not a cylinder");
-  heaviest_.assign(e.materials.size(), 0.0);
-  const ParticleStore& P = e.particles;
-  for (std::size_t i = 0; i < P.size(); ++i)
-    if (P.mat[i] < heaviest_.size()) heaviest_[P.mat[i]] = std::max(heaviest_[P.mat[i]], P.m[i]);
 }
 
 double WallServo::base_z(const DemEngine& e) const {
@@ -83,30 +83,30 @@ ServoReading WallServo::measure(const DemEngine& e) const {
   return r;
 }
 
-// alpha A / (k_w N_c dt) [m/(s Pa)], a wall without contacts: infinite
-// (capped). k_w = k_n + c_n / dt: one step of wall motion dx changes a
-// contact's force by k_n dx through its spring and by c_n dx / dt through its
-// dashpot (c_n = 2 zeta sqrt(m k_n)), which the measured stress includes;
-// without the dashpot term a servo pressing into dashpot contacts overshoots
-// every step (loop gain alpha c_n / (k_n dt), 2.5 on a lattice with
-// restitution 0.3). The stiffest pair of the wall's material and its
-// heaviest particle: the gain errs low.
+// alpha A / (dt sum k_w) [m/(s Pa)] over the wall's contacts, k_w = k_n +
+// c_n / dt: one step of wall motion dx changes a contact's force by k_n dx
+// through its spring and by c_n dx / dt through its dashpot (c_n = 2 zeta
+// sqrt(m k_n)), which the measured stress includes; without the dashpot term
+// a servo pressing into dashpot contacts overshoots every step (loop gain
+// alpha c_n / (k_n dt): 2.5 on a lattice with restitution 0.3). A wall
+// without contacts: infinite (the speed cap applies).
 double WallServo::gain(const DemEngine& e, std::size_t wall, double area) const {
   const Wall& w = e.walls[wall];
-  if (w.contacts == 0) return std::numeric_limits<double>::infinity();
-  const double dt = e.settings.dt;
-  double kw = 0;
-  for (std::size_t m = 0; m < e.materials.size() && m < heaviest_.size(); ++m) {
-    const ContactParams& c = e.contact_table()(static_cast<std::uint16_t>(m), w.material);
-    kw = std::max(kw, c.kn + 2 * c.zeta * std::sqrt(heaviest_[m] * c.kn) / dt);
-  }
-  if (!(kw > 0)) return std::numeric_limits<double>::infinity();
-  return s_.alpha * area / (kw * static_cast<double>(w.contacts) * dt);
+  if (w.contacts == 0 || !(w.stiffness > 0)) return std::numeric_limits<double>::infinity();
+  return s_.alpha * area / (w.stiffness * e.settings.dt);
 }
 
 ServoReading WallServo::update(DemEngine& e) {
   const ServoReading r = measure(e);
-  const double cap = s_.max_speed;
+  // Speed caps: max_speed, and max_strain_rate times the wall's distance
+  // from the specimen's centre, so that a wall far from its target loads
+  // the specimen at the same strain rate on every axis (the mantle of S4
+  // would otherwise strain it 8x faster radially than the platen axially,
+  // and a loose specimen fails in extension under the lateral stress).
+  const auto cap_for = [&](double half_size) {
+    return s_.max_strain_rate > 0 ? std::min(s_.max_speed, s_.max_strain_rate * half_size) : s_.max_speed;
+  };
+  double cap = cap_for(r.height);
   // Speed into the specimen for a stress error (target - measured) on a
   // wall of that area; a wall without contacts approaches at the cap.
   const auto speed = [&](std::size_t wall, double area, double target, double measured) {
@@ -114,23 +114,39 @@ ServoReading WallServo::update(DemEngine& e) {
     if (!std::isfinite(G)) return cap;
     return clamp_speed(G * (target - measured), cap);
   };
+  // With both the platen and the sides under control, neither leads the
+  // other by more than kLead of its stress plus kFloor of the target while
+  // they load: each aims at min(target, (1 + kLead) x the other's stress +
+  // kFloor x target). Otherwise the sides, with 8x the platen's reach in
+  // strain (S4: the mantle's radius is a quarter of the height), reach
+  // their target first and squeeze a loose specimen into extension failure
+  // (measured: lateral 100 kPa, axial 39 kPa, volumetric strain 1.6 % and
+  // growing).
+  double axial_target = s_.axial_stress, lateral_target = s_.lateral_stress;
+  if (s_.axial_stress > 0 && s_.lateral_stress > 0) {
+    axial_target = std::min(s_.axial_stress, (1 + kLead) * r.lateral + kFloor * s_.axial_stress);
+    lateral_target = std::min(s_.lateral_stress, (1 + kLead) * r.axial + kFloor * s_.lateral_stress);
+  }
   if (s_.axial_stress > 0) {
     Wall& t = e.walls[*top_];
     const double area = r.height > 0 ? r.volume / r.height : 0.0;
-    t.velocity = plane(e, *top_).normal * speed(*top_, area, s_.axial_stress, r.axial);
+    t.velocity = plane(e, *top_).normal * speed(*top_, area, axial_target, r.axial);
   }
   if (s_.lateral_stress > 0) {
     if (mantle_) {
       const double R = std::get<CylinderGeom>(e.walls[*mantle_].geom).radius;
-      e.walls[*mantle_].radial_velocity = -speed(*mantle_, 2 * std::numbers::pi * R * r.height, s_.lateral_stress, r.lateral);
+      cap = cap_for(R);
+      e.walls[*mantle_].radial_velocity = -speed(*mantle_, 2 * std::numbers::pi * R * r.height, lateral_target, r.lateral);
     } else {
       const double wx = plane(e, *xmax_).point.x - plane(e, *xmin_).point.x;
       const double wy = plane(e, *ymax_).point.y - plane(e, *ymin_).point.y;
-      // Each pair moves symmetrically at the speed of its softer-loaded wall pair's mean stress.
-      const double vx = std::min(speed(*xmin_, wy * r.height, s_.lateral_stress, r.lateral_x),
-                                 speed(*xmax_, wy * r.height, s_.lateral_stress, r.lateral_x));
-      const double vy = std::min(speed(*ymin_, wx * r.height, s_.lateral_stress, r.lateral_y),
-                                 speed(*ymax_, wx * r.height, s_.lateral_stress, r.lateral_y));
+      // Each pair moves symmetrically, at the slower of its two walls' speeds.
+      cap = cap_for(0.5 * wx);
+      const double vx = std::min(speed(*xmin_, wy * r.height, lateral_target, r.lateral_x),
+                                 speed(*xmax_, wy * r.height, lateral_target, r.lateral_x));
+      cap = cap_for(0.5 * wy);
+      const double vy = std::min(speed(*ymin_, wx * r.height, lateral_target, r.lateral_y),
+                                 speed(*ymax_, wx * r.height, lateral_target, r.lateral_y));
       for (const auto& [k, v] : {std::pair{*xmin_, vx}, {*xmax_, vx}, {*ymin_, vy}, {*ymax_, vy}})
         e.walls[k].velocity = plane(e, k).normal * v;
     }

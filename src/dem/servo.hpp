@@ -7,16 +7,17 @@
 //   v = G (sigma_target - sigma),   G = alpha A / (k_n N_c dt),
 //
 // v positive into the specimen, A the wall's area in contact with the
-// specimen, k_n N_c the stiffness of its N_c contacts (k_n: the stiffest
-// particle-wall pair, with its dashpot's c_n / dt added), alpha < 1 the relaxation factor: alpha = 1 would
-// remove the whole stress error in one step if the contacts were the only
-// springs, so alpha = 0.5 keeps the loop stable with margin. This is the
+// specimen, k_n N_c the summed stiffness of its N_c contacts (each k_n +
+// c_n / dt: the dashpot's per-step stiffness included), alpha < 1 the
+// relaxation factor: alpha = 1 would remove the whole stress error in one
+// step if the contacts were the only springs, so alpha = 0.5 keeps the loop stable with margin. This is the
 // servo of PFC (Itasca, PFC3D manual, "servo-control of walls") and of YADE's
 // TriaxialStressController (its wall velocity from the stress error over the
-// stiffness of the wall's contacts). The speed is capped at max_speed (and a
-// wall without contacts approaches at max_speed), so that the specimen stays
-// quasi-static: with a cap v_max the inertial number of the loading stays
-// near v_max / (H sqrt(sigma / rho)).
+// stiffness of the wall's contacts). The speed is capped at max_speed and at
+// max_strain_rate times the wall's distance from the centre (a wall without
+// contacts approaches at the cap), so that the specimen stays quasi-static:
+// at a strain rate e the loading's inertial number is about e d sqrt(rho /
+// sigma).
 //
 // Walls by name (ContainerSpec::walls): the top platen "zmax" (a plane)
 // carries the axial stress; the lateral stress acts on the cylinder "mantle"
@@ -39,6 +40,7 @@ struct ServoSettings {
   double lateral_stress = 0;  // target on the side walls [Pa]; 0: the sides are fixed
   double alpha = 0.5;         // relaxation factor of the gain, in (0, 1)
   double max_speed = 0.05;    // cap on any wall's speed [m/s]
+  double max_strain_rate = 0; // cap on speed / (the wall's distance from the centre) [1/s]; 0: none
 };
 
 // The wall stresses and the enclosed geometry, as measured on the last step.
@@ -73,7 +75,6 @@ class WallServo {
   ServoSettings s_;
   std::size_t base_ = 0;
   std::optional<std::size_t> top_, mantle_, xmin_, xmax_, ymin_, ymax_;
-  std::vector<double> heaviest_;  // heaviest particle of each material at construction [kg]
 };
 
 }  // namespace dfmdem

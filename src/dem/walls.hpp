@@ -46,6 +46,7 @@ struct Wall {
   Vec3 force;                  // sum of the particles' forces on the wall, last step [N]
   std::size_t contacts = 0;    // touching particles, last step
   double normal_force = 0;     // sum of the contacts' normal forces on the wall, last step [N]
+  double stiffness = 0;        // sum of the contacts' k_n + c_n / dt (spring and dashpot per step), last step [N/m]
 };
 
 // Closest-point query of one wall for a sphere centre x.

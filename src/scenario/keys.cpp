@@ -463,6 +463,10 @@ const Key confinement_hold = number(kConfinement, "hold", "s", v(1e-3), 1e-6, 10
                                     "window over which the wall stresses are averaged to judge the consolidation");
 const Key confinement_max_speed =
     number(kConfinement, "max_speed", "m/s", v(0.02), 1e-6, 10, "cap on the servo walls' speed");
+const Key confinement_max_strain_rate = number(
+    kConfinement, "max_strain_rate", "1/s", v(0.5), 1e-6, 1e4,
+    "cap on each servo wall's speed over its distance from the centre: every axis strains at most this fast "
+    "(quasi-static: inertial number ~ rate d sqrt(rho / p'), 7e-4 for S4 at 25 kPa)");
 const Key confinement_alpha = number(kConfinement, "alpha", "-", v(0.5), 0.01, 0.99,
                                      "servo relaxation factor: the gain is alpha A / (k_n N_c dt)");
 const Key confinement_max_steps = integer(kConfinement, "max_steps", v(2000000), 1000, 1e9,
@@ -712,7 +716,7 @@ const std::vector<const Key*>& all() {
       &specimen_overlap_limit, &specimen_max_steps, &specimen_progress, &specimen_layers,
       &plate_hole, &plate_pitch, &plate_offset, &plate_material,
       &confinement_stress, &confinement_mode, &confinement_tolerance, &confinement_hold, &confinement_max_speed,
-      &confinement_alpha, &confinement_max_steps,
+      &confinement_max_strain_rate, &confinement_alpha, &confinement_max_steps,
       &dem_dt, &dem_damping, &dem_damping_form, &dem_skin, &dem_gravity, &dem_sort_every,
       &cloud_count, &cloud_d_min, &cloud_d_max, &cloud_kind, &cloud_material,
       &run_duration, &run_monitor_interval, &run_vtk_interval, &run_layers, &run_plots,

@@ -76,7 +76,7 @@ extern const Key specimen_method, specimen_porosity, specimen_porosity_tolerance
 extern const Key plate_hole, plate_pitch, plate_offset, plate_material;
 // [confinement]
 extern const Key confinement_stress, confinement_mode, confinement_tolerance, confinement_hold,
-    confinement_max_speed, confinement_alpha, confinement_max_steps;
+    confinement_max_speed, confinement_max_strain_rate, confinement_alpha, confinement_max_steps;
 // [dem]
 extern const Key dem_dt, dem_damping, dem_damping_form, dem_skin, dem_gravity, dem_sort_every;
 // [[cloud]] (kind = "dem")

@@ -155,6 +155,7 @@ void read_confinement(Section s, SpecimenScenario& sc) {
   c.tolerance = s.number(keys::confinement_tolerance);
   c.hold = s.number(keys::confinement_hold);
   c.max_speed = s.number(keys::confinement_max_speed);
+  c.max_strain_rate = s.number(keys::confinement_max_strain_rate);
   c.alpha = s.number(keys::confinement_alpha);
   c.max_steps = static_cast<std::uint64_t>(s.integer(keys::confinement_max_steps));
   s.finish();

@@ -40,6 +40,7 @@ struct ConfinementSpec {
   double tolerance = 0.02;    // relative
   double hold = 1e-3;         // averaging window [s]
   double max_speed = 0.02;    // [m/s]
+  double max_strain_rate = 0.5;  // [1/s]
   double alpha = 0.5;
   std::uint64_t max_steps = 2000000;
 };

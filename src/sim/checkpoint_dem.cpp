@@ -133,6 +133,7 @@ void motion(Ar& ar, S& w) {
   ar.pod(w.force);
   ar.u64(w.contacts);
   ar.pod(w.normal_force);
+  ar.pod(w.stiffness);
 }
 
 // A list of whole walls (loading: replaces the list).

@@ -577,6 +577,7 @@ void Generator::consolidate() {
   ss.lateral_stress = c.isotropic ? c.stress : 0.0;
   ss.alpha = c.alpha;
   ss.max_speed = c.max_speed;
+  ss.max_strain_rate = c.max_strain_rate;
   WallServo servo(e_, ss);
   double vs = 0;
   for (std::size_t i = 0; i < P.size(); ++i) vs += kVolumeFactor * P.r[i] * P.r[i] * P.r[i];

@@ -57,6 +57,7 @@ void configure_engine(DemEngine& e, const SpecimenScenario& sc) {
         w.force = o.force;  // the last step's loads: the servo and the first monitor row read them
         w.contacts = o.contacts;
         w.normal_force = o.normal_force;
+        w.stiffness = o.stiffness;
       }
   e.walls = std::move(walls);
   if (e.settings.damping_on_contacts) use_contact_damping(e);
@@ -196,6 +197,7 @@ void SuffusionRun::make_model() {
     ss.lateral_stress = c.isotropic ? c.stress : 0.0;
     ss.alpha = c.alpha;
     ss.max_speed = c.max_speed;
+    ss.max_strain_rate = c.max_strain_rate;
   }
   walls_ = std::make_unique<WallServo>(*e_, ss);
   fluid::DfmSetup setup;

@@ -115,7 +115,7 @@ void read_variants(Accepted& a, const fs::path& dir) {
                 "method = \"file\"\nporosity = 0.44\npacking = \"packing.txt\""));
   // Servo walls consolidating the specimen ([confinement], issue 15).
   both(base + "\n[confinement]\nstress = \"50 kPa\"\nmode = \"k0\"\ntolerance = 0.01\nhold = \"0.5 ms\"\n"
-              "max_speed = \"0.01 m/s\"\nalpha = 0.4\nmax_steps = 100000\n");
+              "max_speed = \"0.01 m/s\"\nmax_strain_rate = 0.2\nalpha = 0.4\nmax_steps = 100000\n");
   // A DEM run in a cylinder, with moduli.
   const std::string dem =
       slurp(fs::path(DFMDEM_SOURCE_DIR) / "examples/01_dem_settling/scenario.toml");
