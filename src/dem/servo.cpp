@@ -114,16 +114,18 @@ ServoReading WallServo::update(DemEngine& e) {
     if (!std::isfinite(G)) return cap;
     return clamp_speed(G * (target - measured), cap);
   };
-  // With both the platen and the sides under control, neither leads the
-  // other by more than kLead of its stress plus kFloor of the target while
-  // they load: each aims at min(target, (1 + kLead) x the other's stress +
+  // Loading (lead_guard) with both the platen and the sides under control:
+  // neither leads the other by more than kLead of its stress plus kFloor of
+  // the target: each aims at min(target, (1 + kLead) x the other's stress +
   // kFloor x target). Otherwise the sides, with 8x the platen's reach in
   // strain (S4: the mantle's radius is a quarter of the height), reach
   // their target first and squeeze a loose specimen into extension failure
   // (measured: lateral 100 kPa, axial 39 kPa, volumetric strain 1.6 % and
-  // growing).
+  // growing). Not while holding (the run): there a platen that loses stress
+  // would pull the sides back with it (measured on S4 under seepage: both
+  // fell to 3 % and 27 % of p' within 1 ms).
   double axial_target = s_.axial_stress, lateral_target = s_.lateral_stress;
-  if (s_.axial_stress > 0 && s_.lateral_stress > 0) {
+  if (s_.lead_guard && s_.axial_stress > 0 && s_.lateral_stress > 0) {
     axial_target = std::min(s_.axial_stress, (1 + kLead) * r.lateral + kFloor * s_.axial_stress);
     lateral_target = std::min(s_.lateral_stress, (1 + kLead) * r.axial + kFloor * s_.lateral_stress);
   }

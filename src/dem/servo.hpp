@@ -41,6 +41,7 @@ struct ServoSettings {
   double alpha = 0.5;         // relaxation factor of the gain, in (0, 1)
   double max_speed = 0.05;    // cap on any wall's speed [m/s]
   double max_strain_rate = 0; // cap on speed / (the wall's distance from the centre) [1/s]; 0: none
+  bool lead_guard = false;    // loading: neither the platen nor the sides aim far above the other's stress
 };
 
 // The wall stresses and the enclosed geometry, as measured on the last step.

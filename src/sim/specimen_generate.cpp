@@ -578,6 +578,7 @@ void Generator::consolidate() {
   ss.alpha = c.alpha;
   ss.max_speed = c.max_speed;
   ss.max_strain_rate = c.max_strain_rate;
+  ss.lead_guard = true;  // loading: neither the platen nor the sides run ahead (dem/servo.cpp)
   WallServo servo(e_, ss);
   double vs = 0;
   for (std::size_t i = 0; i < P.size(); ++i) vs += kVolumeFactor * P.r[i] * P.r[i] * P.r[i];
