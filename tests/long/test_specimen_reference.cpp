@@ -22,13 +22,16 @@ struct Outcome {
   double wall = 0;
 };
 
-Outcome build(const SpecimenScenario& sc) {
+// The issue-3 checks are of the specimen as grown: the scenario files' rest
+// stage (issue 13) is off here and checked on its own below.
+Outcome build(SpecimenScenario sc, bool rest = false) {
+  sc.specimen.rest = rest;
   const auto t0 = std::chrono::steady_clock::now();
   const Specimen s = generate_specimen(sc, [](const std::string& l) { std::printf("%s\n", l.c_str()); std::fflush(stdout); });
   Outcome o;
   o.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   o.c = test::check_specimen(s, sc);
-  o.r = measure_specimen(s.engine, sc.container, 5);
+  o.r = measure_specimen(s.engine, sc.container, 5, specimen_fluid_density(sc));
   std::printf("RESULT %s: porosity %.4f, FC %.4f, %zu coarse + %zu fines = %zu, ufr %.3e, max overlap %.3e, "
               "layers %.3f %.3f %.3f %.3f %.3f, coordination %.3f, wall %.1f s\n",
               sc.simulation.name.c_str(), o.c.porosity, o.c.fines_content, o.c.coarse, o.c.fine, o.c.coarse + o.c.fine,
@@ -83,6 +86,27 @@ INSTANTIATE_TEST_SUITE_P(FinesContent, SpecimenS4,
                                            std::make_tuple("s4-C100-FC20-1.toml", 0.20, 11236.0),
                                            std::make_tuple("s4-C100-FC25-1.toml", 0.25, 13966.0),
                                            std::make_tuple("s4-C100-FC30-1.toml", 0.30, 16701.0)));
+
+// Issue 13 on S4 C100-FC25-1 with its rest stage (as the scenario file has
+// it): the middle layer's mean stress within 0.5-2x the buoyant weight above
+// it, fewer than 20 % of the fines without a contact, the porosity within
+// 0.005 of the target and the count within 3 % of the thesis' (the fines that
+// fall through the outlet plate while it settles included in the loss).
+TEST(SpecimenS4Rest, AtRestOnItsPlate) {
+  SpecimenScenario sc = read_specimen_scenario(scenario("s4-C100-FC25-1.toml"));
+  ASSERT_TRUE(sc.specimen.rest);
+  const Outcome o = build(sc, true);
+  const SpecimenReport& r = o.r;
+  std::printf("RESULT S4 at rest: mean stress %.4g Pa, geostatic %.4g Pa (%.3f), K %.3f, fines without contact %.4f "
+              "(< 2: %.4f)\n",
+              r.mean_stress_mid, r.geostatic_stress_mid, r.mean_stress_mid / r.geostatic_stress_mid, r.earth_pressure_mid,
+              r.fines_no_contact_share, r.fines_under_two_contacts_share);
+  EXPECT_GT(r.mean_stress_mid / r.geostatic_stress_mid, 0.5);
+  EXPECT_LT(r.mean_stress_mid / r.geostatic_stress_mid, 2.0);
+  EXPECT_LT(r.fines_no_contact_share, 0.2);
+  EXPECT_NEAR(o.c.porosity, 0.40, 0.005);
+  EXPECT_NEAR((o.c.coarse + o.c.fine) / 13966.0, 1.0, 0.03);
+}
 
 // S2: the thesis' 0.25 is unreachable; the densest porosity is reported (and
 // asking for 0.25 says so, with that porosity).
