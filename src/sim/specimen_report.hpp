@@ -42,6 +42,11 @@ struct SpecimenReport {
   double mean_stress_mid = 0, vertical_stress_mid = 0, lateral_stress_mid = 0;
   double geostatic_stress_mid = 0;
   double earth_pressure_mid = 0;  // lateral / vertical stress of the middle layer [-]
+  // The same over kProfileSlices slices of the specimen's height (bottom
+  // up): slice mid-heights [m], vertical and lateral stress, and the
+  // geostatic stress at each mid-height [Pa].
+  static constexpr int kProfileSlices = 10;
+  std::vector<double> profile_z, profile_vertical, profile_lateral, profile_geostatic;
 };
 
 // Measures the engine's current state. Layers are `layers` equal slices of

@@ -75,7 +75,10 @@ TEST(CmdSpecimen, WritesSpecimenAndSummaryWithTheSpecKeys) {
   const std::string j = read(dir + "/summary.json");
   for (const char* key : {"porosity", "porosity_initial", "fines_content", "count_coarse", "count_fine", "seed",
                           "wall_time", "threads", "dfmdem_version", "coordination_number", "overlap_max_rel",
-                          "overlap_mean_rel", "unbalanced_force_ratio", "fines_share_layers_bottom_up"})
+                          "overlap_mean_rel", "unbalanced_force_ratio", "fines_share_layers_bottom_up",
+                          "fines_no_contact_share", "mean_stress_mid_Pa", "geostatic_stress_mid_Pa",
+                          "stress_profile_z_m", "stress_profile_vertical_Pa", "stress_profile_lateral_Pa",
+                          "stress_profile_geostatic_Pa", "consolidated"})
     EXPECT_NE(j.find(std::string("\"") + key + "\":"), std::string::npos) << key << "\n" << j;
   EXPECT_NE(j.find("\"seed\": 4,"), std::string::npos) << j;
   const std::string spec = read(dir + "/specimen.txt");
