@@ -17,13 +17,13 @@ static Kind parse_kind(const std::string& s, const std::string& where) {
   if (s == "coarse" || s == "0") return Kind::Coarse;
   if (s == "fine" || s == "1") return Kind::Fine;
   if (s == "boundary" || s == "2") return Kind::Boundary;
-  throw std::runtime_error(
+  throw std::invalid_argument(
       fmt::format("{}: kind '{}' is not coarse, fine, boundary (or 0, 1, 2)", where, s));
 }
 
 Packing read_packing(const std::string& path, double fine_radius_cut) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("cannot open packing file {}", path));
+  if (!in) throw std::invalid_argument(fmt::format("cannot open packing file {}", path));
   Packing p;
   const double inf = std::numeric_limits<double>::infinity();
   p.lo = {inf, inf, inf};
@@ -39,7 +39,7 @@ Packing read_packing(const std::string& path, double fine_radius_cut) {
     if (tok.empty()) continue;
     const std::string where = fmt::format("{}:{}", path, lineno);
     if (tok.size() < 4 || tok.size() > 6)
-      throw std::runtime_error(
+      throw std::invalid_argument(
           fmt::format("{}: expected 'x y z r [kind] [material]' (4 to 6 columns), found {}", where,
                       tok.size()));
     PackingRecord rec;
@@ -52,13 +52,13 @@ Packing read_packing(const std::string& path, double fine_radius_cut) {
         used = 0;
       }
       if (used != tok[k].size() || !std::isfinite(v[k]))
-        throw std::runtime_error(
+        throw std::invalid_argument(
             fmt::format("{}: column {} ('{}') is not a finite number", where, k + 1, tok[k]));
     }
     rec.x = {v[0], v[1], v[2]};
     rec.r = v[3];
     if (!(rec.r > 0))
-      throw std::runtime_error(fmt::format("{}: radius {} m must be > 0", where, rec.r));
+      throw std::invalid_argument(fmt::format("{}: radius {} m must be > 0", where, rec.r));
     if (tok.size() >= 5) {
       rec.kind = parse_kind(tok[4], where);
       rec.has_kind = true;
@@ -67,7 +67,7 @@ Packing read_packing(const std::string& path, double fine_radius_cut) {
       char* end = nullptr;
       const long m = std::strtol(tok[5].c_str(), &end, 10);
       if (*end != '\0' || m < 0 || m > 65535)
-        throw std::runtime_error(
+        throw std::invalid_argument(
             fmt::format("{}: material '{}' must be an integer in [0, 65535]", where, tok[5]));
       rec.material = static_cast<std::uint16_t>(m);
     }
@@ -76,9 +76,10 @@ Packing read_packing(const std::string& path, double fine_radius_cut) {
       p.hi[k] = std::max(p.hi[k], rec.x[k] + rec.r);
     }
     p.spheres.push_back(rec);
+    p.lines.push_back(lineno);
   }
   if (p.spheres.empty())
-    throw std::runtime_error(fmt::format("packing file {} holds no spheres", path));
+    throw std::invalid_argument(fmt::format("packing file {} holds no spheres", path));
   if (fine_radius_cut > 0)
     for (auto& s : p.spheres)
       if (!s.has_kind) s.kind = s.r <= fine_radius_cut ? Kind::Fine : Kind::Coarse;

@@ -21,10 +21,11 @@ struct PackingRecord {
 
 struct Packing {
   std::vector<PackingRecord> spheres;
+  std::vector<std::size_t> lines;  // the file line of each sphere (1-based)
   Vec3 lo, hi;  // bounding box of the spheres (centre +/- radius) [m]
 };
 
-// Reads a packing file; throws std::runtime_error naming the file and line on
+// Reads a packing file; throws std::invalid_argument (bad input) naming the file and line on
 // bad input. Spheres without a kind column are classified by radius when
 // fine_radius_cut > 0 (r <= cut: fine), else coarse.
 Packing read_packing(const std::string& path, double fine_radius_cut = 0.0);

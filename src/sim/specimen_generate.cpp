@@ -8,6 +8,7 @@
 #include <optional>
 #include <random>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -933,9 +934,81 @@ Specimen Generator::deposit_method() {
   return result();
 }
 
+// A packing file's spheres against the scenario (issue 18): inside the
+// container, radii within half to twice the grading's extremes (a line cut
+// mid-number reads as a metre-sized sphere), no two spheres overlapping by
+// more than overlap_limit of the smaller radius (duplicates included); over
+// an outlet plate a sphere may reach below the base (a fine in a hole).
+// Throws std::invalid_argument naming the file, the line and the key.
+void check_packing(const Packing& pk, const SpecimenScenario& sc) {
+  const SpecimenSpec& sp = sc.specimen;
+  const std::string key = "key 'specimen.packing'";
+  double d_lo = std::numeric_limits<double>::infinity(), d_hi = 0;
+  for (const auto& c : sc.grading.classes) {
+    d_lo = std::min(d_lo, c.d_min);
+    d_hi = std::max(d_hi, std::max(c.d_max, c.d_min));
+  }
+  const Vec3 lo = sc.container.lo(), hi = sc.container.hi();
+  const auto line = [&](std::size_t k) { return k < pk.lines.size() ? pk.lines[k] : k + 1; };
+  double r_max = 0;
+  for (std::size_t k = 0; k < pk.spheres.size(); ++k) {
+    const PackingRecord& s = pk.spheres[k];
+    r_max = std::max(r_max, s.r);
+    if (d_hi > 0 && (2 * s.r < 0.5 * d_lo || 2 * s.r > 2.0 * d_hi))
+      throw std::invalid_argument(fmt::format(
+          "{}:{}: sphere diameter {:.6g} mm lies outside [{:.6g}, {:.6g}] mm (half the smallest to twice the largest "
+          "diameter of the grading) ({})",
+          sp.packing, line(k), 2e3 * s.r, 0.5e3 * d_lo, 2e3 * d_hi, key));
+    // (Over an outlet plate a fine may sit in a hole, below the plate's plane.)
+    double gap = sc.plate.enabled ? hi.z - s.x.z : std::min(s.x.z - lo.z, hi.z - s.x.z);
+    if (sc.container.shape == ContainerSpec::Shape::Cylinder)
+      gap = std::min(gap, 0.5 * sc.container.diameter - std::hypot(s.x.x, s.x.y));
+    else
+      gap = std::min({gap, s.x.x - lo.x, hi.x - s.x.x, s.x.y - lo.y, hi.y - s.x.y});
+    if (gap < s.r * (1.0 - sp.overlap_limit))
+      throw std::invalid_argument(fmt::format(
+          "{}:{}: sphere at ({:.6g}, {:.6g}, {:.6g}) mm, radius {:.6g} mm, reaches {:.3g} mm beyond the container "
+          "(allowed: [specimen] overlap_limit = {} of its radius) ({})",
+          sp.packing, line(k), 1e3 * s.x.x, 1e3 * s.x.y, 1e3 * s.x.z, 1e3 * s.r, 1e3 * (s.r - gap), sp.overlap_limit,
+          key));
+  }
+  // Pairs through a grid of cells of the largest diameter.
+  const double h = 2 * r_max;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+  const auto cell = [&](const Vec3& x, int dx, int dy, int dz) {
+    const auto ix = static_cast<std::int64_t>(std::floor((x.x - lo.x) / h)) + dx;
+    const auto iy = static_cast<std::int64_t>(std::floor((x.y - lo.y) / h)) + dy;
+    const auto iz = static_cast<std::int64_t>(std::floor((x.z - lo.z) / h)) + dz;
+    return (ix * 1048576 + iy) * 1048576 + iz;
+  };
+  for (std::size_t k = 0; k < pk.spheres.size(); ++k) grid[cell(pk.spheres[k].x, 0, 0, 0)].push_back(k);
+  for (std::size_t k = 0; k < pk.spheres.size(); ++k) {
+    const PackingRecord& a = pk.spheres[k];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(cell(a.x, dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (const std::size_t j : it->second) {
+            if (j <= k) continue;
+            const PackingRecord& b = pk.spheres[j];
+            const double d = norm(a.x - b.x);
+            const double overlap = a.r + b.r - d;
+            if (overlap > sp.overlap_limit * std::min(a.r, b.r))
+              throw std::invalid_argument(fmt::format(
+                  "{}:{}: sphere {} overlaps the sphere of line {} by {:.3g} of the smaller radius{} (allowed: "
+                  "[specimen] overlap_limit = {}) ({})",
+                  sp.packing, line(j), j + 1, line(k), overlap / std::min(a.r, b.r),
+                  d < 1e-12 * (a.r + b.r) ? " (the same centre: a duplicate)" : "", sp.overlap_limit, key));
+          }
+        }
+  }
+}
+
 Specimen Generator::file_method() {
   st_.method = "file";
   const Packing pk = read_packing(sp_.packing, 0.0);
+  check_packing(pk, sc_);
   const double cut = bimodal_radius_cut(pk.spheres);
   std::vector<PackingRecord> recs = pk.spheres;
   for (auto& r : recs) {

@@ -48,7 +48,7 @@ void expect_error(const std::string& text, const std::string& fragment) {
   try {
     read_packing(f);
     FAIL() << "accepted: " << text;
-  } catch (const std::runtime_error& e) {
+  } catch (const std::invalid_argument& e) {  // bad input: exit 2 in the CLI
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << "file not named: " << e.what();
   }

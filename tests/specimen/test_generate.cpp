@@ -350,6 +350,34 @@ TEST(Generate, FileMethodLoadsAPackingUnchanged) {
     moved = std::max(moved, norm(m.engine.particles.x[i] - back.spheres[k].x) / back.spheres[k].r);
   }
   EXPECT_LT(moved, 0.5);
+
+  // Damaged packing files (issue 18) are refused as bad input naming the
+  // file, the line and the key: a last line cut mid-number (a radius of 9
+  // m), a duplicated line, a sphere outside the container.
+  const Packing good = read_packing(path);
+  const auto refused = [&](const std::string& name, std::vector<PackingRecord> spheres, const std::string& fragment) {
+    const std::string bad = ::testing::TempDir() + name;
+    write_packing(bad, spheres);
+    std::string t = replaced(text, path, bad);
+    try {
+      generate_specimen(test::scenario_from(t));
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(fragment), std::string::npos) << what;
+      EXPECT_NE(what.find(bad + ":"), std::string::npos) << what;
+      EXPECT_NE(what.find("specimen.packing"), std::string::npos) << what;
+    }
+  };
+  std::vector<PackingRecord> cut = good.spheres;
+  cut.back().r = 9.0;
+  refused("dfmdem_cut.txt", cut, "sphere diameter 18000 mm lies outside");
+  std::vector<PackingRecord> twice = good.spheres;
+  twice.push_back(twice.front());
+  refused("dfmdem_twice.txt", twice, "a duplicate");
+  std::vector<PackingRecord> out = good.spheres;
+  out.front().x.x += 0.05;  // 50 mm off the axis
+  refused("dfmdem_out.txt", out, "beyond the container");
 }
 
 }  // namespace
