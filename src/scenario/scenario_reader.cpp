@@ -130,11 +130,20 @@ double node_number(const toml::node* n, const std::string& unit, const std::stri
   if (auto i = n->as_integer()) return static_cast<double>(i->get());
   if (auto f = n->as_floating_point()) return f->get();
   if (auto s = n->as_string()) {
+    double v = 0;
     try {
-      return parse_quantity(s->get(), unit);
+      v = parse_quantity(s->get(), unit);
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(fmt::format("{}: {}", where, e.what()));
     }
+    // A quoted number without its unit is a slip, not metres (issue 18:
+    // pitch = "1.0" read as 1 m): a bare number is SI, a string names its unit.
+    const std::string& t = s->get();
+    if (!unit.empty() && unit != "-" && t.find_first_not_of("0123456789.eE+- \t") == std::string::npos)
+      throw ScenarioError(fmt::format("{}: '{}' has no unit: write {} (a number, SI {}) or a string with its unit, "
+                                      "e.g. \"{} mm\"",
+                                      where, t, t, unit, t));
+    return v;
   }
   throw ScenarioError(fmt::format(
       "{}: expected a number{}", where,

@@ -93,6 +93,7 @@ TEST(SuffusionScenario, CoupledRunsDampAtTheContactsByDefault) {
 }
 
 TEST(SuffusionScenario, BadInputNamesTheKey) {
+  expect_error({"plate.pitch=\"1.0\""}, "has no unit");  // a quoted number without its unit (issue 18): not 1 m
   expect_error({"fluid.dt=\"1e-5 s\""}, "not both");  // the default gives steps_per_update
   {
     std::string text = default_scenario_toml();
