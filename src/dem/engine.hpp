@@ -31,7 +31,7 @@ struct DemSettings {
   double damping_fraction = 0;  // zeta_g: global damping as a fraction of optimal [-]
   // The scenario's choice (`[dem] damping_form = "contacts"`): a front end
   // turns zeta_g into contact dashpots before prepare() (use_contact_damping
-  // in coupling/coupled.hpp). Not read by the engine itself.
+  // below). Not read by the engine itself.
   bool damping_on_contacts = false;
   double model_volume = 0;      // V in eta_opt [m^3]; 0: bounding box of the particles
   int sort_every = 8;           // spatially re-sort particles every N list builds (0: never)

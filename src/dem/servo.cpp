@@ -79,6 +79,7 @@ ServoReading WallServo::measure(const DemEngine& e) const {
     r.lateral = 0.5 * (r.lateral_x + r.lateral_y);
   }
   r.axial = top_area > 0 ? e.walls[*top_].normal_force / top_area : 0.0;
+  r.platen_area = top_area;
   r.volume = top_area * r.height;
   return r;
 }
@@ -106,10 +107,9 @@ ServoReading WallServo::update(DemEngine& e) {
   const auto cap_for = [&](double half_size) {
     return s_.max_strain_rate > 0 ? std::min(s_.max_speed, s_.max_strain_rate * half_size) : s_.max_speed;
   };
-  double cap = cap_for(r.height);
   // Speed into the specimen for a stress error (target - measured) on a
   // wall of that area; a wall without contacts approaches at the cap.
-  const auto speed = [&](std::size_t wall, double area, double target, double measured) {
+  const auto speed = [&](std::size_t wall, double area, double target, double measured, double cap) {
     const double G = gain(e, wall, area);
     if (!std::isfinite(G)) return cap;
     return clamp_speed(G * (target - measured), cap);
@@ -129,26 +129,23 @@ ServoReading WallServo::update(DemEngine& e) {
     axial_target = std::min(s_.axial_stress, (1 + kLead) * r.lateral + kFloor * s_.axial_stress);
     lateral_target = std::min(s_.lateral_stress, (1 + kLead) * r.axial + kFloor * s_.lateral_stress);
   }
-  if (s_.axial_stress > 0) {
-    Wall& t = e.walls[*top_];
-    const double area = r.height > 0 ? r.volume / r.height : 0.0;
-    t.velocity = plane(e, *top_).normal * speed(*top_, area, axial_target, r.axial);
-  }
+  if (s_.axial_stress > 0)
+    e.walls[*top_].velocity =
+        plane(e, *top_).normal * speed(*top_, r.platen_area, axial_target, r.axial, cap_for(r.height));
   if (s_.lateral_stress > 0) {
     if (mantle_) {
       const double R = std::get<CylinderGeom>(e.walls[*mantle_].geom).radius;
-      cap = cap_for(R);
-      e.walls[*mantle_].radial_velocity = -speed(*mantle_, 2 * std::numbers::pi * R * r.height, lateral_target, r.lateral);
+      e.walls[*mantle_].radial_velocity =
+          -speed(*mantle_, 2 * std::numbers::pi * R * r.height, lateral_target, r.lateral, cap_for(R));
     } else {
       const double wx = plane(e, *xmax_).point.x - plane(e, *xmin_).point.x;
       const double wy = plane(e, *ymax_).point.y - plane(e, *ymin_).point.y;
       // Each pair moves symmetrically, at the slower of its two walls' speeds.
-      cap = cap_for(0.5 * wx);
-      const double vx = std::min(speed(*xmin_, wy * r.height, lateral_target, r.lateral_x),
-                                 speed(*xmax_, wy * r.height, lateral_target, r.lateral_x));
-      cap = cap_for(0.5 * wy);
-      const double vy = std::min(speed(*ymin_, wx * r.height, lateral_target, r.lateral_y),
-                                 speed(*ymax_, wx * r.height, lateral_target, r.lateral_y));
+      const double cx = cap_for(0.5 * wx), cy = cap_for(0.5 * wy);
+      const double vx = std::min(speed(*xmin_, wy * r.height, lateral_target, r.lateral_x, cx),
+                                 speed(*xmax_, wy * r.height, lateral_target, r.lateral_x, cx));
+      const double vy = std::min(speed(*ymin_, wx * r.height, lateral_target, r.lateral_y, cy),
+                                 speed(*ymax_, wx * r.height, lateral_target, r.lateral_y, cy));
       for (const auto& [k, v] : {std::pair{*xmin_, vx}, {*xmax_, vx}, {*ymin_, vy}, {*ymax_, vy}})
         e.walls[k].velocity = plane(e, k).normal * v;
     }

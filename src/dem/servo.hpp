@@ -10,8 +10,8 @@
 // specimen, k_n N_c the summed stiffness of its N_c contacts (each k_n +
 // c_n / dt: the dashpot's per-step stiffness included), alpha < 1 the
 // relaxation factor: alpha = 1 would remove the whole stress error in one
-// step if the contacts were the only springs, so alpha = 0.5 keeps the loop stable with margin. This is the
-// servo of PFC (Itasca, PFC3D manual, "servo-control of walls") and of YADE's
+// step if the contacts were the only springs, so alpha = 0.5 keeps the loop
+// stable with margin. This is the servo of PFC (Itasca, PFC3D manual, "servo-control of walls") and of YADE's
 // TriaxialStressController (its wall velocity from the stress error over the
 // stiffness of the wall's contacts). The speed is capped at max_speed and at
 // max_strain_rate times the wall's distance from the centre (a wall without
@@ -50,6 +50,7 @@ struct ServoReading {
   double lateral = 0;   // mean normal stress on the side walls [Pa]
   double lateral_x = 0, lateral_y = 0;  // box: per axis [Pa]
   double height = 0;    // platen to base [m]
+  double platen_area = 0;  // the platen's area in contact with the specimen [m^2]
   double volume = 0;    // between base, platen and sides [m^3]
 };
 

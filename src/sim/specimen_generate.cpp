@@ -581,8 +581,6 @@ void Generator::consolidate() {
   ss.max_strain_rate = c.max_strain_rate;
   ss.lead_guard = true;  // loading: neither the platen nor the sides run ahead (dem/servo.cpp)
   WallServo servo(e_, ss);
-  double vs = 0;
-  for (std::size_t i = 0; i < P.size(); ++i) vs += kVolumeFactor * P.r[i] * P.r[i] * P.r[i];
   e_.invalidate_neighbors();
   step(1);  // wall forces of the start
   const double V0 = servo.measure(e_).volume;
@@ -619,7 +617,7 @@ void Generator::consolidate() {
       break;
     }
   }
-  vs = 0;
+  double vs = 0;
   for (std::size_t i = 0; i < P.size(); ++i) vs += kVolumeFactor * P.r[i] * P.r[i] * P.r[i];
   const ServoReading end = servo.measure(e_);
   st_.consolidation_porosity = end.volume > 0 ? 1.0 - vs / end.volume : 0.0;

@@ -63,7 +63,17 @@ SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int 
   const double z_mid = z0 + 0.5 * std::min(r.height - z0, H), half = 0.1 * std::min(r.height - z0, H);
   const auto in_layer = [&](std::size_t i) { return std::abs(P.x[i].z - z_mid) <= half; };
   double s[3] = {0, 0, 0};  // xx, yy, zz
+  // The stress profile: slices of the specimen's height, by particle centre.
+  const int n_slices = SpecimenReport::kProfileSlices;
+  const double h_slice = std::min(r.height - z0, H) / n_slices;
+  const auto slice = [&](std::size_t i) {
+    return std::clamp(static_cast<int>(std::floor((P.x[i].z - z0) / h_slice)), 0, n_slices - 1);
+  };
+  std::vector<double> szz(n_slices, 0.0), sh(n_slices, 0.0), w_slice(n_slices, 0.0);
   const auto add = [&](std::size_t i, const Vec3& n, double fn, double arm) {
+    const int k = slice(i);
+    szz[k] += fn * arm * n.z * n.z;
+    sh[k] += 0.5 * fn * arm * (n.x * n.x + n.y * n.y);
     if (!in_layer(i)) return;
     s[0] += fn * arm * n.x * n.x;
     s[1] += fn * arm * n.y * n.y;
@@ -86,10 +96,10 @@ SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int 
       free += nc[i] == 0;
       under_two += nc[i] < 2;
     }
-    if (P.x[i].z > z_mid) {
-      const double rho_s = P.m[i] / (4.0 / 3.0 * std::numbers::pi * P.r[i] * P.r[i] * P.r[i]);
-      weight_above += P.m[i] * g * (rho_s > 0 ? 1.0 - fluid_density / rho_s : 1.0);
-    }
+    const double rho_s = P.m[i] / (4.0 / 3.0 * std::numbers::pi * P.r[i] * P.r[i] * P.r[i]);
+    const double weight = P.m[i] * g * (rho_s > 0 ? 1.0 - fluid_density / rho_s : 1.0);  // buoyant
+    if (P.x[i].z > z_mid) weight_above += weight;
+    w_slice[slice(i)] += weight;
   }
   if (r.count_fine > 0) {
     r.fines_no_contact_share = static_cast<double>(free) / static_cast<double>(r.count_fine);
@@ -103,37 +113,18 @@ SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int 
     r.earth_pressure_mid = r.vertical_stress_mid > 0 ? r.lateral_stress_mid / r.vertical_stress_mid : 0.0;
   }
   r.geostatic_stress_mid = weight_above / (c.volume() / H);
-  // Stress profile: slices of the specimen's height, by particle centre.
-  {
-    const int n = SpecimenReport::kProfileSlices;
-    const double h = std::min(r.height - z0, H) / n;
-    const auto slice = [&](std::size_t i) { return std::clamp(static_cast<int>(std::floor((P.x[i].z - z0) / h)), 0, n - 1); };
-    std::vector<double> szz(n, 0.0), sh(n, 0.0), w_slice(n, 0.0);
-    const auto add_p = [&](std::size_t i, const Vec3& nn, double fn, double arm) {
-      const int k = slice(i);
-      szz[k] += fn * arm * nn.z * nn.z;
-      sh[k] += 0.5 * fn * arm * (nn.x * nn.x + nn.y * nn.y);
-    };
-    e.for_each_contact([&](const ContactView& v) {
-      add_p(v.i, v.n, v.fn, P.r[v.i] - 0.5 * v.delta);
-      if (v.j >= 0) add_p(static_cast<std::size_t>(v.j), v.n, v.fn, P.r[static_cast<std::size_t>(v.j)] - 0.5 * v.delta);
-    });
-    for (std::size_t i = 0; i < P.size(); ++i) {
-      const double rho_s = P.m[i] / (4.0 / 3.0 * std::numbers::pi * P.r[i] * P.r[i] * P.r[i]);
-      w_slice[slice(i)] += P.m[i] * g * (rho_s > 0 ? 1.0 - fluid_density / rho_s : 1.0);
-    }
-    const double area = c.volume() / H, v_slice = area * h;
-    double above = 0;
-    for (int k = n - 1; k >= 0; --k) {
-      const double at_mid = above + 0.5 * w_slice[k];
-      above += w_slice[k];
-      r.profile_geostatic.insert(r.profile_geostatic.begin(), at_mid / area);
-    }
-    for (int k = 0; k < n; ++k) {
-      r.profile_z.push_back(z0 + (k + 0.5) * h);
-      r.profile_vertical.push_back(v_slice > 0 ? szz[k] / v_slice : 0.0);
-      r.profile_lateral.push_back(v_slice > 0 ? sh[k] / v_slice : 0.0);
-    }
+  // The profile: stresses per slice, and the weight above each slice's mid-height.
+  const double area = c.volume() / H, v_slice = area * h_slice;
+  r.profile_geostatic.assign(n_slices, 0.0);
+  double above = 0;
+  for (int k = n_slices - 1; k >= 0; --k) {
+    r.profile_geostatic[k] = (above + 0.5 * w_slice[k]) / area;
+    above += w_slice[k];
+  }
+  for (int k = 0; k < n_slices; ++k) {
+    r.profile_z.push_back(z0 + (k + 0.5) * h_slice);
+    r.profile_vertical.push_back(v_slice > 0 ? szz[k] / v_slice : 0.0);
+    r.profile_lateral.push_back(v_slice > 0 ? sh[k] / v_slice : 0.0);
   }
   r.unbalanced_force_ratio = e.unbalanced_force_ratio();
   r.kinetic_energy = e.kinetic_energy();

@@ -53,11 +53,9 @@ void configure_engine(DemEngine& e, const SpecimenScenario& sc) {
   for (Wall& w : walls)
     for (const Wall& o : e.walls)
       if (o.name == w.name && o.geom.index() == w.geom.index()) {
-        w.geom = o.geom;
-        w.force = o.force;  // the last step's loads: the servo and the first monitor row read them
-        w.contacts = o.contacts;
-        w.normal_force = o.normal_force;
-        w.stiffness = o.stiffness;
+        const std::uint16_t material = w.material;  // this engine's table
+        w = o;  // geometry, motion and the last step's loads (the servo and the first row read them)
+        w.material = material;
       }
   e.walls = std::move(walls);
   if (e.settings.damping_on_contacts) use_contact_damping(e);
