@@ -75,6 +75,7 @@ struct ContactHistory {
   std::int64_t other = 0;  // partner particle id (pairs) or wall index (walls)
   Vec3 ft;                 // tangential spring as stored: force on the partner [N]
   std::uint8_t state = 0;  // kTouching | kBonded (dem/contact_law.hpp)
+  std::uint8_t feature = 0;  // walls: the contact feature (walls.hpp)
 };
 
 // Everything DemEngine::restart_state() captures (see there). Pair and wall
@@ -88,6 +89,7 @@ struct DemRestartState {
   std::vector<std::uint8_t> state;    // kTouching | kBonded per pair entry
   std::vector<std::uint32_t> wall_i;  // wall candidate list, sorted by particle slot
   std::vector<std::uint16_t> wall_w;
+  std::vector<std::uint8_t> wall_f;   // contact feature of the wall (walls.hpp), consecutive 0.. per (particle, wall)
   std::vector<Vec3> wall_ft;
   std::vector<std::uint8_t> wall_state;
   std::vector<std::int64_t> build_ids;  // particle id per slot at the last build
@@ -177,8 +179,10 @@ class DemEngine {
   std::size_t pair_contacts() const;
   std::size_t wall_contacts() const;
   double kinetic_energy() const;  // translational + rotational [J]
-  // Mean |net force| on free particles over mean |contact force| [-].
-  double unbalanced_force_ratio() const;
+  // Mean |net force| on free particles over mean |contact force| [-]. With
+  // buoyant_density > 0 each particle's weight is reduced by that of the
+  // fluid it displaces (Archimedes), for a specimen that settled in water.
+  double unbalanced_force_ratio(double buoyant_density = 0) const;
 
  private:
   void rebuild();
@@ -191,6 +195,7 @@ class DemEngine {
   void forces_and_motion();
   template <bool kDashpot, bool kDefer>
   void pair_kernel(std::size_t lo, std::size_t hi, std::vector<DeferredForce>* deferred);
+  void hand_over_plate_spring(std::size_t e, const Vec3& x);
   void wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force, std::size_t* wall_contacts, double* wall_normal,
                    double* wall_stiff);
   void sum_wall_forces();
@@ -208,6 +213,7 @@ class DemEngine {
   // Wall candidate list: (particle, wall) entries and their history.
   std::vector<std::uint32_t> wl_i_;
   std::vector<std::uint16_t> wl_w_;
+  std::vector<std::uint8_t> wl_f_;  // feature of the wall; a plate's five rows are consecutive
   std::vector<Vec3> wft_;
   std::vector<std::uint8_t> wstate_;
   // State at the last list build.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "dem/contact_law.hpp"
@@ -39,7 +40,7 @@ void DemEngine::for_each_contact(const std::function<void(const ContactView&)>& 
   for (std::size_t e = 0; e < wl_i_.size(); ++e) {
     const std::uint32_t i = wl_i_[e];
     const Wall& w = walls[wl_w_[e]];
-    const WallPoint p = wall_closest(w, particles.x[i]);
+    const WallPoint p = wall_feature(w, particles.x[i], wl_f_[e]);
     const ContactParams& cp = table_(particles.mat[i], w.material);
     const double delta = particles.r[i] - p.dist;
     if (!(delta > 0) && !(wstate_[e] & kBonded)) continue;  // e.g. a grain over a plate's hole
@@ -66,12 +67,13 @@ double DemEngine::kinetic_energy() const {
   return e;
 }
 
-double DemEngine::unbalanced_force_ratio() const {
+double DemEngine::unbalanced_force_ratio(double buoyant_density) const {
   double sum_net = 0, sum_contact = 0;
   std::size_t nfree = 0, ncontact = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
     if (particles.inv_m[i] == 0) continue;
-    sum_net += norm(particles.f[i] + particles.f_ext[i] + particles.m[i] * settings.gravity);
+    const double r = particles.r[i], buoyancy = buoyant_density * (4.0 / 3.0) * std::numbers::pi * r * r * r;
+    sum_net += norm(particles.f[i] + particles.f_ext[i] + (particles.m[i] - buoyancy) * settings.gravity);
     ++nfree;
   }
   for_each_contact([&](const ContactView& c) {

@@ -68,6 +68,44 @@ void DemEngine::pair_kernel(std::size_t lo, std::size_t hi, std::vector<Deferred
   }
 }
 
+// A grain rolling or sliding across a hole's rim passes from the plate's
+// face to the hole's nearest edge (or back) at the same overlap: the
+// tangential spring goes with it, as it would on a rounded rim, instead of
+// being lost at the change of feature. Rows e..e+4 are one (particle, plate).
+void DemEngine::hand_over_plate_spring(std::size_t e, const Vec3& x) {
+  const Wall& wall = walls[wl_w_[e]];
+  if (wall_over_hole(wall, x)) {
+    if (!wstate_[e]) return;
+    std::size_t best = 0;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < kPlateFeatures; ++k) {
+      const double d = wall_feature(wall, x, static_cast<int>(k)).dist;
+      if (d < nearest) {
+        nearest = d;
+        best = k;
+      }
+    }
+    if (best && !wstate_[e + best]) {
+      wft_[e + best] = wft_[e];
+      wstate_[e + best] = wstate_[e];
+    }
+    wft_[e] = Vec3{};
+    wstate_[e] = 0;
+  } else if (!wstate_[e]) {
+    std::size_t best = 0;
+    double largest = -1;
+    for (std::size_t k = 1; k < kPlateFeatures; ++k)
+      if (wstate_[e + k] && norm2(wft_[e + k]) > largest) {
+        largest = norm2(wft_[e + k]);
+        best = k;
+      }
+    if (best) {
+      wft_[e] = wft_[e + best];
+      wstate_[e] = wstate_[e + best];
+    }
+  }
+}
+
 void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force,
                             std::size_t* wall_count, double* wall_normal, double* wall_stiff) {
   const double dt = settings.dt;
@@ -83,7 +121,8 @@ void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force,
       p.n = -pl->normal;
       p.vel = wall.velocity;
     } else {
-      p = wall_closest(wall, particles.x[i]);
+      if (wl_f_[e] == 0 && wall_features(wall) > 1) hand_over_plate_spring(e, particles.x[i]);
+      p = wall_feature(wall, particles.x[i], wl_f_[e]);
     }
     if (p.dist >= ri) {  // no contact (walls carry no bonds)
       if (wstate_[e]) {

@@ -19,6 +19,9 @@ namespace dfmdem {
 
 namespace {
 
+// History key of a wall contact: wall index and feature.
+constexpr std::int64_t kFeatureKeys = 8;
+
 // Touching contacts of one list, regrouped per build-time slot of their first particle.
 struct History {
   std::vector<std::uint32_t> start;
@@ -64,7 +67,7 @@ void DemEngine::rebuild() {
     for (std::size_t a = 0; a < nold; ++a) {
       for (; e < wl_i_.size() && wl_i_[e] == a; ++e)
         if (wstate_[e]) {
-          wh.other.push_back(wl_w_[e]);
+          wh.other.push_back(kFeatureKeys * wl_w_[e] + wl_f_[e]);
           wh.ft.push_back(wft_[e]);
           wh.state.push_back(wstate_[e]);
         }
@@ -106,6 +109,7 @@ void DemEngine::rebuild() {
   // 4. New wall list.
   wl_i_.clear();
   wl_w_.clear();
+  wl_f_.clear();
   std::vector<Vec3> wft;
   std::vector<std::uint8_t> wst;
   for (std::size_t i = 0; i < n; ++i) {
@@ -113,13 +117,19 @@ void DemEngine::rebuild() {
     for (std::size_t w = 0; w < walls.size(); ++w) {
       const WallPoint p = wall_closest(walls[w], particles.x[i]);
       if (p.dist < particles.r[i] + settings.skin) {
-        wl_i_.push_back(static_cast<std::uint32_t>(i));
-        wl_w_.push_back(static_cast<std::uint16_t>(w));
-        Vec3 f;
-        std::uint8_t s = 0;
-        if (ai >= 0) wh.find(ai, static_cast<std::int64_t>(w), f, s);
-        wft.push_back(f);
-        wst.push_back(s);
+        // Every feature: the centre may pass between a plate's solid part
+        // and a hole before the next build.
+        const int nf = wall_features(walls[w]);
+        for (int f = 0; f < nf; ++f) {
+          wl_i_.push_back(static_cast<std::uint32_t>(i));
+          wl_w_.push_back(static_cast<std::uint16_t>(w));
+          wl_f_.push_back(static_cast<std::uint8_t>(f));
+          Vec3 ft;
+          std::uint8_t s = 0;
+          if (ai >= 0) wh.find(ai, kFeatureKeys * static_cast<std::int64_t>(w) + f, ft, s);
+          wft.push_back(ft);
+          wst.push_back(s);
+        }
       }
     }
   }
@@ -151,7 +161,7 @@ std::vector<ContactHistory> DemEngine::wall_history() const {
   std::vector<ContactHistory> out;
   if (pairs_.start.size() != build_ids_.size() + 1) return out;
   for (std::size_t e = 0; e < wl_i_.size(); ++e)
-    if (wstate_[e]) out.push_back({build_ids_[wl_i_[e]], wl_w_[e], wft_[e], wstate_[e]});
+    if (wstate_[e]) out.push_back({build_ids_[wl_i_[e]], wl_w_[e], wft_[e], wstate_[e], wl_f_[e]});
   return out;
 }
 
@@ -166,6 +176,7 @@ DemRestartState DemEngine::restart_state() const {
   s.state = state_;
   s.wall_i = wl_i_;
   s.wall_w = wl_w_;
+  s.wall_f = wl_f_;
   s.wall_ft = wft_;
   s.wall_state = wstate_;
   s.build_ids = build_ids_;
@@ -203,13 +214,21 @@ void DemEngine::restore(DemRestartState s) {
   if (s.ft.size() != pl.j.size() || s.state.size() != pl.j.size())
     bad("pair history and pair list differ in length");
   const std::size_t nw = s.wall_i.size();
-  if (s.wall_w.size() != nw || s.wall_ft.size() != nw || s.wall_state.size() != nw)
+  if (s.wall_w.size() != nw || s.wall_f.size() != nw || s.wall_ft.size() != nw || s.wall_state.size() != nw)
     bad("wall list arrays of unequal length");
   for (std::size_t e = 0; e < nw; ++e) {
     if (s.wall_i[e] >= nb || (e > 0 && s.wall_i[e] < s.wall_i[e - 1]))
       bad("wall list not sorted by build-time slot");
     if (s.wall_w[e] >= s.walls_build.size())
       bad(fmt::format("wall list names wall {} of {}", s.wall_w[e], s.walls_build.size()));
+    // A wall's features are consecutive rows 0, 1, ... of one particle.
+    const int nf = wall_features(s.walls_build[s.wall_w[e]]);
+    const bool first = e == 0 || s.wall_i[e - 1] != s.wall_i[e] || s.wall_w[e - 1] != s.wall_w[e];
+    if (s.wall_f[e] >= nf || s.wall_f[e] != (first ? 0 : s.wall_f[e - 1] + 1))
+      bad(fmt::format("wall list entry {} has feature {} of wall {} out of order", e, s.wall_f[e], s.wall_w[e]));
+    if (s.wall_f[e] == 0 && (e + static_cast<std::size_t>(nf) > nw || s.wall_i[e + nf - 1] != s.wall_i[e] ||
+                             s.wall_w[e + nf - 1] != s.wall_w[e]))
+      bad(fmt::format("wall list entry {} lacks features of wall {}", e, s.wall_w[e]));
   }
   if (s.walls_build.size() == walls.size())  // else step() rebuilds first
     for (std::size_t k = 0; k < walls.size(); ++k)
@@ -226,6 +245,7 @@ void DemEngine::restore(DemRestartState s) {
   state_ = std::move(s.state);
   wl_i_ = std::move(s.wall_i);
   wl_w_ = std::move(s.wall_w);
+  wl_f_ = std::move(s.wall_f);
   wft_ = std::move(s.wall_ft);
   wstate_ = std::move(s.wall_state);
   build_ids_ = std::move(s.build_ids);

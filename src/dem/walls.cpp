@@ -1,6 +1,7 @@
 #include "dem/walls.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace dfmdem {
@@ -19,25 +20,54 @@ WallPoint closest(const CylinderGeom& g, const Vec3& x) {
   return {g.radius - rho, radial / rho, {}};
 }
 
-WallPoint closest(const PlateGeom& g, const Vec3& x) {
+// In-plane offsets of x from the centre of the nearest hole, and its height.
+struct PlateLocal {
+  double h, du, dv;
+  bool over_hole;
+};
+
+PlateLocal plate_local(const PlateGeom& g, const Vec3& x) {
   const Vec3 d = x - g.point;
-  const double h = dot(d, g.normal);
   const double u = dot(d, g.e1), v = dot(d, g.e2);
   const double du = u - std::round(u / g.pitch) * g.pitch;
   const double dv = v - std::round(v / g.pitch) * g.pitch;
   const double half = 0.5 * g.hole;
-  Vec3 offset = h * g.normal;  // from the closest solid point to the centre
-  if (std::abs(du) < half && std::abs(dv) < half) {
-    // Over a hole: the closest solid point lies on the nearest hole edge.
-    const double mu = half - std::abs(du), mv = half - std::abs(dv);
-    if (mu <= mv)
-      offset -= std::copysign(mu, du) * g.e1;
-    else
-      offset -= std::copysign(mv, dv) * g.e2;
-  }
+  return {dot(d, g.normal), du, dv, std::abs(du) < half && std::abs(dv) < half};
+}
+
+WallPoint from_offset(const Vec3& offset, const Vec3& normal) {  // offset: closest solid point -> centre
   const double dist = norm(offset);
-  if (dist == 0.0) return {0.0, -g.normal, {}};
+  if (dist == 0.0) return {0.0, -normal, {}};
   return {dist, -offset / dist, {}};
+}
+
+constexpr WallPoint kNoFeature{std::numeric_limits<double>::infinity(), {0, 0, -1}, {}};
+
+WallPoint plate_feature(const PlateGeom& g, const Vec3& x, int f) {
+  const PlateLocal l = plate_local(g, x);
+  const double half = 0.5 * g.hole;
+  const Vec3 face = l.h * g.normal;
+  if (f == 0) return l.over_hole ? kNoFeature : from_offset(face, g.normal);
+  if (!l.over_hole) return kNoFeature;
+  // The edge's point nearest the centre: the foot of the perpendicular,
+  // inside the edge since the centre is over the (convex) hole.
+  switch (f) {
+    case 1: return from_offset(face + (l.du - half) * g.e1, g.normal);
+    case 2: return from_offset(face + (l.du + half) * g.e1, g.normal);
+    case 3: return from_offset(face + (l.dv - half) * g.e2, g.normal);
+    case 4: return from_offset(face + (l.dv + half) * g.e2, g.normal);
+    default: return kNoFeature;
+  }
+}
+
+WallPoint closest(const PlateGeom& g, const Vec3& x) {
+  const PlateLocal l = plate_local(g, x);
+  if (!l.over_hole) return plate_feature(g, x, 0);
+  // Over a hole: the nearest edge.
+  const double half = 0.5 * g.hole;
+  const double mu = half - std::abs(l.du), mv = half - std::abs(l.dv);
+  if (mu <= mv) return plate_feature(g, x, l.du >= 0 ? 1 : 2);
+  return plate_feature(g, x, l.dv >= 0 ? 3 : 4);
 }
 
 }  // namespace
@@ -48,6 +78,21 @@ WallPoint wall_closest(const Wall& w, const Vec3& x) {
   if (w.radial_velocity != 0.0 && std::holds_alternative<CylinderGeom>(w.geom))
     p.vel += w.radial_velocity * p.n;
   return p;
+}
+
+int wall_features(const Wall& w) { return std::holds_alternative<PlateGeom>(w.geom) ? kPlateFeatures : 1; }
+
+WallPoint wall_feature(const Wall& w, const Vec3& x, int feature) {
+  const auto* pl = std::get_if<PlateGeom>(&w.geom);
+  if (!pl) return feature == 0 ? wall_closest(w, x) : kNoFeature;
+  WallPoint p = plate_feature(*pl, x, feature);
+  p.vel = w.velocity;
+  return p;
+}
+
+bool wall_over_hole(const Wall& w, const Vec3& x) {
+  const auto* pl = std::get_if<PlateGeom>(&w.geom);
+  return pl && plate_local(*pl, x).over_hole;
 }
 
 void advance_wall(Wall& w, double dt) {

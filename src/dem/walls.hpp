@@ -57,6 +57,21 @@ struct WallPoint {
 };
 WallPoint wall_closest(const Wall& w, const Vec3& x);
 
+// Contact features. A sphere can touch one wall at several points at once: a
+// sphere over a plate's hole rests on up to four of its edges (a coarse grain
+// on all four; a fine wedged into a hole corner on two). Each feature is its
+// own contact, with its own tangential spring. Planes and cylinders have one
+// feature (their closest point); a plate has kPlateFeatures: 0 its face,
+// which applies while the centre is over the solid part, and 1-4 the edges
+// (+e1, -e1, +e2, -e2) of the hole the centre is over, which apply while it
+// is over that hole. Where a feature does not apply its distance is +inf.
+// wall_closest is the nearest feature.
+inline constexpr int kPlateFeatures = 5;
+int wall_features(const Wall& w);
+WallPoint wall_feature(const Wall& w, const Vec3& x, int feature);
+// Over a hole of the plate (the plate features 1-4 apply), false for other walls.
+bool wall_over_hole(const Wall& w, const Vec3& x);
+
 // Moves the wall by its velocities over dt [s].
 void advance_wall(Wall& w, double dt);
 // Displacement magnitude between two states of the same wall [m] (for neighbour-list skins).

@@ -16,7 +16,7 @@ namespace {
 // Version of the "dem" section's layout, stored in its first sub-section
 // "dem.format". 1 (no "dem.format"): contact history keyed by ids, lists
 // rebuilt on load. 2: the neighbour lists exactly as they were.
-constexpr std::uint32_t kDemFormat = 3;  // 3: walls carry their normal force (servo walls)
+constexpr std::uint32_t kDemFormat = 4;  // 3: walls carry their normal force (servo walls); 4: wall contact features
 
 const char* geom_name(std::size_t index) {
   static const char* kNames[] = {"plane", "cylinder", "plate"};
@@ -161,6 +161,7 @@ void fields(Ar& ar, S& st) {
   ar.vec(st.state);
   ar.vec(st.wall_i);
   ar.vec(st.wall_w);
+  ar.vec(st.wall_f);
   ar.vec(st.wall_ft);
   ar.vec(st.wall_state);
   ar.vec(st.build_ids);

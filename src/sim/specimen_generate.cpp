@@ -390,6 +390,7 @@ void Generator::settle_at_rest() {
   // the stiffest pair it brings.
   prepare_generation(sp_.damping);
   const double rho_f = specimen_fluid_density(sc_);
+  st_.balance_fluid_density = rho_f;
   const Vec3 g = e_.settings.gravity;
   P.external_forces_active = rho_f > 0;
   e_.invalidate_neighbors();
@@ -565,10 +566,16 @@ void Generator::consolidate() {
   if (!has_top)
     for (const Wall& w : sc_.container.walls(mats_.wall))
       if (w.name == "zmax") e_.walls.push_back(w);
+  // On the run's base: the outlet plate, where the rest stage has not put it
+  // already (a specimen consolidated on the flat base and then put on a
+  // 64 %-open plate lost its support at t = 0: the embedded default at
+  // 100 kPa fell to 25 % of p' within 20 us).
+  if (sc_.plate.enabled && !plate_material_) plate_material_ = install_outlet_plate(sc_, e_.walls, e_.materials);
   // The materials as the relaxation or the rest stage left them (with the
-  // generation's dashpots and, after the rest stage, the plate's material).
+  // generation's dashpots and the plate's material).
   prepare_generation(sp_.damping);
   const double rho_f = specimen_fluid_density(sc_);
+  st_.balance_fluid_density = rho_f;
   const Vec3 g = e_.settings.gravity;
   for (std::size_t i = 0; i < P.size(); ++i) P.f_ext[i] = (-rho_f * kVolumeFactor * P.r[i] * P.r[i] * P.r[i]) * g;
   P.external_forces_active = rho_f > 0;
@@ -648,8 +655,12 @@ void Generator::finish_engine() {
   if (e_.settings.skin <= 0) e_.settings.skin = skin;
   if (!sp_.gravity) e_.settings.gravity = {0, 0, 0};
   e_.prepare();
-  // After the rest stage the contact forces are gravity-level: its own limit applies (see settle_at_rest).
-  st_.equilibrium = e_.unbalanced_force_ratio() < (sp_.rest && st_.method == "grow" ? sp_.rest_ufr : sp_.ufr_limit);
+  // After the rest stage the contact forces are gravity-level: its own limit
+  // applies (see settle_at_rest), and the balance is the one it reached, with
+  // buoyancy (without it every grain of a submerged specimen lacks rho_f /
+  // rho_s of its weight: the embedded default read 0.126 for 0.09).
+  const bool rested = sp_.rest && st_.method == "grow";
+  st_.equilibrium = e_.unbalanced_force_ratio(st_.balance_fluid_density) < (rested ? sp_.rest_ufr : sp_.ufr_limit);
 }
 
 Specimen Generator::result() {

@@ -65,6 +65,7 @@ struct GenerationStats {
   std::size_t rest_dropped = 0;       // grains the landing moved down
   std::size_t rest_held = 0;          // fines the landing held within their pore, unsupported
   std::size_t rest_relanded = 0;      // landings of fines the dynamics shook loose
+  double balance_fluid_density = 0;   // the rest stage or consolidation balanced the specimen with buoyancy in this fluid [kg/m3]
   double rest_load_ratio = 0;         // share of the buoyant weight the walls carried at the end [-]
   double rest_radius_shrink = 0;      // largest relative radius reduction that released the growth overlaps [-]
   double rest_porosity_change = 0;    // porosity increase it made [-]

@@ -129,12 +129,13 @@ LandingResult land_grains(ParticleStore& P, const std::vector<Wall>& walls, cons
           worst = std::max(worst, want - dist);
           q += (dist > 0 ? d / dist : Vec3{0, 0, 1}) * (want - dist);
         });
-        for (const Wall& w : walls) {
-          const WallPoint wp = wall_closest(w, q);
-          if (wp.dist >= r + gap) continue;
-          worst = std::max(worst, r + gap - wp.dist);
-          q -= wp.n * (r + gap - wp.dist);
-        }
+        for (const Wall& w : walls)
+          for (int f = 0; f < wall_features(w); ++f) {
+            const WallPoint wp = wall_feature(w, q, f);
+            if (wp.dist >= r + gap) continue;
+            worst = std::max(worst, r + gap - wp.dist);
+            q -= wp.n * (r + gap - wp.dist);
+          }
         if (worst < accept) break;
       }
       return worst;
@@ -147,10 +148,11 @@ LandingResult land_grains(ParticleStore& P, const std::vector<Wall>& walls, cons
         const double dist = norm(d);
         if (dist < r + P.r[j] + gap + tol && dist > 0) normals.push_back(d / dist);
       });
-      for (const Wall& w : walls) {
-        const WallPoint wp = wall_closest(w, q);
-        if (wp.dist < r + gap + tol) normals.push_back(-1.0 * wp.n);
-      }
+      for (const Wall& w : walls)
+        for (int f = 0; f < wall_features(w); ++f) {  // a grain over a plate's hole rests on its edges
+          const WallPoint wp = wall_feature(w, q, f);
+          if (wp.dist < r + gap + tol) normals.push_back(-1.0 * wp.n);
+        }
       return weight_carried(normals);
     };
     Vec3 p = start;

@@ -123,7 +123,8 @@ SpecimenReport write_specimen(const std::string& dir, const SpecimenScenario& sc
     r.material = P.mat[i];
     recs.push_back(r);
   }
-  const SpecimenReport rep = measure_specimen(s.engine, sc.container, sc.specimen.layers, specimen_fluid_density(sc));
+  const SpecimenReport rep = measure_specimen(s.engine, sc.container, sc.specimen.layers, specimen_fluid_density(sc),
+                                              s.stats.balance_fluid_density);
   write_packing(dir + "/specimen.txt", recs,
                 fmt::format("dfmdem {} specimen of {} (seed {}, method {}); material = grading class index",
                             kVersion, sc.file, sc.simulation.seed, s.stats.method));

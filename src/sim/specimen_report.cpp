@@ -24,7 +24,8 @@ OverlapStats overlap_stats(const DemEngine& e, int kind) {
   return s;
 }
 
-SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int layers, double fluid_density) {
+SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int layers, double fluid_density,
+                                double balance_density) {
   SpecimenReport r;
   const auto& P = e.particles;
   const double H = c.hi().z - c.lo().z, z0 = c.lo().z;
@@ -126,7 +127,7 @@ SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int 
     r.profile_vertical.push_back(v_slice > 0 ? szz[k] / v_slice : 0.0);
     r.profile_lateral.push_back(v_slice > 0 ? sh[k] / v_slice : 0.0);
   }
-  r.unbalanced_force_ratio = e.unbalanced_force_ratio();
+  r.unbalanced_force_ratio = e.unbalanced_force_ratio(balance_density);
   r.kinetic_energy = e.kinetic_energy();
   return r;
 }

@@ -54,6 +54,9 @@ struct SpecimenReport {
 // engine's (call with the true densities in place).
 // fluid_density: the specimen is submerged in that fluid (geostatic stress
 // from the buoyant weight) [kg/m^3]; 0: dry.
-SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int layers, double fluid_density = 0);
+// fluid_density: the weights above are buoyant; balance_density: the
+// unbalanced force ratio with buoyancy (a specimen that settled in water).
+SpecimenReport measure_specimen(const DemEngine& e, const ContainerSpec& c, int layers, double fluid_density = 0,
+                                double balance_density = 0);
 
 }  // namespace dfmdem
