@@ -27,7 +27,7 @@ def s2(fc, porosity, tag):
 # S2 - box suffusion (thesis ch. III, SPEC §12): fines {fc} % of the mass.
 # Thesis counts (fines 5 %): 554 coarse, 5195 fines. E = 1e9 Pa, nu = 0.2 (the
 # springs below are the thesis' explicit values).
-# Flow: fluid dt = 1e-5 s (100 DEM steps); mu_f = 1e-3 Pa s; inlet top 10 kPa,
+# Flow: fluid dt = 1e-5 s (200 DEM steps); mu_f = 1e-3 Pa s; inlet top 10 kPa,
 # outlet bottom 0; the bottom passes water but retains particles (a plain base,
 # no [plate]: the thesis tracks fines between zones, not out of the box);
 # duration 0.05 s; five zones I-V by height, zone I at the top (inlet).
@@ -78,7 +78,11 @@ rest = true   # settle under gravity and buoyancy on the run's base before the r
 wall_material = "coarse"   # walls with the particles' properties
 
 [dem]
-dt = "1e-7 s"
+# Half the thesis' 1e-7 s: with the dashpots below 1e-7 s is 0.49 of the
+# one-contact stability limit, and a grain with many contacts is unstable
+# there (the embedded default under 100 kPa blew up within 5 us; docs/theory/dem.md
+# "Integration and time step").
+dt = "5e-8 s"
 # Contact dashpots of damping ratio 0.45 (restitution 0.2) in place of the thesis'
 # 1 % global damping (SPEC §3.5), which held grains in water at half their settling
 # speed; immersed grains rebound little (docs/theory/dem.md "Damping").

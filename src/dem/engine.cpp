@@ -100,6 +100,14 @@ TimeStepLimit DemEngine::time_step_limit() const {
   return best;
 }
 
+std::string time_step_warning(double dt, const TimeStepLimit& lim) {
+  if (!(dt > kTimeStepWarnShare * lim.dt_crit)) return {};
+  return fmt::format("warning: dt = {:.3g} s is {:.2f} of the one-contact stability limit {:.3g} s ({}); grains "
+                     "with many contacts (a dense or confined specimen) can go unstable above about {:.1f} of it: "
+                     "consider dt <= {:.3g} s (docs/theory/dem.md \"Integration and time step\")",
+                     dt, dt / lim.dt_crit, lim.dt_crit, lim.pair, kTimeStepWarnShare, kTimeStepWarnShare * lim.dt_crit);
+}
+
 void DemEngine::refresh_time_step() {
   const TimeStepLimit lim = time_step_limit();
   if (settings.dt <= 0) {

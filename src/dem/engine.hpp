@@ -56,6 +56,16 @@ struct TimeStepLimit {
   std::string pair;
 };
 
+// dt_crit is the limit of one grain on one contact. Grains whose neighbours
+// move against them have stiffer modes: a chain goes unstable at 0.43
+// dt_crit with restitution 0.2 (TimeStep.ChainIsUnstableBelowTheOneContactLimit),
+// a 3-D packing lower; the embedded default at 0.49 dt_crit blew up within 5 us under
+// 100 kPa (docs/theory/dem.md "Integration and time step"). Above this
+// share a run warns.
+inline constexpr double kTimeStepWarnShare = 0.3;
+// The warning line (empty below kTimeStepWarnShare).
+std::string time_step_warning(double dt, const TimeStepLimit& lim);
+
 // One touching contact, as seen by analysis code (forces as stored after the
 // last step; geometry at the current positions).
 struct ContactView {

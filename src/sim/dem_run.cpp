@@ -177,6 +177,8 @@ void DemRun::begin() {
   fmt::print("{}: {} particles ({} coarse, {} fine), dt = {:.3g} s (limit {:.3g} s, {}), {} threads -> {}\n",
              spec_.sim.name, e_.particles.size(), e_.particles.size() - placed_fine_, placed_fine_, e_.settings.dt,
              e_.time_step_limit().dt_crit, e_.time_step_limit().pair, e_.settings.threads, out_dir_);
+  if (const std::string w = time_step_warning(e_.settings.dt, e_.time_step_limit()); !w.empty())
+    fmt::print("{}: {}\n", spec_.sim.name, w);
   const double dt = e_.settings.dt;
   steps_total_ = static_cast<std::uint64_t>(std::llround(run.duration / dt));
   every_monitor_ = std::max<std::uint64_t>(1, std::llround(run.monitor_interval / dt));

@@ -330,6 +330,7 @@ void SuffusionRun::begin() {
              s.simulation.name, e.particles.size(), origin_.count_coarse, origin_.count_fine, dt,
              e.time_step_limit().dt_crit, e.time_step_limit().pair, co.fluid_every, co.fluid_every * dt,
              co.remesh_every, e.settings.threads, steps_total_, out_dir_);
+  if (const std::string w = time_step_warning(dt, e.time_step_limit()); !w.empty()) fmt::print("{}: {}\n", s.simulation.name, w);
   std::fflush(stdout);
   progress_ = std::make_unique<Progress>(s.simulation.name, run.duration);
   if (restarting) t0_ = Clock::now();

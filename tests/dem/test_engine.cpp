@@ -163,6 +163,41 @@ TEST(TimeStep, LimitIsPerClassPairAndNamesIt) {
   EXPECT_NEAR(e.settings.dt, 0.1 * lim.dt_crit, 1e-20);
 }
 
+// dt_crit = 2 sqrt(m / k) (sqrt(1 + zeta^2) - zeta) is the limit of one
+// grain on one contact. A chain of equal grains pressed between two walls
+// has its highest mode (neighbours in antiphase) at 2 sqrt(k / m), twice a
+// grain's on one contact, and in that mode two dashpots act on twice the
+// relative speed, so its damping ratio is sqrt(2) zeta: central differences
+// are unstable above 0.5 x (sqrt(1 + 2 zeta^2) - sqrt(2) zeta) /
+// (sqrt(1 + zeta^2) - zeta) = 0.43 dt_crit at restitution 0.2 (zeta
+// 0.456). The zigzag mode grows at 0.48 dt_crit and decays at 0.38.
+double chain_energy_gain(double share) {
+  DemEngine e;
+  e.materials = {test::material(4.5e8, 8e7, 0.5, 0.2)};
+  e.settings.gravity = {0, 0, 0};
+  const double r = 0.8e-3, overlap = 1e-9;
+  const int n = 12;
+  for (int k = 0; k < n; ++k) e.particles.add({r + k * (2 * r - overlap), 0, 0}, r, 2650, 0);
+  e.walls = {make_plane("xmin", {overlap / 2, 0, 0}, {1, 0, 0}, 0),
+             make_plane("xmax", {(n - 1) * (2 * r - overlap) + 2 * r - overlap / 2, 0, 0}, {-1, 0, 0}, 0)};
+  e.settings.dt = 1e-9;
+  e.prepare();
+  e.settings.dt = share * e.time_step_limit().dt_crit;
+  e.refresh_time_step();
+  for (int k = 0; k < n; ++k) e.particles.v[k] = {k % 2 ? 1e-6 : -1e-6, 0, 0};
+  const double ke0 = e.kinetic_energy();
+  for (int s = 0; s < 400; ++s) e.step();
+  return e.kinetic_energy() / ke0;
+}
+
+TEST(TimeStep, ChainIsUnstableBelowTheOneContactLimit) {
+  EXPECT_GT(chain_energy_gain(0.48), 1e3);
+  EXPECT_LT(chain_energy_gain(0.38), 1.0);
+  EXPECT_TRUE(time_step_warning(0.25e-7, {1e-7, "a - b"}).empty());
+  EXPECT_NE(time_step_warning(0.49e-7, {1e-7, "a - b"}).find("0.49 of the one-contact stability limit"),
+            std::string::npos);
+}
+
 TEST(Stiffness, FromModulusLiuPollardShi) {
   const Stiffness s = stiffness_from_modulus(5e9, 0.1, 4.5e-3);
   EXPECT_NEAR(s.kn, std::sqrt(2.0) * 5e9 * 4.5e-3 / (4 * 0.8), 1e-6 * s.kn);

@@ -100,7 +100,7 @@ void read_variants(Accepted& a, const fs::path& dir) {
   both(replaced(replaced(replaced(base, "shape = \"box\"\nsize = [\"6 mm\", \"6 mm\", \"12 mm\"]",
                                   "shape = \"cylinder\"\ndiameter = \"8 mm\"\nheight = \"12 mm\""),
                          "kn = 4.5e8\nkt = 8.0e7", "young = \"1 GPa\"\npoisson = 0.1"),
-                "porosity = 0.44", "porosity = \"densest\""));
+                "porosity = 0.425", "porosity = \"densest\""));
   // A grading table with its cut and materials; a loaded packing.
   std::ofstream(dir / "grading.csv")
       << "size_mm,percent_passing\n0.25,0\n0.35,10\n1.6,10\n1.8,100\n";
@@ -109,10 +109,10 @@ void read_variants(Accepted& a, const fs::path& dir) {
                       "table = \"grading.csv\"\ncut = \"1 mm\"\ncoarse_material = \"coarse\"\n"
                       "fine_material = \"fine\"\n\n" +
                       base.substr(classes_end);
-  both(replaced(table, "method = \"grow\"\nporosity = 0.44",
+  both(replaced(table, "method = \"grow\"\nporosity = 0.425",
                 "method = \"file\"\npacking = \"packing.txt\"\nrelax = false"));
-  both(replaced(table, "method = \"grow\"\nporosity = 0.44",
-                "method = \"file\"\nporosity = 0.44\npacking = \"packing.txt\""));
+  both(replaced(table, "method = \"grow\"\nporosity = 0.425",
+                "method = \"file\"\nporosity = 0.425\npacking = \"packing.txt\""));
   // Servo walls consolidating the specimen ([confinement], issue 15).
   both(base + "\n[confinement]\nstress = \"50 kPa\"\nmode = \"k0\"\ntolerance = 0.01\nhold = \"0.5 ms\"\n"
               "max_speed = \"0.01 m/s\"\nmax_strain_rate = 0.2\nalpha = 0.4\nmax_steps = 100000\n");
@@ -126,7 +126,7 @@ void read_variants(Accepted& a, const fs::path& dir) {
          name);
   // The fluid step as a time; dp instead of the gradient; each schedule; a region.
   a.read(keys::Suffusion,
-         replaced(replaced(base, "steps_per_update = 100", "dt = \"1e-5 s\""), "gradient = 5.0",
+         replaced(replaced(base, "steps_per_update = 200", "dt = \"1e-5 s\""), "gradient = 5.0",
                   "dp = \"1 kPa\""),
          name);
   for (const std::vector<std::string>& o :

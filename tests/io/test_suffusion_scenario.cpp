@@ -33,7 +33,7 @@ void expect_error(const std::vector<std::string>& overrides, const std::string& 
 
 TEST(SuffusionScenario, TheDefaultReadsAsDocumented) {
   const SuffusionScenario s = read_with({});
-  EXPECT_EQ(s.fluid.steps_per_update, 100);
+  EXPECT_EQ(s.fluid.steps_per_update, 200);
   EXPECT_EQ(s.fluid.remesh_every, 1);
   EXPECT_EQ(s.fluid.drag, "resistance");  // the dfmdem model: one momentum exchange
   EXPECT_TRUE(s.fluid.fines_pressure_force);
@@ -49,12 +49,12 @@ TEST(SuffusionScenario, TheDefaultReadsAsDocumented) {
 }
 
 TEST(SuffusionScenario, FluidStepAndPressureDropConvert) {
-  // The fluid step as a time instead of a step count (the DEM step is 1e-7 s).
+  // The fluid step as a time instead of a step count (the DEM step is 5e-8 s).
   std::string text = default_scenario_toml();
-  text.replace(text.find("steps_per_update = 100"), 22, "dt = \"2e-5 s\"");
+  text.replace(text.find("steps_per_update = 200"), 22, "dt = \"2e-5 s\"");
   ScenarioReader r1 = ScenarioReader::from_string(text, "default.toml");
   SuffusionScenario s = read_suffusion_scenario(r1);
-  EXPECT_EQ(s.fluid.steps_per_update, 200);
+  EXPECT_EQ(s.fluid.steps_per_update, 400);
   // dp instead of the gradient: i = dp / (rho_f g L).
   text = default_scenario_toml();
   text.replace(text.find("gradient = 5.0"), 14, "dp = \"1 kPa\"");
@@ -97,7 +97,7 @@ TEST(SuffusionScenario, BadInputNamesTheKey) {
   expect_error({"fluid.dt=\"1e-5 s\""}, "not both");  // the default gives steps_per_update
   {
     std::string text = default_scenario_toml();
-    text.replace(text.find("steps_per_update = 100"), 22, "dt = \"1.5e-7 s\"");
+    text.replace(text.find("steps_per_update = 200"), 22, "dt = \"7.5e-8 s\"");
     ScenarioReader r = ScenarioReader::from_string(text, "default.toml");
     try {
       read_suffusion_scenario(r);
