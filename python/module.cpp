@@ -73,13 +73,15 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<Simulation>(m, "Simulation")
       .def(py::init([](const std::string& text, const std::string& source, const std::string& out_dir,
-                       const std::string& plot_script) {
+                       const std::string& plot_script, bool overwrite) {
              RunOptions opt;
              opt.plot_script = plot_script;
+             opt.overwrite = overwrite;
              py::gil_scoped_release release;
              return std::make_unique<Simulation>(text, source, out_dir, opt);
            }),
-           py::arg("text"), py::arg("source"), py::arg("out_dir"), py::arg("plot_script") = "")
+           py::arg("text"), py::arg("source"), py::arg("out_dir"), py::arg("plot_script") = "",
+           py::arg("overwrite") = false)
       .def("step", [](Simulation& s, std::uint64_t n) { py::gil_scoped_release r; s.step(n); }, py::arg("n") = 1)
       .def("run_until", [](Simulation& s, double t) { py::gil_scoped_release r; s.run_until(t); }, py::arg("t"))
       .def("run", [](Simulation& s) { py::gil_scoped_release r; s.run(); })

@@ -5,5 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 out="${1:-runs/demo}"
-./build/dfmdem run --out "$out"
+./build/dfmdem run --out "$out" --overwrite   # repeatable: clears its own earlier demo run
 echo "results in $(cd "$out" && pwd)"

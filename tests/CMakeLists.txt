@@ -72,7 +72,7 @@ dfmdem_layer_probe(scenario sim/dem_run.hpp refuses)
 # byte-compiled (paraview.simple itself need not be installed).
 set(VTK_RUN_DIR ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback_run)
 add_test(NAME vtk_readback.run
-  COMMAND $<TARGET_FILE:dfmdem_cli> run ${PROJECT_SOURCE_DIR}/tests/data/vtk-readback.toml --out ${VTK_RUN_DIR})
+  COMMAND $<TARGET_FILE:dfmdem_cli> run ${PROJECT_SOURCE_DIR}/tests/data/vtk-readback.toml --out ${VTK_RUN_DIR} --overwrite)
 set_tests_properties(vtk_readback.run PROPERTIES LABELS unit FIXTURES_SETUP vtk_readback_run)
 add_test(NAME vtk_readback.view_py_compiles
   COMMAND ${DFMDEM_PYTHON} -m py_compile ${VTK_RUN_DIR}/view.py)
@@ -91,7 +91,7 @@ else()
   # A coupled run: its fluid cells too (3 ms of the embedded default).
   set(SUFFUSION_VTK_DIR ${CMAKE_CURRENT_BINARY_DIR}/suffusion_readback_run)
   add_test(NAME suffusion_readback.run
-    COMMAND $<TARGET_FILE:dfmdem_cli> run --set "run.duration=\"3 ms\"" --set run.plots=false --out ${SUFFUSION_VTK_DIR})
+    COMMAND $<TARGET_FILE:dfmdem_cli> run --set "run.duration=\"3 ms\"" --set run.plots=false --out ${SUFFUSION_VTK_DIR} --overwrite)
   set_tests_properties(suffusion_readback.run PROPERTIES LABELS unit FIXTURES_SETUP suffusion_readback_run)
   add_test(NAME suffusion_readback.check
     COMMAND ${DFMDEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_vtk.py ${SUFFUSION_VTK_DIR}
@@ -120,12 +120,12 @@ set(EX ${PROJECT_SOURCE_DIR}/examples)
 set(EX_RUNS ${CMAKE_CURRENT_BINARY_DIR}/example_runs)
 add_test(NAME example.01_dem_settling
   COMMAND $<TARGET_FILE:dfmdem_cli> run ${EX}/01_dem_settling/scenario.toml --set "run.duration=\"2 ms\""
-    --set run.plots=false --out ${EX_RUNS}/01)
+    --set run.plots=false --out ${EX_RUNS}/01 --overwrite)
 add_test(NAME example.02_seepage_column
-  COMMAND $<TARGET_FILE:dfmdem_cli> run ${EX}/02_seepage_column/scenario.toml --out ${EX_RUNS}/02)
+  COMMAND $<TARGET_FILE:dfmdem_cli> run ${EX}/02_seepage_column/scenario.toml --out ${EX_RUNS}/02 --overwrite)
 add_test(NAME example.03_short_suffusion
   COMMAND $<TARGET_FILE:dfmdem_cli> run ${EX}/03_short_suffusion/scenario.toml --set "run.duration=\"3 ms\""
-    --set run.plots=false --out ${EX_RUNS}/03)
+    --set run.plots=false --out ${EX_RUNS}/03 --overwrite)
 set_tests_properties(example.03_short_suffusion PROPERTIES FIXTURES_SETUP example_03_run)
 add_test(NAME example.04_python_gradient
   COMMAND ${DFMDEM_PYTHON} ${EX}/04_python_gradient/run.py --duration "2.5 ms" --out ${EX_RUNS}/04)

@@ -195,10 +195,10 @@ int bench_fluid(const BenchFluidArgs& a) {
 
 }  // namespace
 
-int run_seepage_scenario(const std::string& scenario_path, const std::string& out_dir) {
+int run_seepage_scenario(const std::string& scenario_path, const std::string& out_dir, bool overwrite) {
   try {
     const std::string script = data_file("plot_seepage_profile.py");
-    return dfmdem::run_seepage_scenario(scenario_path, out_dir, script).plotted ? kExitOk : kExitRuntime;
+    return dfmdem::run_seepage_scenario(scenario_path, out_dir, script, overwrite).plotted ? kExitOk : kExitRuntime;
   } catch (const ScenarioError& e) {
     fmt::print(stderr, "dfmdem run: {}\n", e.what());
     return kExitBadInput;

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "sim/run_outputs.hpp"
 #include "sim/simulation.hpp"
+#include "sim/stop_signal.hpp"
 #include "scenario/run_scenario.hpp"
 #include "scenario/scenario_reader.hpp"
 
@@ -32,26 +33,41 @@ std::string scenario_kind(const std::string& path) {
 }
 
 
-int run_command(const std::string& scenario, const std::string& out, const std::string& restart,
+// The run directory a checkpoint belongs to: DIR of DIR/checkpoints/<file>.ckpt.
+std::string checkpoint_run_dir(const std::string& checkpoint) {
+  const std::filesystem::path p = std::filesystem::absolute(checkpoint).lexically_normal();
+  if (p.parent_path().filename() != "checkpoints")
+    throw ScenarioError(fmt::format("{} is not in a run's checkpoints/ folder: give the run directory with --out",
+                                    checkpoint));
+  return p.parent_path().parent_path().string();
+}
+
+int run_command(const std::string& scenario, std::string out, const std::string& restart, bool overwrite,
                 std::uint64_t stop_after, const std::vector<std::string>& overrides) {
   try {
     RunOptions so;
     so.plot_script = plot_script();
     so.stop_after_steps = stop_after;
+    so.overwrite = overwrite;
     if (!restart.empty()) {
       if (!scenario.empty())
         throw ScenarioError("--restart continues the scenario stored in the checkpoint; give no scenario file");
-      make_restart(restart, out, so)->run();
-      return kExitOk;
+      if (overwrite) throw ScenarioError("--restart continues a run; --overwrite would clear it: give one of them");
+      if (out.empty()) out = checkpoint_run_dir(restart);  // continue in the checkpoint's own run
+      install_stop_signals();
+      const RunOutcome o = make_restart(restart, out, so)->run();
+      return o.stop_signal ? 128 + o.stop_signal : kExitOk;
     }
+    if (out.empty()) out = "runs/default";
     const std::string kind = scenario_kind(scenario);
     const std::string source = scenario.empty() ? "<embedded default scenario>" : scenario;
     if (kind == "seepage") {
       if (!overrides.empty()) throw ScenarioError("--set is implemented for kind = \"suffusion\" and \"dem\" runs");
-      return run_seepage_scenario(scenario, out);
+      return run_seepage_scenario(scenario, out, overwrite);
     }
-    make_run(apply_overrides(scenario_text(scenario), source, overrides), source, out, so)->run();
-    return kExitOk;
+    install_stop_signals();
+    const RunOutcome o = make_run(apply_overrides(scenario_text(scenario), source, overrides), source, out, so)->run();
+    return o.stop_signal ? 128 + o.stop_signal : kExitOk;
   } catch (const ScenarioError& e) {
     fmt::print(stderr, "dfmdem run: {}\n", e.what());
     return kExitBadInput;
@@ -78,13 +94,17 @@ std::string scenario_text(const std::string& path) {
 
 void register_run(CLI::App& app, int* exit_code) {
   auto* sub = app.add_subcommand("run", "run a scenario (no file: the embedded default)");
-  static std::string scenario, out = "runs/default", restart;
+  static std::string scenario, out, restart;
+  static bool overwrite = false;
   static std::uint64_t stop_after = 0;
   static std::vector<std::string> overrides;
   sub->add_option("scenario", scenario, "scenario file (TOML); omitted: the embedded default");
-  sub->add_option("--out", out, "run directory (created; files in it are replaced)");
+  sub->add_option("--out", out,
+                  "run directory (default runs/default; with --restart the checkpoint's own); a new run refuses a "
+                  "non-empty one");
+  sub->add_flag("--overwrite", overwrite, "clear the run directory --out first (only one a dfmdem run made, or an empty one)");
   sub->add_option("--restart", restart,
-                  "continue from a checkpoint (DIR/checkpoints/*.ckpt) in the run directory --out")
+                  "continue from a checkpoint (DIR/checkpoints/*.ckpt) in its run directory (or --out)")
       ->check(CLI::ExistingFile);
   sub->add_option("--stop-after-steps", stop_after,
                   "testing aid: stop after N steps without the final outputs, as an interrupted run")
@@ -96,7 +116,7 @@ void register_run(CLI::App& app, int* exit_code) {
     fmt::print("{}", default_scenario_toml());
     std::exit(kExitOk);
   }, "print the embedded default scenario (a starting point for your own) and exit");
-  sub->callback([exit_code] { *exit_code = run_command(scenario, out, restart, stop_after, overrides); });
+  sub->callback([exit_code] { *exit_code = run_command(scenario, out, restart, overwrite, stop_after, overrides); });
 
   auto* plot = app.add_subcommand("plot", "(re)draw the PNG plots of a run directory");
   static std::string dir;

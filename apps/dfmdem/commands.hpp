@@ -31,6 +31,6 @@ std::string scenario_text(const std::string& path);
 
 // Runs a fluid-only scenario ([simulation] kind = "seepage", e.g. S1); called
 // by `dfmdem run`. Returns an exit code.                        // cmd_fluid.cpp
-int run_seepage_scenario(const std::string& scenario_path, const std::string& out_dir);
+int run_seepage_scenario(const std::string& scenario_path, const std::string& out_dir, bool overwrite);
 
 }  // namespace dfmdem::cli

@@ -21,7 +21,8 @@ parser.add_argument("--duration", default="10 ms", help='simulated time, e.g. "1
 parser.add_argument("--out", default=None, help="run directory (default: a new temporary one)")
 args = parser.parse_args()
 
-sim = dfmdem.Simulation(overrides={"run.duration": args.duration, "run.plots": False}, out=args.out)
+sim = dfmdem.Simulation(overrides={"run.duration": args.duration, "run.plots": False}, out=args.out,
+                       overwrite=True)  # repeatable: clears its own earlier run in --out
 last = {"q": None}
 
 

@@ -84,20 +84,22 @@ class Simulation(_core.Simulation):
     scenario: None (the embedded default, specimen included), a .toml path,
     TOML text or a dict of the same sections. overrides: a dict of
     "section.key": value, as the command line's --set. out: the run directory
-    (default: a new temporary directory); plots: write plots at finish().
+    (default: a new temporary directory; an existing one must be empty unless
+    overwrite=True, which clears a directory an earlier run made); plots:
+    write plots at finish().
     Building the specimen happens here and may take a while. `kind` says
     which run it is; a "dem" run has no fluid: fluid_cells() and gradient
     raise RuntimeError, eroded() is empty.
     """
 
-    def __init__(self, scenario=None, out=None, overrides=None, plots=False):
+    def __init__(self, scenario=None, out=None, overrides=None, plots=False, overwrite=False):
         text, source = _scenario_text(scenario)
         if overrides:
             text = apply_overrides(text, source, [f"{k}={_toml_value(v)}" for k, v in overrides.items()])
         if out is None:
             out = tempfile.mkdtemp(prefix="dfmdem-")
         plot_script = os.path.join(os.path.dirname(__file__), "dfmdem_plot.py") if plots else ""
-        super().__init__(text, source, os.fspath(out), plot_script)
+        super().__init__(text, source, os.fspath(out), plot_script, overwrite)
 
     def run(self, until=None, every=None, callback=None):
         """Steps to the simulated time `until` [s] (None: the scenario's duration);

@@ -409,7 +409,7 @@ const Key specimen_gravity =
     boolean(kSpecimen, "gravity", v(1), "relax to equilibrium under the [dem] gravity");
 const Key specimen_ufr = number(kSpecimen, "ufr", "-", v(0.01), 1e-6, 1,
                                 "unbalanced force ratio that counts as equilibrium");
-const Key specimen_rest = boolean(kSpecimen, "rest", v(0),
+const Key specimen_rest = boolean(kSpecimen, "rest", derived("true for method = \"grow\" in kind = \"suffusion\", else false"),
                                   "method a: after the generation, settle on the run's base (the "
                                   "outlet plate where there is one) with the "
                                   "top wall off and buoyancy in suffusion scenarios, until the "

@@ -117,7 +117,10 @@ void read_specimen(Section s, const std::vector<MaterialSpec>& mats, SpecimenSce
   p.grow_damping = s.number(keys::specimen_grow_damping);
   p.gravity = s.boolean(keys::specimen_gravity);
   p.ufr_limit = s.number(keys::specimen_ufr);
-  p.rest = s.boolean(keys::specimen_rest);
+  // Grown specimens of coupled runs come to rest on the run's base unless
+  // the file says otherwise (issue 13: no locked-in growth stresses, no
+  // floating fines when the water starts).
+  p.rest = s.boolean(keys::specimen_rest, sc.simulation.kind == "suffusion" && p.method == SpecimenSpec::Method::Grow);
   p.rest_max_steps = static_cast<std::uint64_t>(s.integer(keys::specimen_rest_max_steps));
   p.rest_ufr = s.number(keys::specimen_rest_ufr);
   p.rest_max_drop = s.number(keys::specimen_rest_max_drop);

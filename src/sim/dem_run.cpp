@@ -64,6 +64,7 @@ class DemRun final : public Run {
          std::unique_ptr<BinaryReader> restart = nullptr);
   void begin() override;
   bool advance() override;
+  void checkpoint_now() override { write_checkpoint(); }
   RunOutcome finish() override;
   double time() const override { return e_.time(); }
   std::uint64_t steps() const override { return e_.steps(); }
@@ -161,7 +162,8 @@ void DemRun::resume(BinaryReader& r) {
 }
 
 void DemRun::begin() {
-  out_ = std::make_unique<RunOutputs>(out_dir_, std::vector<std::string>{"particles", "walls", "contacts"}, true);
+  out_ = std::make_unique<RunOutputs>(out_dir_, std::vector<std::string>{"particles", "walls", "contacts"}, true,
+                                      run_directory_mode(restart_ != nullptr, opt_));
   const bool restarting = restart_ != nullptr;
   if (restarting) {
     resume(*restart_);
@@ -265,6 +267,9 @@ RunOutcome DemRun::finish() {
   out_->write_summary({{"dfmdem_version", std::string(kVersion)},
                        {"kind", std::string("dem")},
                        {"name", spec_.sim.name},
+                       {"complete", e_.steps() >= steps_total_},
+                       {"stop_reason", stop_reason_},
+                       {"run_id", out_->run_id()},
                        {"porosity", 1.0 - solid / settled_volume},
                        {"porosity_note", std::string("DEM run: 1 - solid volume / container cross-section x bed height")},
                        {"fines_content", m_all > 0 ? m_fine / m_all : 0.0},

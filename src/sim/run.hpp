@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "sim/erosion.hpp"
+#include "sim/run_directory.hpp"
 
 namespace dfmdem {
 
@@ -23,8 +24,16 @@ class CoupledModel;
 
 struct RunOptions {
   std::string plot_script;             // "": no plots
+  bool overwrite = false;              // a fresh run clears a run directory it finds (`--overwrite`)
   std::uint64_t stop_after_steps = 0;  // testing aid: stop (as if killed) after this many run steps, 0: never
 };
+
+// How a run takes its directory: a restart continues it, a fresh run
+// refuses a non-empty one unless told to overwrite (sim/run_directory.hpp).
+inline RunDirectory::Mode run_directory_mode(bool restarting, const RunOptions& opt) {
+  if (restarting) return RunDirectory::Mode::Continue;
+  return opt.overwrite ? RunDirectory::Mode::Overwrite : RunDirectory::Mode::Fresh;
+}
 
 // What a run ends with (the erosion fields are 0 for a run without fluid).
 struct RunOutcome {
@@ -32,6 +41,7 @@ struct RunOutcome {
   std::uint64_t steps = 0;
   double eroded_mass = 0, m_e_fines = 0, m_e_total = 0;  // [kg], [-], [-]
   std::size_t eroded = 0, coarse_escaped = 0;
+  int stop_signal = 0;  // run() stopped early on this signal (sim/stop_signal.hpp), 0: not
 };
 
 class Run {
@@ -50,7 +60,15 @@ class Run {
 
   // begin(), advance() to the scenario's duration, finish(); a run stopped
   // by stop_after_steps returns its time and steps and writes no summary.
+  // On SIGINT/SIGTERM (sim/stop_signal.hpp) it steps on to the next
+  // checkpoint point, writes a checkpoint, then finish() with "complete":
+  // false and the stop reason.
   RunOutcome run();
+
+  // Whether a checkpoint written now restarts exactly (a suffusion run: at a
+  // fluid step), and writing one now.
+  virtual bool at_checkpoint_point() const { return true; }
+  virtual void checkpoint_now() = 0;
 
   virtual double time() const = 0;                // simulated time [s]
   virtual std::uint64_t steps() const = 0;        // DEM steps so far
@@ -72,6 +90,7 @@ class Run {
   // Keeps a row for monitor_rows() (the run writes it to its CSV).
   void keep_row(const std::vector<double>& row) { rows_.push_back(row); }
   std::uint64_t steps_total_ = 0;
+  std::string stop_reason_;  // summary.json's "stop_reason" when the run stopped early
 
  private:
   std::vector<std::vector<double>> rows_;

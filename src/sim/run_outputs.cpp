@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "io/archive.hpp"
+#include "scenario/scenario_reader.hpp"
 
 #ifndef DFMDEM_PYTHON_EXE
 #define DFMDEM_PYTHON_EXE "/usr/bin/python3"
@@ -21,6 +22,7 @@ namespace {
 
 // What a checkpoint keeps of the outputs (section "run.outputs").
 struct OutputsRecord {
+  std::string run_id;  // of the run directory (RunDirectory)
   std::vector<std::pair<std::string, std::uint64_t>> series;    // file, size [bytes]
   std::uint64_t snapshots = 0;
   std::vector<std::vector<std::pair<double, std::string>>> pvd;  // entries of each .pvd series
@@ -29,6 +31,7 @@ struct OutputsRecord {
 template <class Ar, class S>
   requires state_of<S, OutputsRecord>
 void fields(Ar& ar, S& r) {
+  ar.str(r.run_id);
   ar.items(r.series, [&ar](auto& f) {
     ar.str(f.first);
     ar.pod(f.second);
@@ -54,9 +57,8 @@ Restart open_restart(const std::string& checkpoint) {
   return r;
 }
 
-RunOutputs::RunOutputs(std::string dir, std::vector<std::string> pvd, bool checkpoints)
-    : dir_(std::move(dir)), pvd_names_(std::move(pvd)) {
-  make_directories(dir_);
+RunOutputs::RunOutputs(std::string dir, std::vector<std::string> pvd, bool checkpoints, RunDirectory::Mode mode)
+    : run_dir_(dir, mode), dir_(std::move(dir)), pvd_names_(std::move(pvd)) {
   if (!pvd_names_.empty()) make_directories(dir_ + "/vtk");
   make_directories(dir_ + "/plots");
   if (checkpoints) make_directories(dir_ + "/checkpoints");
@@ -95,6 +97,7 @@ void RunOutputs::checkpoint(std::uint64_t step, std::size_t keep, const RunScena
   w.end_section();
   state(w);
   OutputsRecord rec;
+  rec.run_id = run_id();
   for (const auto& [file, writer] : series_)
     rec.series.emplace_back(file, std::filesystem::file_size(dir_ + "/" + file));
   rec.snapshots = snapshots_;
@@ -118,17 +121,28 @@ void RunOutputs::resume(BinaryReader& in) {
   ar.begin("run.outputs");
   fields(ar, rec);
   ar.end();
+  // Everything checked before the first file is cut; a mismatch is bad
+  // input (exit 2): the wrong checkpoint or the wrong directory.
+  const auto refuse = [&](const std::string& what) {
+    throw ScenarioError(fmt::format("checkpoint {}: {}", in.path(), what));
+  };
+  if (rec.run_id != run_id())
+    refuse(fmt::format("the checkpoint belongs to run {}, the run directory {} holds run {}: restart in the run "
+                        "directory the checkpoint belongs to (or without --out)",
+                        rec.run_id, dir_, run_id()));
   for (const auto& [file, size] : rec.series) {
     const std::string path = dir_ + "/" + file;
     if (!std::filesystem::exists(path) || std::filesystem::file_size(path) < size)
-      in.fail(fmt::format("{} is missing or shorter than when the checkpoint was written ({} bytes): restart in the "
+      refuse(fmt::format("{} is missing or shorter than when the checkpoint was written ({} bytes): restart in the "
                           "run directory the checkpoint belongs to",
                           path, size));
-    std::filesystem::resize_file(path, size);
-    resumed_.push_back(file);
   }
   if (rec.pvd.size() != pvd_.size())
-    in.fail(fmt::format("the checkpoint has {} snapshot series, this run {}", rec.pvd.size(), pvd_.size()));
+    refuse(fmt::format("the checkpoint has {} snapshot series, this run {}", rec.pvd.size(), pvd_.size()));
+  for (const auto& [file, size] : rec.series) {
+    std::filesystem::resize_file(dir_ + "/" + file, size);
+    resumed_.push_back(file);
+  }
   for (std::size_t k = 0; k < pvd_.size(); ++k) pvd_[k]->restore(std::move(rec.pvd[k]));
   snapshots_ = rec.snapshots;
   resuming_ = true;

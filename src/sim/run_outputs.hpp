@@ -31,6 +31,7 @@
 #include "io/csv_writer.hpp"
 #include "io/json_writer.hpp"
 #include "io/vtk_writer.hpp"
+#include "sim/run_directory.hpp"
 
 namespace dfmdem {
 
@@ -53,15 +54,20 @@ Restart open_restart(const std::string& checkpoint);
 
 class RunOutputs {
  public:
-  // Creates dir, dir/vtk (with snapshot series), dir/plots (and
-  // dir/checkpoints). `pvd`: the snapshot series, vtk/<name>.pvd of files
-  // vtk/<name>_<5-digit number>.vtu (none: a run without snapshots).
-  RunOutputs(std::string dir, std::vector<std::string> pvd, bool checkpoints);
+  // Takes the run directory (sim/run_directory.hpp: a fresh run refuses a
+  // non-empty one, --overwrite clears a run's, a restart continues one;
+  // locked for the object's life), then creates dir/vtk (with snapshot
+  // series), dir/plots (and dir/checkpoints). `pvd`: the snapshot series,
+  // vtk/<name>.pvd of files vtk/<name>_<5-digit number>.vtu (none: a run
+  // without snapshots).
+  RunOutputs(std::string dir, std::vector<std::string> pvd, bool checkpoints,
+             RunDirectory::Mode mode = RunDirectory::Mode::Fresh);
   ~RunOutputs();
   RunOutputs(const RunOutputs&) = delete;
   RunOutputs& operator=(const RunOutputs&) = delete;
 
   const std::string& dir() const { return dir_; }
+  const std::string& run_id() const { return run_dir_.run_id(); }
 
   // The growing CSV dir/<file>: a fresh run writes the header; after
   // resume() the file continues where the checkpoint left it (it must be one
@@ -81,10 +87,12 @@ class RunOutputs {
   void checkpoint(std::uint64_t step, std::size_t keep, const RunScenario& scenario,
                   const std::function<void(BinaryWriter&)>& state);
   // Reads section "run.outputs" (after the run's sections; the reader of
-  // open_restart()), cuts each
-  // recorded series back to its size then and restores the .pvd series and
-  // the snapshot count. Throws (naming the file) when a series is missing
-  // or shorter than it was, or the .pvd series differ in number.
+  // open_restart()) and checks it against the directory before touching a
+  // file: the checkpoint's run id is the directory's (a checkpoint of
+  // another run is refused), every recorded series is there and at least
+  // as long as it was, the .pvd series agree in number. Then it cuts each
+  // series back to its size then and restores the .pvd series and the
+  // snapshot count. Throws (naming the file) on any mismatch.
   void resume(BinaryReader& in);
 
   void write_text(const std::string& file, const std::string& text) const;  // dir/<file>, atomically
@@ -93,6 +101,7 @@ class RunOutputs {
   bool plot(const std::string& script) const;
 
  private:
+  RunDirectory run_dir_;
   std::string dir_;
   std::vector<std::string> pvd_names_;
   std::vector<std::unique_ptr<PvdSeries>> pvd_;

@@ -68,10 +68,10 @@ JsonObject summary(const SeepageScenario& sc, const fluid::SeepageResult& r) {
 }  // namespace
 
 SeepageOutcome run_seepage_scenario(const std::string& scenario_path, const std::string& out_dir,
-                                    const std::string& plot_script) {
+                                    const std::string& plot_script, bool overwrite) {
   const SeepageScenario sc = read_seepage_scenario(scenario_path);
+  RunOutputs out(out_dir, {}, false, overwrite ? RunDirectory::Mode::Overwrite : RunDirectory::Mode::Fresh);
   const fluid::SeepageResult r = fluid::run_seepage(sc.spec);
-  RunOutputs out(out_dir, {}, false);
   write_profiles(out, "profile.csv", r, false);
   write_profiles(out, "profile_analytic.csv", r, true);
   for (const auto& b : r.blocks)

@@ -19,8 +19,9 @@ struct SeepageOutcome {
 // Reads the scenario (ScenarioError on bad input, before anything is
 // written), runs it and writes out_dir; plots with `plot_script` (a Python
 // script taking the run directory; "" for none). std::runtime_error on a
-// failed run.
+// failed run. `overwrite`: clear a run directory found there (else a
+// non-empty out_dir is refused, sim/run_directory.hpp).
 SeepageOutcome run_seepage_scenario(const std::string& scenario_path, const std::string& out_dir,
-                                    const std::string& plot_script);
+                                    const std::string& plot_script, bool overwrite = false);
 
 }  // namespace dfmdem

@@ -92,6 +92,8 @@ class SuffusionRun final : public Run {
 
   void begin() override;
   bool advance() override;
+  bool at_checkpoint_point() const override { return model_->fluid_due(); }
+  void checkpoint_now() override { write_checkpoint(); }
   RunOutcome finish() override;
 
   double time() const override { return e_->time(); }
@@ -307,7 +309,7 @@ void SuffusionRun::start_fresh() {
 
 void SuffusionRun::begin() {
   out_ = std::make_unique<RunOutputs>(out_dir_, std::vector<std::string>{"particles", "walls", "contacts", "fluid"},
-                                      true);
+                                      true, run_directory_mode(restart_ != nullptr, opt_));
   const bool restarting = restart_ != nullptr;
   if (restarting) {
     resume(*restart_);
@@ -423,6 +425,8 @@ JsonObject SuffusionRun::summary(const RunOutcome& out, std::size_t fines_left) 
       {"name", s.simulation.name},
       {"scenario", source_},
       {"complete", out.steps >= steps_total_},
+      {"stop_reason", stop_reason_},
+      {"run_id", out_->run_id()},
       {"porosity", phi_mean},
       {"porosity_note", std::string("run: final mean cell porosity (thesis eq. IV.3); porosity_initial: the same at t = 0; "
                                     "specimen_porosity: 1 - solid / container volume of the specimen")},

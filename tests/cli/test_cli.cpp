@@ -47,7 +47,7 @@ TEST(Cli, DemRunWritesTheRunDirectory) {
             11);  // header + 5 ms / 0.5 ms rows (+ first and last)
   // No temporary files are left behind (atomic writes).
   for (const auto& e : fs::recursive_directory_iterator(out))
-    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 // dem-tiny runs 207,722 steps: checkpoints at 50,000 and 100,000, cut at 120,000.
@@ -65,7 +65,23 @@ TEST(DemRun, RestartFromACheckpointEndsInTheUninterruptedState) {
   std::sort(ckpts.begin(), ckpts.end());
   ASSERT_EQ(ckpts.size(), 2u);  // checkpoint_keep = 2
   EXPECT_NE(ckpts.back().find("step-000000100000.ckpt"), std::string::npos) << ckpts.back();
-  const Result c = run(std::string(DFMDEM_CLI) + " run --restart " + ckpts.back() + " --out " + cut.string());
+  // Issue 18: neither a new run nor a restart of another run's checkpoint
+  // may touch the run directory (exit 2, the files byte for byte as they were).
+  const std::string ts_before = slurp(cut / "timeseries.csv");
+  const Result again = run(cmd + " --out " + cut.string());
+  EXPECT_EQ(again.code, 2) << again.output;
+  EXPECT_NE(again.output.find("is not empty"), std::string::npos) << again.output;
+  const fs::path other = fresh_dir("dem_other");
+  const Result d = run(cmd + " --stop-after-steps 60000 --out " + other.string());
+  ASSERT_EQ(d.code, 0) << d.output;
+  const std::string other_ts = slurp(other / "timeseries.csv");
+  const Result foreign = run(std::string(DFMDEM_CLI) + " run --restart " + ckpts.back() + " --out " + other.string());
+  EXPECT_EQ(foreign.code, 2) << foreign.output;
+  EXPECT_NE(foreign.output.find("belongs to run"), std::string::npos) << foreign.output;
+  EXPECT_EQ(slurp(other / "timeseries.csv"), other_ts);
+  EXPECT_EQ(slurp(cut / "timeseries.csv"), ts_before);
+  // --restart alone continues in the checkpoint's own run directory.
+  const Result c = run(std::string(DFMDEM_CLI) + " run --restart " + ckpts.back());
   ASSERT_EQ(c.code, 0) << c.output;
   EXPECT_NE(c.output.find("restarting from"), std::string::npos) << c.output;
 

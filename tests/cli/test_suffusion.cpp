@@ -164,6 +164,37 @@ TEST(SuffusionRun, RestartFromACheckpointEndsInTheUninterruptedState) {
   for (const auto& e : fs::directory_iterator(whole / "vtk"))
     if (e.path().filename().string().rfind("particles_", 0) == 0) last = std::max(last, e.path().filename().string());
   EXPECT_EQ(slurp(whole / "vtk" / last), slurp(cut / "vtk" / last)) << last;
+
+  // Issue 18: SIGTERM (here 8 s in: while the specimen is built or during the
+  // run, either way) ends the run at its next fluid step with a checkpoint,
+  // summary.json "complete": false and exit 143; `--restart` alone then
+  // continues in the same directory to the uninterrupted run's end.
+  const fs::path sig = fresh_dir("suffusion_sigterm");
+  std::ofstream(sig.string() + ".sh") << kCli + kShort + ck + " --out " + sig.string() + " > " + sig.string() +
+                                             ".log 2>&1 &\np=$!\nsleep 8\nkill -TERM $p\nwait $p\n";
+  const Result s = run("bash " + sig.string() + ".sh");
+  const std::string log = slurp(sig.string() + ".log");
+  if (s.code == 0) GTEST_SKIP() << "the run ended before the signal (a fast machine): " << log;
+  ASSERT_EQ(s.code, 143) << log;
+  EXPECT_NE(log.find("stopped by SIGTERM"), std::string::npos) << log;
+  const std::string summary = slurp(sig / "summary.json");
+  EXPECT_NE(summary.find("\"complete\": false"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("stopped by SIGTERM"), std::string::npos) << summary;
+  std::vector<std::string> sc;
+  for (const auto& e : fs::directory_iterator(sig / "checkpoints")) sc.push_back(e.path().string());
+  std::sort(sc.begin(), sc.end());
+  ASSERT_FALSE(sc.empty());
+  const Result r = run(kCli + " run --restart " + sc.back());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(slurp(sig / "summary.json").find("\"complete\": true"), std::string::npos);
+  Columns z = read_csv(sig / "timeseries.csv");
+  ASSERT_EQ(x["time_s"].size(), z["time_s"].size());
+  for (const auto& [name, col] : x) {
+    if (name == "wall_s") continue;
+    for (std::size_t k = 0; k < col.size(); ++k)
+      if (!(std::isnan(col[k]) && std::isnan(z[name][k]))) ASSERT_EQ(col[k], z[name][k]) << name << " row " << k;
+  }
+  EXPECT_EQ(slurp(whole / "eroded.csv"), slurp(sig / "eroded.csv"));
 }
 
 TEST(SuffusionRun, BadOverridesAndRestartsAreNamed) {

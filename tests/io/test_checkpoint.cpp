@@ -12,6 +12,15 @@
 namespace dfmdem {
 namespace {
 
+// No temporary file of an atomic write is left next to `path`.
+inline bool no_temporaries(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string stem = p.filename().string() + ".tmp";
+  for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
+    if (e.path().filename().string().rfind(stem, 0) == 0) return false;
+  return true;
+}
+
 std::string temp_path(const std::string& name) {
   return ::testing::TempDir() + "dfmdem_ckpt_" + name;
 }
@@ -57,7 +66,7 @@ std::string write_sample(const std::string& name) {
 
 TEST(Checkpoint, RoundTripWithNestedSections) {
   const std::string path = write_sample("roundtrip.bin");
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  EXPECT_TRUE(no_temporaries(path));
   BinaryReader r(path);
   EXPECT_EQ(r.format_version(), kCheckpointVersion);
   EXPECT_FALSE(r.written_by().empty());

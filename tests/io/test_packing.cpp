@@ -10,6 +10,15 @@
 namespace dfmdem {
 namespace {
 
+// No temporary file of an atomic write is left next to `path`.
+inline bool no_temporaries(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string stem = p.filename().string() + ".tmp";
+  for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
+    if (e.path().filename().string().rfind(stem, 0) == 0) return false;
+  return true;
+}
+
 std::string temp_file(const std::string& name, const std::string& text) {
   const auto p = std::filesystem::temp_directory_path() / ("dfmdem_test_" + name);
   std::ofstream(p) << text;
@@ -79,7 +88,7 @@ TEST(Packing, WriteReadRoundTrip) {
   EXPECT_NEAR(p.spheres[0].r, 1.234567890123e-3, 1e-15);
   EXPECT_EQ(p.spheres[1].kind, Kind::Fine);
   EXPECT_EQ(p.spheres[1].material, 3);
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  EXPECT_TRUE(no_temporaries(path));
 }
 
 }  // namespace

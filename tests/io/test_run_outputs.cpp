@@ -3,6 +3,9 @@
 // cuts the series back to the checkpoint's sizes, restores the .pvd series
 // and the snapshot numbering, and refuses a series the checkpoint never had.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <functional>
 
 #include <filesystem>
 #include <fstream>
@@ -98,7 +101,7 @@ TEST(RunOutputs, RestartCutsTheSeriesBackAndContinuesTheSnapshots) {
   r.begin_section("run.mine");
   EXPECT_EQ(r.get<int>(), 42);
   r.end_section();
-  RunOutputs out(dir.string(), {"particles"}, true);
+  RunOutputs out(dir.string(), {"particles"}, true, RunDirectory::Mode::Continue);
   out.resume(r);
   EXPECT_EQ(slurp(dir / "timeseries.csv"), "time_s,x\n0,1\n");
   EXPECT_EQ(out.snapshots(), 1u);
@@ -109,6 +112,66 @@ TEST(RunOutputs, RestartCutsTheSeriesBackAndContinuesTheSnapshots) {
   out.snapshot(1.0, {[](const std::string& p) { std::ofstream(p) << "c"; }});
   EXPECT_EQ(slurp(dir / "vtk/particles_00001.vtu"), "c");
   EXPECT_THROW(out.series("other.csv", {"t"}), std::runtime_error);
+}
+
+// Issue 18: a new run refuses a non-empty directory; --overwrite clears a
+// run's directory but no other; one run at a time; a restart refuses a
+// checkpoint of another run and a shorter series without cutting anything.
+TEST(RunOutputs, DirectoriesAreNeverShared) {
+  const fs::path dir = fresh_dir("shared");
+  auto error_of = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string ckpt;
+  std::string first_id;
+  {
+    RunOutputs out(dir.string(), {}, true);
+    first_id = out.run_id();
+    EXPECT_EQ(first_id.size(), 16u);
+    out.series("timeseries.csv", {"t"}).row({0.0});
+    out.checkpoint(5, 2, {"[simulation]\n", "a.toml"}, [](BinaryWriter&) {});
+    ckpt = checkpoint_path(dir.string(), 5);
+    // A second run on the same directory while this one holds it.
+    const std::string busy = error_of([&] { RunOutputs(dir.string(), {}, true, RunDirectory::Mode::Overwrite); });
+    EXPECT_NE(busy.find("in use by another run (process " + std::to_string(::getpid())), std::string::npos) << busy;
+  }
+  const std::string full = error_of([&] { RunOutputs(dir.string(), {}, true); });
+  EXPECT_NE(full.find("is not empty"), std::string::npos) << full;
+  EXPECT_NE(full.find("--overwrite"), std::string::npos) << full;
+  EXPECT_NE(full.find("--restart"), std::string::npos) << full;
+  // A checkpoint of another run: refused before any file is cut.
+  const fs::path other = fresh_dir("shared_other");
+  { RunOutputs o(other.string(), {}, true); o.series("timeseries.csv", {"t"}).row({1.0}); o.series("timeseries.csv", {"t"}); }
+  const std::string before = slurp(other / "timeseries.csv");
+  {
+    Restart r = open_restart(ckpt);
+    RunOutputs o(other.string(), {}, true, RunDirectory::Mode::Continue);
+    const std::string foreign = error_of([&] { o.resume(*r.reader); });
+    EXPECT_NE(foreign.find("belongs to run " + first_id), std::string::npos) << foreign;
+  }
+  EXPECT_EQ(slurp(other / "timeseries.csv"), before);
+  // --overwrite clears the run's directory and gives it a new run id.
+  {
+    RunOutputs out(dir.string(), {}, true, RunDirectory::Mode::Overwrite);
+    EXPECT_NE(out.run_id(), first_id);
+    EXPECT_FALSE(fs::exists(dir / "timeseries.csv"));
+    EXPECT_FALSE(fs::exists(ckpt));
+  }
+  // ... but not a directory no run made.
+  const fs::path mine = fresh_dir("shared_mine");
+  fs::create_directories(mine);
+  std::ofstream(mine / "thesis.tex") << "x";
+  const std::string foreign_dir = error_of([&] { RunOutputs(mine.string(), {}, true, RunDirectory::Mode::Overwrite); });
+  EXPECT_NE(foreign_dir.find("no dfmdem run directory"), std::string::npos) << foreign_dir;
+  EXPECT_TRUE(fs::exists(mine / "thesis.tex"));
+  // A restart needs a run to continue.
+  const std::string none = error_of([&] { RunOutputs(fresh_dir("shared_none").string(), {}, true, RunDirectory::Mode::Continue); });
+  EXPECT_NE(none.find("holds no dfmdem run to continue"), std::string::npos) << none;
 }
 
 TEST(RunOutputs, KeepsTheNewestCheckpoints) {

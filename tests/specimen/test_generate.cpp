@@ -385,7 +385,8 @@ TEST(Generate, FileMethodLoadsAPackingUnchanged) {
 
 namespace dfmdem {
 
-// [specimen] rest = true (issue 13): the specimen settles on the outlet
+// [specimen] rest (issue 13; true by default for grown specimens of
+// suffusion scenarios): the specimen settles on the outlet
 // plate with the top wall off and buoyancy (a suffusion scenario). Checks
 // of issue 13: the middle-layer mean stress within 0.5-2x the weight above
 // (it is ~100x before), fewer than 20 % of the fines without contact (83 %
@@ -398,8 +399,8 @@ TEST(Generate, RestStageReleasesStressAndLandsFines) {
   text = replaced(text, "[simulation]\n", "[simulation]\nkind = \"suffusion\"\n");
   const std::string with_plate = text;
   text = replaced(text, "[plate]\nhole = \"1.5 mm\"\npitch = \"2 mm\"\n", "");  // the base wall
-  const SpecimenScenario plain = test::scenario_from(text);
-  const SpecimenScenario rest = test::scenario_from(replaced(text, "progress = 0", "progress = 0\nrest = true\nrest_max_steps = 150000"));
+  const SpecimenScenario plain = test::scenario_from(replaced(text, "progress = 0", "progress = 0\nrest = false"));
+  const SpecimenScenario rest = test::scenario_from(replaced(text, "progress = 0", "progress = 0\nrest_max_steps = 150000"));
   const Specimen a = generate_specimen(plain);
   const Specimen b = generate_specimen(rest, [](const std::string& s) { std::printf("%s\n", s.c_str()); });
   const SpecimenReport ra = measure_specimen(a.engine, plain.container, 5, 999.75);
@@ -425,7 +426,7 @@ TEST(Generate, RestStageReleasesStressAndLandsFines) {
   EXPECT_NEAR(rb.fines_content, 0.15, 0.003);
   // On the plate.
   const SpecimenScenario on_plate =
-      test::scenario_from(replaced(with_plate, "progress = 0", "progress = 0\nrest = true\nrest_max_steps = 150000"));
+      test::scenario_from(replaced(with_plate, "progress = 0", "progress = 0\nrest_max_steps = 150000"));
   const Specimen c = generate_specimen(on_plate);
   const SpecimenReport rc = measure_specimen(c.engine, on_plate.container, 5, 999.75);
   std::printf("on the plate: %zu fines fell through, fines without contact %.3f, mean stress %.4g Pa, geostatic %.4g Pa\n",

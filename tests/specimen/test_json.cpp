@@ -1,6 +1,8 @@
 // The flat JSON writer of summary.json.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -10,6 +12,15 @@
 
 namespace dfmdem {
 namespace {
+
+// No temporary file of an atomic write is left next to `path`.
+inline bool no_temporaries(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string stem = p.filename().string() + ".tmp";
+  for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
+    if (e.path().filename().string().rfind(stem, 0) == 0) return false;
+  return true;
+}
 
 TEST(JsonWriter, WritesOrderedKeysAndRoundTripsNumbers) {
   const double x = 0.1 + 0.2;
@@ -46,7 +57,7 @@ TEST(JsonWriter, WritesAtomically) {
   std::stringstream ss;
   ss << in.rdbuf();
   EXPECT_EQ(ss.str(), "{\n  \"a\": 1.5\n}\n");
-  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
+  EXPECT_TRUE(no_temporaries(path));
 }
 
 }  // namespace
