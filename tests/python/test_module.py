@@ -86,6 +86,20 @@ def test_scenario_as_dict_and_bad_key():
         dfmdem.Simulation(overrides={"run.duration": "-1 ms"})
 
 
+def test_run_directory_is_not_shared(tmp_path):
+    # Issue 18: a new run refuses a directory that holds another run's files;
+    # overwrite=True clears it first.
+    short = {"run.duration": "0.05 ms", "run.plots": False}
+    out = tmp_path / "run"
+    dfmdem.Simulation(overrides=short, out=out).run().finish()
+    with pytest.raises(ValueError, match="is not empty"):
+        dfmdem.Simulation(overrides=short, out=out)
+    s = dfmdem.Simulation(overrides=short, out=out, overwrite=True)
+    s.run()
+    s.finish()
+    assert (out / "summary.json").exists()
+
+
 DEM_EXAMPLE = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "01_dem_settling", "scenario.toml")
 DEM_SHORT = {"run.duration": "20 ms", "run.plots": False}
 
