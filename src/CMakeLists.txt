@@ -13,6 +13,16 @@
 # directory" in dem. tests/layers checks that it does. Files are picked up
 # per folder, so a new source file needs no edit here.
 
+# The commit built (summary.json "git_commit"); "unknown" outside a git checkout.
+set(DFMDEM_GIT_COMMIT "unknown")
+find_program(GIT_EXECUTABLE git)
+if(GIT_EXECUTABLE)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE _commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _git_rc)
+  if(_git_rc EQUAL 0 AND _commit)
+    set(DFMDEM_GIT_COMMIT ${_commit})
+  endif()
+endif()
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dfmdem/version.hpp @ONLY)
 
 set(DFMDEM_LAYER_ROOT ${CMAKE_BINARY_DIR}/layers)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "sim/provenance.hpp"
 #include "dfmdem/version.hpp"
 
 namespace {
@@ -44,6 +45,7 @@ void reexec_with_huge_pages(char** argv) {
 int main(int argc, char** argv) {
   using namespace dfmdem::cli;
   reexec_with_huge_pages(argv);
+  dfmdem::set_command_line(argc, argv);
   CLI::App app{
       "dfmdem: coupled DEM + Dynamic Fluid Mesh simulator of suffusion (internal erosion)"};
   app.set_version_flag("--version", std::string("dfmdem ") + dfmdem::kVersion);

@@ -473,7 +473,7 @@ const Key confinement_max_steps = integer(kConfinement, "max_steps", v(2000000),
                                           "step budget of the consolidation (it fails beyond)");
 
 // ---------------------------------------------------------------- [dem]
-const Key dem_dt = number(kDem, "dt", "s", w("auto"), 0, 1, kDtHelp, "auto");
+const Key dem_dt = number(kDem, "dt", "s", w("auto"), 1e-12, 1, kDtHelp, "auto");  // 0 is no time step: "auto" is its own value (issue 18)
 const Key dem_damping =
     number(kDem, "damping", "-", v(0.01), 0, 10,
            "damping ratio: of the global viscous damping as a fraction of optimal (SPEC §3.5), or of the "

@@ -269,7 +269,6 @@ RunOutcome DemRun::finish() {
                        {"name", spec_.sim.name},
                        {"complete", e_.steps() >= steps_total_},
                        {"stop_reason", stop_reason_},
-                       {"run_id", out_->run_id()},
                        {"porosity", 1.0 - solid / settled_volume},
                        {"porosity_note", std::string("DEM run: 1 - solid volume / container cross-section x bed height")},
                        {"fines_content", m_all > 0 ? m_fine / m_all : 0.0},

@@ -16,6 +16,7 @@
 
 #include "core/atomic_file.hpp"
 #include "scenario/scenario_reader.hpp"
+#include "sim/provenance.hpp"
 
 namespace dfmdem {
 
@@ -86,7 +87,7 @@ RunDirectory::RunDirectory(std::string dir, Mode mode) : dir_(std::move(dir)) {
   try {
     if (mode == Mode::Continue) {
       std::istringstream in(slurp(marker));
-      in >> run_id_;
+      in >> run_id_ >> started_;
       if (run_id_.empty()) throw ScenarioError(fmt::format("{}: no run id in it", marker));
       return;
     }
@@ -113,7 +114,8 @@ RunDirectory::RunDirectory(std::string dir, Mode mode) : dir_(std::move(dir)) {
       for (const std::string& name : entries(dir_)) fs::remove_all(fs::path(dir_) / name);
     }
     run_id_ = new_run_id();
-    write_atomically(marker, [&](std::ostream& o) { o << run_id_ << "\n"; });
+    started_ = utc_now();
+    write_atomically(marker, [&](std::ostream& o) { o << run_id_ << "\n" << started_ << "\n"; });
   } catch (...) {
     ::close(lock_fd_);
     lock_fd_ = -1;

@@ -33,12 +33,14 @@ class RunDirectory {
   const std::string& dir() const { return dir_; }
   // 16 hex digits, new for a fresh or overwritten directory, read back when continuing.
   const std::string& run_id() const { return run_id_; }
+  // When the run began (UTC, ISO 8601): kept in .dfmdem-run, so a restart reports the first start.
+  const std::string& started_utc() const { return started_; }
 
   static constexpr const char* kMarker = ".dfmdem-run";
   static constexpr const char* kLock = "run.lock";
 
  private:
-  std::string dir_, run_id_;
+  std::string dir_, run_id_, started_;
   int lock_fd_ = -1;
 };
 

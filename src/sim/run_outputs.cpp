@@ -9,7 +9,9 @@
 #include <stdexcept>
 
 #include "core/atomic_file.hpp"
+#include "dfmdem/version.hpp"
 #include "io/archive.hpp"
+#include "sim/provenance.hpp"
 #include "scenario/scenario_reader.hpp"
 
 #ifndef DFMDEM_PYTHON_EXE
@@ -152,7 +154,17 @@ void RunOutputs::write_text(const std::string& file, const std::string& text) co
   write_atomically(dir_ + "/" + file, [&](std::ostream& o) { o << text; });
 }
 
-void RunOutputs::write_summary(const JsonObject& summary) const { write_json_atomically(dir_ + "/summary.json", summary); }
+void RunOutputs::write_summary(const JsonObject& summary) const {
+  // Provenance (sim/provenance.hpp) after the run's own keys.
+  JsonObject s = summary;
+  s.emplace_back("run_id", run_id());
+  s.emplace_back("started_utc", run_dir_.started_utc());
+  s.emplace_back("written_utc", utc_now());
+  s.emplace_back("host", host_name());
+  s.emplace_back("command_line", command_line());
+  s.emplace_back("git_commit", std::string(kGitCommit));
+  write_json_atomically(dir_ + "/summary.json", s);
+}
 
 bool RunOutputs::plot(const std::string& script) const { return make_plots(script, dir_); }
 

@@ -426,7 +426,6 @@ JsonObject SuffusionRun::summary(const RunOutcome& out, std::size_t fines_left) 
       {"scenario", source_},
       {"complete", out.steps >= steps_total_},
       {"stop_reason", stop_reason_},
-      {"run_id", out_->run_id()},
       {"porosity", phi_mean},
       {"porosity_note", std::string("run: final mean cell porosity (thesis eq. IV.3); porosity_initial: the same at t = 0; "
                                     "specimen_porosity: 1 - solid / container volume of the specimen")},

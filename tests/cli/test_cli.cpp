@@ -39,7 +39,8 @@ TEST(Cli, DemRunWritesTheRunDirectory) {
   const std::string summary = slurp(out / "summary.json");
   for (const char* key : {"\"porosity\"", "\"fines_content\"", "\"count_coarse\": 20",
                           "\"count_fine\": 200", "\"steps\"", "\"sim_time\"", "\"wall_time\"",
-                          "\"threads\"", "\"seed\": 3", "\"dfmdem_version\""})
+                          "\"threads\"", "\"seed\": 3", "\"dfmdem_version\"", "\"run_id\"", "\"started_utc\"",
+                          "\"written_utc\"", "\"host\"", "\"command_line\"", "\"git_commit\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key << " missing in\n" << summary;
   const std::string ts = slurp(out / "timeseries.csv");
   EXPECT_EQ(ts.rfind("time_s,step,", 0), 0u);

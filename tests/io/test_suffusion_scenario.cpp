@@ -93,7 +93,8 @@ TEST(SuffusionScenario, CoupledRunsDampAtTheContactsByDefault) {
 }
 
 TEST(SuffusionScenario, BadInputNamesTheKey) {
-  expect_error({"plate.pitch=\"1.0\""}, "has no unit");  // a quoted number without its unit (issue 18): not 1 m
+  expect_error({"plate.pitch=\"1.0\""}, "has no unit");
+  expect_error({"dem.dt=\"0 s\""}, "dem.dt");  // 0 is not a time step; "auto" is its own value (issue 18)  // a quoted number without its unit (issue 18): not 1 m
   expect_error({"fluid.dt=\"1e-5 s\""}, "not both");  // the default gives steps_per_update
   {
     std::string text = default_scenario_toml();
