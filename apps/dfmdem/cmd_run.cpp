@@ -20,8 +20,6 @@ namespace {
 ScenarioReader open_scenario(const std::string& path) {
   if (path.empty())
     return ScenarioReader::from_string(default_scenario_toml(), "<embedded default scenario>");
-  if (!std::filesystem::exists(path))
-    throw ScenarioError(fmt::format("scenario file {} does not exist", path));
   return ScenarioReader::from_file(path);
 }
 
@@ -85,6 +83,7 @@ int run_command(const std::string& scenario, std::string out, const std::string&
 
 std::string scenario_text(const std::string& path) {
   if (path.empty()) return default_scenario_toml();
+  check_scenario_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(fmt::format("cannot read scenario file {}", path));
   std::ostringstream s;

@@ -521,6 +521,11 @@ const Key run_checkpoint_wall = number(kRun, "checkpoint_wall", "s", v(60), 0, 1
                                 "checkpoint at least every T wall-clock seconds (0: off)");
 const Key run_checkpoint_keep = integer(kRun, "checkpoint_keep", v(2), 1, 1000,
                                  "newest checkpoints kept in checkpoints/");
+const Key run_max_output_gb =
+    number(kRun, "max_output_gb", "-", v(20), 1e-6, 1e6,
+           "refuse a run whose estimated outputs (snapshots, series) exceed this many gigabytes (1e9 bytes)");
+const Key run_max_particles = number(kRun, "max_particles", "-", v(5e7), 1, 1e12,
+                                     "refuse a run whose estimated particle count exceeds this");
 const Key run_region = tables(kCoupledRun, "region", "none",
                               "monitor boxes for local fines density, porosity and fluid velocity");
 const Key region_name =
@@ -721,6 +726,7 @@ const std::vector<const Key*>& all() {
       &cloud_count, &cloud_d_min, &cloud_d_max, &cloud_kind, &cloud_material,
       &run_duration, &run_monitor_interval, &run_vtk_interval, &run_layers, &run_plots,
       &run_layer_numbering, &run_checkpoint_steps, &run_checkpoint_wall, &run_checkpoint_keep,
+      &run_max_output_gb, &run_max_particles,
       &run_region,
       &region_name, &region_lo, &region_hi,
       &fluid_model, &fluid_scheme, &fluid_viscosity, &fluid_density, &fluid_compressibility,

@@ -23,6 +23,8 @@ struct RunSpec {
   std::uint64_t checkpoint_steps = 0;  // checkpoint every N DEM steps (0: by wall time only)
   double checkpoint_wall = 60;         // ... and at least every T wall seconds (0: off)
   int checkpoint_keep = 2;             // newest checkpoints kept
+  double max_output_gb = 20;           // refuse beyond this estimated output [1e9 bytes]
+  double max_particles = 5e7;          // refuse beyond this estimated particle count
 };
 RunSpec read_run(Section s);
 // The same keys without finish() (a run kind that adds keys of its own).

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <filesystem>
 #include <sstream>
 
 namespace dfmdem {
@@ -368,7 +369,20 @@ void Section::finish() const {
   }
 }
 
+void check_scenario_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ScenarioError("scenario file " + path + " does not exist");
+  if (fs::is_directory(st))
+    throw ScenarioError(path + " is a directory, not a scenario file (give the .toml file)");
+  if (!fs::is_regular_file(st))
+    throw ScenarioError(path + " is not a regular file (a FIFO, socket or device): give a TOML scenario file");
+  if (fs::file_size(path, ec) == 0 && !ec) throw ScenarioError("scenario file " + path + " is empty");
+}
+
 ScenarioReader ScenarioReader::from_file(const std::string& path) {
+  check_scenario_file(path);
   ScenarioReader r;
   r.sh_ = std::make_shared<Section::Shared>();
   r.sh_->file = path;
@@ -415,7 +429,14 @@ std::string apply_overrides(const std::string& text, const std::string& name,
       if (part.empty()) throw ScenarioError("override '" + o + "': empty key in '" + path + "'");
       std::optional<std::size_t> index;
       if (const auto br = part.find('['); br != std::string::npos && part.back() == ']') {
-        index = std::stoul(part.substr(br + 1, part.size() - br - 2));
+        const std::string digits = part.substr(br + 1, part.size() - br - 2);
+        const bool number = !digits.empty() && digits.size() <= 9 &&
+                            digits.find_first_not_of("0123456789") == std::string::npos;
+        if (!number)
+          throw ScenarioError("override '" + o + "': the index in '" + part +
+                              "' must be a whole number 0, 1, ... (the entry's place in its array of tables, e.g. "
+                              "materials[0].kn=1e8)");
+        index = std::stoul(digits);
         part = part.substr(0, br);
       }
       if (dot == std::string::npos) {

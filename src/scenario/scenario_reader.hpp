@@ -94,9 +94,14 @@ class Section {
 std::string apply_overrides(const std::string& text, const std::string& name,
                             const std::vector<std::string>& overrides);
 
+// ScenarioError unless path is a readable, non-empty regular file (a
+// directory, a FIFO, a device or an empty file named as the scenario is bad
+// input, said as such; a FIFO would block the reader).
+void check_scenario_file(const std::string& path);
+
 class ScenarioReader {
  public:
-  static ScenarioReader from_file(const std::string& path);
+  static ScenarioReader from_file(const std::string& path);  // check_scenario_file first
   static ScenarioReader from_string(const std::string& text, const std::string& name);
   Section root();
   // Every table key the readers asked for so far (the keys they accept), in reading order.

@@ -102,7 +102,7 @@ void read_flow(Section s, const SpecimenScenario& sc, const FluidRunSpec& fluid,
   s.finish();
 }
 
-void read_coupled_run(Section s, CoupledRunSpec& out) {
+void read_coupled_run(Section s, const ContainerSpec& box, CoupledRunSpec& out) {
   out.run = read_run_keys(s);
   out.layers_top_down = s.choice(keys::run_layer_numbering) == "top-down";
   int k = 0;
@@ -118,6 +118,15 @@ void read_coupled_run(Section s, CoupledRunSpec& out) {
     for (int a = 0; a < 3; ++a)
       if (!(reg.hi[a] > reg.lo[a]))
         throw ScenarioError(fmt::format("{}: hi must exceed lo in every coordinate", r.where(keys::region_hi)));
+    // A region without grains would write NaN columns (issue 18).
+    const Vec3 c_lo = box.lo(), c_hi = box.hi();
+    for (int a = 0; a < 3; ++a)
+      if (!(reg.hi[a] > c_lo[a] && reg.lo[a] < c_hi[a]))
+        throw ScenarioError(fmt::format(
+            "{}: region '{}' [{:g}, {:g}, {:g}] - [{:g}, {:g}, {:g}] m lies outside the container [{:g}, {:g}, {:g}] - "
+            "[{:g}, {:g}, {:g}] m",
+            r.where(keys::region_lo), reg.name, reg.lo.x, reg.lo.y, reg.lo.z, reg.hi.x, reg.hi.y, reg.hi.z, c_lo.x,
+            c_lo.y, c_lo.z, c_hi.x, c_hi.y, c_hi.z));
     r.finish();
     out.regions.push_back(reg);
   }
@@ -132,7 +141,7 @@ SuffusionScenario read_suffusion_scenario(ScenarioReader& reader) {
   s.specimen = read_specimen_sections(root);
   read_fluid(root.sub("fluid"), s.specimen, s.fluid);
   read_flow(root.sub("flow"), s.specimen, s.fluid, s.flow);
-  read_coupled_run(root.sub("run"), s.run);
+  read_coupled_run(root.sub("run"), s.specimen.container, s.run);
   root.finish();
   // The mean fines diameter (Kozeny-Carman's fines d_m and the Sauter fallback).
   // Number-weighted: a class of mass share f holds ~ f / d^3 particles.

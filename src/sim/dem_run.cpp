@@ -126,6 +126,9 @@ DemRun::DemRun(std::string text, std::string source, const std::string& out_dir,
   const ContainerSpec& box = spec_.box;
   const auto& mats = spec_.materials;
   if (spec_.cloud.empty()) throw ScenarioError(file + ": a \"dem\" run needs at least one [[cloud]] class");
+  double count = 0;
+  for (const auto& c : spec_.cloud) count += static_cast<double>(c.count);
+  check_run_budget(spec_.run, count, file);
   // Materials: one engine material per cloud class (modulus mode resolves
   // the springs at the class's mean diameter), plus the walls'.
   std::vector<PlacementClass> classes;

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <stdexcept>
+
+#include "scenario/scenario_reader.hpp"
 
 #include "sim/stop_signal.hpp"
 
@@ -29,6 +32,22 @@ RunOutcome Run::run() {
     }
   }
   return finish();
+}
+
+void check_run_budget(const RunSpec& run, double particles, const std::string& source) {
+  if (particles > run.max_particles)
+    throw ScenarioError(fmt::format("{}: the specimen would hold about {:.3g} particles, above [run] max_particles = "
+                                    "{:.3g} (memory about {:.3g} GB); use a smaller container or coarser classes, or "
+                                    "raise run.max_particles",
+                                    source, particles, run.max_particles, particles * 2e3 / 1e9));
+  const double snapshots = run.vtk_interval > 0 ? std::floor(run.duration / run.vtk_interval) + 2 : 2;
+  const double rows = run.monitor_interval > 0 ? std::floor(run.duration / run.monitor_interval) + 2 : 2;
+  const double bytes = snapshots * 800.0 * particles + rows * 1e3;
+  if (bytes > run.max_output_gb * 1e9)
+    throw ScenarioError(fmt::format("{}: the run would write about {:.3g} GB ({:.3g} snapshots of {:.3g} particles, "
+                                    "{:.3g} monitor rows), above [run] max_output_gb = {:g}; raise run.vtk_interval "
+                                    "or run.monitor_interval, or run.max_output_gb",
+                                    source, bytes / 1e9, snapshots, particles, rows, run.max_output_gb));
 }
 
 const std::vector<ErodedRecord>& Run::eroded() const {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "scenario/run_scenario.hpp"
 #include "sim/erosion.hpp"
 #include "sim/run_directory.hpp"
 
@@ -34,6 +35,13 @@ inline RunDirectory::Mode run_directory_mode(bool restarting, const RunOptions& 
   if (restarting) return RunDirectory::Mode::Continue;
   return opt.overwrite ? RunDirectory::Mode::Overwrite : RunDirectory::Mode::Fresh;
 }
+
+// Refuses (ScenarioError naming the key and the estimate: bad input, exit 2,
+// before anything is written) a run whose estimated particle count exceeds
+// [run] max_particles or whose estimated outputs exceed max_output_gb:
+// per snapshot about 800 bytes per particle over its series (the demo: 1.43 MB
+// for 1,774 particles), per monitor row 1 kB.
+void check_run_budget(const RunSpec& run, double particles, const std::string& source);
 
 // What a run ends with (the erosion fields are 0 for a run without fluid).
 struct RunOutcome {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <utility>
 
@@ -62,6 +63,21 @@ void configure_engine(DemEngine& e, const SpecimenScenario& sc) {
   e.prepare();
 }
 
+// Particles a grown or deposited specimen will hold: each class's solid
+// volume (its mass share of (1 - n0) V; "densest": n0 = 0.35) over the volume
+// of its mean diameter. A packing file: 0 (its count is what it is).
+double estimated_particles(const SpecimenScenario& sc) {
+  if (sc.specimen.method == SpecimenSpec::Method::File) return 0;
+  const double n0 = sc.specimen.densest ? 0.35 : sc.specimen.porosity;
+  const double solid = (1.0 - n0) * sc.container.volume();
+  double n = 0;
+  for (const auto& c : sc.grading.classes) {
+    const double d = 0.5 * (c.d_min + c.d_max);
+    if (d > 0) n += c.mass_fraction * solid / (std::numbers::pi / 6.0 * d * d * d);
+  }
+  return n;
+}
+
 fluid::Container fluid_container(const ContainerSpec& c) {
   if (c.shape == ContainerSpec::Shape::Box) return fluid::Container::box(c.lo(), c.hi());
   return fluid::Container::cylinder(0, 0, 0.5 * c.diameter, 0, c.height);
@@ -88,7 +104,9 @@ class SuffusionRun final : public Run {
         opt_(opt),
         spec_(read_spec(text, source)),  // all input checked before anything is written
         restart_(std::move(restart)),
-        erosion_(spec_.specimen.container) {}
+        erosion_(spec_.specimen.container) {
+    check_run_budget(spec_.run.run, estimated_particles(spec_.specimen), source_);
+  }
 
   void begin() override;
   bool advance() override;

@@ -3,6 +3,7 @@
 // the uninterrupted run, its VTK files read back with VTK's own reader, and
 // bad input exits with 2 and a message naming the file and the key.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "cli_util.hpp"
 
@@ -212,3 +213,43 @@ TEST(Cli, BenchCoupledPrintsItsResultLine) {
 }
 
 }  // namespace
+
+namespace dfmdem {
+namespace {
+
+// Issue 18, item 6-7: what is named as the scenario, and --set indices, are
+// checked and said as bad input (exit 2), not "container.size missing",
+// "stoul" or a blocked read.
+TEST(Cli, BadScenarioPathsAndOverrideIndicesAreNamed) {
+  const fs::path dir = fresh_dir("bad_paths");
+  fs::create_directories(dir / "a_directory");
+  std::ofstream(dir / "empty.toml").close();
+  const std::string fifo = (dir / "fifo.toml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string cli = std::string(DFMDEM_CLI);
+  const std::string out = " --out " + (dir / "run").string();
+  struct Case {
+    std::string args, says;
+  };
+  for (const Case& c : std::vector<Case>{
+           {" run " + (dir / "a_directory").string(), "is a directory, not a scenario file"},
+           {" run " + (dir / "empty.toml").string(), "is empty"},
+           {" run " + fifo, "is not a regular file"},
+           {" run " + (dir / "missing.toml").string(), "does not exist"},
+           {" specimen " + (dir / "a_directory").string(), "is a directory"},
+           {" run --set 'materials[x].kn=1e8'", "must be a whole number"},
+           {" run --set 'materials[99999999999999999999].kn=1e8'", "must be a whole number"},
+           {" run --set 'materials[7].kn=1e8'", "has no table entry 7"},
+           // Budgets, before anything is built or written: a snapshot every
+           // 1e-12 s (1.7 GB in two minutes before), a 1 m box of 1.7 mm grains.
+           {" run --set 'run.vtk_interval=\"1e-12 s\"'", "above [run] max_output_gb = 20"},
+           {" run --set 'container.size=[\"1 m\", \"1 m\", \"1 m\"]'", "above [run] max_particles"},
+       }) {
+    const Result r = run("timeout 20 " + cli + c.args + out);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.says), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace dfmdem

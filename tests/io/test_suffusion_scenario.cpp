@@ -122,6 +122,8 @@ TEST(SuffusionScenario, BadInputNamesTheKey) {
   expect_error({"run.checkpoint_keep=0"}, "run.checkpoint_keep");
   expect_error({"run.colour=\"red\""}, "run.colour");                       // unknown key
   expect_error({}, "run.region[0].hi", "\n[[run.region]]\nlo = [0, 0, 0.004]\nhi = [0.006, 0.006, 0.002]\n");
+  // A region outside the container (it would write NaN columns; issue 18).
+  expect_error({}, "lies outside the container", "\n[[run.region]]\nname = \"far\"\nlo = [1, 1, 1]\nhi = [2, 2, 2]\n");
 }
 
 }  // namespace
