@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "sim/run_outputs.hpp"
 #include "sim/simulation.hpp"
+#include "sim/specimen_generate.hpp"
 #include "sim/stop_signal.hpp"
 #include "scenario/run_scenario.hpp"
 #include "scenario/scenario_reader.hpp"
@@ -67,6 +68,9 @@ int run_command(const std::string& scenario, std::string out, const std::string&
     const RunOutcome o = make_run(apply_overrides(scenario_text(scenario), source, overrides), source, out, so)->run();
     return o.stop_signal ? 128 + o.stop_signal : kExitOk;
   } catch (const ScenarioError& e) {
+    fmt::print(stderr, "dfmdem run: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const UnreachablePorosity& e) {  // the requested porosity is out of the grading's reach: bad input
     fmt::print(stderr, "dfmdem run: {}\n", e.what());
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {

@@ -56,7 +56,7 @@ void register_specimen(CLI::App& app, int* exit_code) {
         write_unreachable_summary(out, sc, u, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       } catch (const std::exception&) {
       }
-      *exit_code = kExitRuntime;
+      *exit_code = kExitBadInput;  // the requested porosity is out of this grading's reach (issue 18)
     } catch (const std::invalid_argument& e) {
       fmt::print(stderr, "dfmdem specimen: {}\n", e.what());
       *exit_code = kExitBadInput;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 #include "dem/engine.hpp"
@@ -126,9 +127,20 @@ DemRun::DemRun(std::string text, std::string source, const std::string& out_dir,
   const ContainerSpec& box = spec_.box;
   const auto& mats = spec_.materials;
   if (spec_.cloud.empty()) throw ScenarioError(file + ": a \"dem\" run needs at least one [[cloud]] class");
-  double count = 0;
-  for (const auto& c : spec_.cloud) count += static_cast<double>(c.count);
+  double count = 0, solid = 0;
+  for (const auto& c : spec_.cloud) {
+    count += static_cast<double>(c.count);
+    const double d = 0.5 * (c.d_min + c.d_max);
+    solid += static_cast<double>(c.count) * std::numbers::pi / 6.0 * d * d * d;
+  }
   check_run_budget(spec_.run, count, file);
+  // Random sequential addition jams at a solid fraction of about 0.38 in 3-D
+  // (Widom 1966; Cooper 1988): a cloud above it cannot be placed, so say so
+  // now instead of after minutes of tries (issue 18).
+  if (const double fill = solid / box.volume(); fill > 0.38)
+    throw ScenarioError(fmt::format("{}: the [[cloud]] spheres would fill {:.2f} of the container; random placement "
+                                    "jams near 0.38: lower a [[cloud]] count or enlarge [container]",
+                                    file, fill));
   // Materials: one engine material per cloud class (modulus mode resolves
   // the springs at the class's mean diameter), plus the walls'.
   std::vector<PlacementClass> classes;

@@ -99,12 +99,13 @@ TEST(CmdSpecimen, BadInputExitsWithTwoAndNamesTheKey) {
   EXPECT_NE(r.output.find("grading.class[*].fraction"), std::string::npos) << r.output;
 }
 
-TEST(CmdSpecimen, UnreachablePorosityExitsWithOneAndGivesTheDensest) {
+// An unreachable porosity is bad input (exit 2, issue 18), with the densest reached.
+TEST(CmdSpecimen, UnreachablePorosityIsBadInputAndGivesTheDensest) {
   std::string text = kScenario;
   text.replace(text.find("\"42 %\""), 6, "0.20");
   const std::string dir = ::testing::TempDir() + "dfmdem_cmd_specimen_unreachable";
   const CliRun r = run_cli("specimen " + write_scenario("cmd_dense.toml", text) + " --out " + dir);
-  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("not reachable"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("Hint"), std::string::npos) << r.output;
   const std::string j = read(dir + "/summary.json");
