@@ -15,6 +15,9 @@ endif()
 option(DFMDEM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 option(DFMDEM_BUILD_TESTS "Build the test suite" ON)
 option(DFMDEM_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer (issue 18): a separate build
+# tree, e.g. cmake -S . -B build-asan -DDFMDEM_SANITIZE=ON (docs/reliability.md).
+option(DFMDEM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 
 # Debian's interpreter: python3-numpy/-matplotlib/-vtk9 install there.
 set(DFMDEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with numpy, matplotlib and vtk")
@@ -30,6 +33,11 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(DFMDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
 if(DFMDEM_NATIVE)
   add_compile_options($<$<CONFIG:Release>:-march=native>)
 endif()
