@@ -4,6 +4,7 @@
 // bad input exits with 2 and a message naming the file and the key.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <fmt/format.h>
 
 #include "cli_util.hpp"
 
@@ -252,6 +253,54 @@ TEST(Cli, BadScenarioPathsAndOverrideIndicesAreNamed) {
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.says), std::string::npos) << c.args << "\n" << r.output;
   }
+}
+
+}  // namespace
+}  // namespace dfmdem
+
+namespace dfmdem {
+namespace {
+
+// Issue 18: kill -9 at twelve points of a short DEM run (0.3 s of wall time;
+// checkpoints every 20,000 of its 207,722 steps). Each killed run is
+// continued from its newest checkpoint (`--restart` alone), or started over
+// with --overwrite when it died before its first, and ends in the
+// uninterrupted run's state: every column but the wall clock, layers.csv
+// and the .pvd series byte for byte.
+TEST(DemRun, KilledAnywhereItContinuesToTheSameEnd) {
+  const std::string cmd = std::string(DFMDEM_CLI) + " run " DFMDEM_SOURCE_DIR
+                                                    "/tests/data/dem-tiny.toml --set run.checkpoint_steps=20000";
+  const fs::path whole = fresh_dir("kill_whole");
+  ASSERT_EQ(run(cmd + " --out " + whole.string()).code, 0);
+  const Columns x = read_csv(whole / "timeseries.csv");
+  int restarted = 0, killed = 0;
+  for (int k = 0; k < 12; ++k) {
+    const fs::path dir = fresh_dir("kill_" + std::to_string(k));
+    const Result a = run(fmt::format("timeout -s KILL {:.3f} {} --out {}", 0.01 + 0.025 * k, cmd, dir.string()));
+    killed += a.code != 0;
+    std::string newest;
+    if (fs::exists(dir / "checkpoints"))
+      for (const auto& e : fs::directory_iterator(dir / "checkpoints"))
+        if (e.path().extension() == ".ckpt") newest = std::max(newest, e.path().string());
+    if (!fs::exists(dir / "summary.json")) {
+      const Result b = newest.empty() ? run(cmd + " --overwrite --out " + dir.string())
+                                      : run(std::string(DFMDEM_CLI) + " run --restart " + newest);
+      ASSERT_EQ(b.code, 0) << "kill point " << k << ": " << b.output;
+      restarted += !newest.empty();
+    }
+    const Columns y = read_csv(dir / "timeseries.csv");
+    ASSERT_EQ(x.at("time_s").size(), y.at("time_s").size()) << "kill point " << k;
+    for (const auto& [name, col] : x) {
+      if (name == "wall_s") continue;
+      for (std::size_t r = 0; r < col.size(); ++r)
+        if (!(std::isnan(col[r]) && std::isnan(y.at(name)[r])))
+          ASSERT_EQ(col[r], y.at(name)[r]) << "kill point " << k << ", " << name << " row " << r;
+    }
+    for (const char* f : {"layers.csv", "vtk/particles.pvd", "vtk/contacts.pvd"})
+      EXPECT_EQ(slurp(whole / f), slurp(dir / f)) << "kill point " << k << ": " << f;
+  }
+  std::printf("kill -9: %d of 12 runs killed, %d continued from a checkpoint\n", killed, restarted);
+  EXPECT_GT(restarted, 2);  // the sweep must hit the run between checkpoints, not only before or after it
 }
 
 }  // namespace
