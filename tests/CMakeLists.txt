@@ -14,6 +14,7 @@ function(dfmdem_test_folder folder label)
   set(target test_${folder})
   add_executable(${target} ${srcs})
   target_link_libraries(${target} PRIVATE dfmdem GTest::gtest_main)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # common/: helpers of every folder
   target_compile_definitions(${target} PRIVATE
     DFMDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DFMDEM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

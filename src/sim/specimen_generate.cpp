@@ -108,6 +108,10 @@ class Generator {
   void to_true_masses();
   void settle_at_rest();
   void consolidate();
+  // Buoyancy of the scenario's water (none in a dry scenario) on every
+  // particle at its current radius, as the external force; the balance is
+  // then judged with it (GenerationStats::balance_fluid_density).
+  void apply_buoyancy();
   std::vector<double> z_lowest_;  // rest stage: lowest centre height of a landing, by id [m]
   std::optional<Material> plate_material_;  // set by settle_at_rest when the plate replaced the base
   void finish_engine();
@@ -389,10 +393,6 @@ void Generator::settle_at_rest() {
   // The plate's material joins the contact tables, and the step follows
   // the stiffest pair it brings.
   prepare_generation(sp_.damping);
-  const double rho_f = specimen_fluid_density(sc_);
-  st_.balance_fluid_density = rho_f;
-  const Vec3 g = e_.settings.gravity;
-  P.external_forces_active = rho_f > 0;
   e_.invalidate_neighbors();
   const std::uint64_t kCheck = 200;
   const double z_base = sc_.container.lo().z;
@@ -466,9 +466,8 @@ void Generator::settle_at_rest() {
                     st_.rest_radius_shrink, st_.rest_porosity_change, land.moved, all.size(), 1e3 * land.drop_mean,
                     1e3 * land.drop_max, land.not_converged, land.held, land.fell_through));
   }
-  // Buoyancy with the final radii.
-  for (std::size_t i = 0; i < P.size(); ++i)
-    P.f_ext[i] = (-rho_f * kVolumeFactor * P.r[i] * P.r[i] * P.r[i]) * g;
+  apply_buoyancy();  // with the final radii
+  const Vec3 g = e_.settings.gravity;
   std::size_t n_fines = 0;
   for (std::size_t i = 0; i < P.size(); ++i) n_fines += P.kind[i] == Kind::Fine;
   const auto loose_fines = [&]() {
@@ -550,6 +549,15 @@ void Generator::settle_at_rest() {
   e_.invalidate_neighbors();
 }
 
+void Generator::apply_buoyancy() {
+  auto& P = e_.particles;
+  const double rho_f = specimen_fluid_density(sc_);
+  st_.balance_fluid_density = rho_f;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    P.f_ext[i] = (-rho_f * kVolumeFactor * P.r[i] * P.r[i] * P.r[i]) * e_.settings.gravity;
+  P.external_forces_active = rho_f > 0;
+}
+
 // Consolidation ([confinement]; docs/specimen.md "Confinement"): servo walls
 // (dem/servo.hpp) load the specimen to p' under gravity and, in suffusion
 // scenarios, buoyancy: the top platen and the sides (isotropic) or the top
@@ -574,11 +582,7 @@ void Generator::consolidate() {
   // The materials as the relaxation or the rest stage left them (with the
   // generation's dashpots and the plate's material).
   prepare_generation(sp_.damping);
-  const double rho_f = specimen_fluid_density(sc_);
-  st_.balance_fluid_density = rho_f;
-  const Vec3 g = e_.settings.gravity;
-  for (std::size_t i = 0; i < P.size(); ++i) P.f_ext[i] = (-rho_f * kVolumeFactor * P.r[i] * P.r[i] * P.r[i]) * g;
-  P.external_forces_active = rho_f > 0;
+  apply_buoyancy();
   set_damping_touching(sp_.damping, false);
   ServoSettings ss;
   ss.axial_stress = c.stress;

@@ -8,18 +8,12 @@
 
 #include "core/vec3.hpp"
 #include "io/checkpoint.hpp"
+#include "common/no_temporaries.hpp"
 
 namespace dfmdem {
 namespace {
 
-// No temporary file of an atomic write is left next to `path`.
-inline bool no_temporaries(const std::string& path) {
-  const std::filesystem::path p(path);
-  const std::string stem = p.filename().string() + ".tmp";
-  for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
-    if (e.path().filename().string().rfind(stem, 0) == 0) return false;
-  return true;
-}
+using test::no_temporaries;
 
 std::string temp_path(const std::string& name) {
   return ::testing::TempDir() + "dfmdem_ckpt_" + name;

@@ -6,18 +6,12 @@
 #include <fstream>
 
 #include "core/packing.hpp"
+#include "common/no_temporaries.hpp"
 
 namespace dfmdem {
 namespace {
 
-// No temporary file of an atomic write is left next to `path`.
-inline bool no_temporaries(const std::string& path) {
-  const std::filesystem::path p(path);
-  const std::string stem = p.filename().string() + ".tmp";
-  for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
-    if (e.path().filename().string().rfind(stem, 0) == 0) return false;
-  return true;
-}
+using test::no_temporaries;
 
 std::string temp_file(const std::string& name, const std::string& text) {
   const auto p = std::filesystem::temp_directory_path() / ("dfmdem_test_" + name);

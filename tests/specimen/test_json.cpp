@@ -9,18 +9,12 @@
 #include <sstream>
 
 #include "io/json_writer.hpp"
+#include "common/no_temporaries.hpp"
 
 namespace dfmdem {
 namespace {
 
-// No temporary file of an atomic write is left next to `path`.
-inline bool no_temporaries(const std::string& path) {
-  const std::filesystem::path p(path);
-  const std::string stem = p.filename().string() + ".tmp";
-  for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
-    if (e.path().filename().string().rfind(stem, 0) == 0) return false;
-  return true;
-}
+using test::no_temporaries;
 
 TEST(JsonWriter, WritesOrderedKeysAndRoundTripsNumbers) {
   const double x = 0.1 + 0.2;
