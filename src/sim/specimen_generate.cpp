@@ -528,10 +528,29 @@ void Generator::settle_at_rest() {
     for (std::size_t i = 0; i < P.size(); ++i) weight -= (P.m[i] * g + P.f_ext[i]).z;
     for (const Wall& w : e_.walls) carried -= w.force.z;
     st_.rest_load_ratio = weight > 0 ? carried / weight : 1.0;
-    maybe_progress("settling at rest", fmt::format("fines without contact {:.3f}, fell through {}, unbalanced force "
-                                                   "ratio {:.3e}, walls carry {:.4f} of the weight, kinetic energy {:.3e} J",
-                                                   loose_share, st_.rest_fell_through, ufr, st_.rest_load_ratio,
-                                                   e_.kinetic_energy()));
+    // Where the weight the walls do not carry goes (the sum of the grains'
+    // equations of motion: weight - walls = damping + inertia): on grains
+    // without contact, or held by the viscous damping of grains creeping
+    // in contact (coarse and fines: the fines of a gap-graded soil sift).
+    double w_loose = 0, w_damp = 0, w_damp_c = 0;
+    {
+      const std::vector<std::uint8_t> touch = touching();
+      for (std::size_t i = 0; i < P.size(); ++i) {
+        if (!touch[i]) {
+          w_loose -= (P.m[i] * g + P.f_ext[i]).z;
+          continue;
+        }
+        w_damp += P.eta[i] * P.v[i].z;
+        if (P.kind[i] == Kind::Coarse) w_damp_c += P.eta[i] * P.v[i].z;
+      }
+    }
+    const double share = weight > 0 ? 1.0 / weight : 0.0;
+    maybe_progress("settling at rest",
+                   fmt::format("fines without contact {:.3f}, fell through {}, unbalanced force ratio {:.3e}, walls "
+                               "carry {:.4f} of the weight (grains without contact {:.4f}; damping of creeping grains {:.4f}, coarse "
+                               "{:.4f}), kinetic energy {:.3e} J",
+                               loose_share, st_.rest_fell_through, ufr, st_.rest_load_ratio, w_loose * share,
+                               -w_damp * share, -w_damp_c * share, e_.kinetic_energy()));
     if (steady && ufr < sp_.rest_ufr && loose_share < sp_.rest_free_fines &&
         std::abs(st_.rest_load_ratio - 1.0) < kRestLoadTolerance) {
       st_.at_rest = true;

@@ -4,12 +4,17 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace dfmdem {
 namespace {
 
-// Uniform grid of particle indices over the particles' bounding box (cells
-// of the largest diameter), for the neighbour queries of one moving grain.
+// Uniform grid of particle indices over the particles' bounding box, for
+// the neighbour queries of one moving grain (a query box reaches r + r_max
+// around it). Cells of the median diameter, at least half the largest
+// radius: with cells of the largest diameter a fine of a gap-graded soil
+// (S4: 0.8 mm fines, 5 mm coarse) checked ~2,000 neighbours per push,
+// with these ~150.
 class Grid {
  public:
   explicit Grid(const ParticleStore& P) {
@@ -19,7 +24,13 @@ class Grid {
       hi_ = {std::max(hi_.x, P.x[i].x), std::max(hi_.y, P.x[i].y), std::max(hi_.z, P.x[i].z)};
       r_max_ = std::max(r_max_, P.r[i]);
     }
-    cell_ = std::max(2.0 * r_max_, 1e-12);
+    double r_median = r_max_;
+    if (P.size()) {
+      std::vector<double> r(P.r.begin(), P.r.begin() + static_cast<std::ptrdiff_t>(P.size()));
+      std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+      r_median = r[r.size() / 2];
+    }
+    cell_ = std::max(std::max(2.0 * r_median, 0.5 * r_max_), 1e-12);
     for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(std::ceil((hi_[a] - lo_[a]) / cell_)) + 1);
     while (static_cast<double>(n_[0]) * n_[1] * n_[2] > 2e7) {  // cap the memory for sparse clouds
       cell_ *= 2;
