@@ -99,7 +99,9 @@ class Generator {
            sp_.grow_order == SpecimenSpec::GrowOrder::ForceBiased;
   }
   void insert_fines(std::vector<PackingRecord> fines);
-  void relax(const std::string& phase, std::uint64_t min_steps, bool quenched = false);
+  // Steps until the unbalanced force ratio is below the limit for three
+  // checks, at least min_steps, at most max_steps (0: no limit).
+  void relax(const std::string& phase, std::uint64_t min_steps, bool quenched = false, std::uint64_t max_steps = 0);
   // returns the free particles without contact; free_fall: those carry no damping
   std::size_t set_damping_touching(double zeta, bool free_fall = kFreeFall);
   std::vector<std::uint8_t> touching() const;  // by particle: 1 if it touches a particle or wall
@@ -316,11 +318,11 @@ double Generator::grow(int kind, double rate, std::uint64_t window) {
 
 // Relaxation to equilibrium: checks the unbalanced force ratio every 200 steps
 // and stops after three checks in a row below the limit.
-void Generator::relax(const std::string& phase, std::uint64_t min_steps, bool quenched) {
+void Generator::relax(const std::string& phase, std::uint64_t min_steps, bool quenched, std::uint64_t max_steps) {
   const std::uint64_t kCheck = 200;
   const std::uint64_t start = steps_;
   int quiet = 0;
-  while (quiet < 3 || steps_ - start < min_steps) {
+  while ((quiet < 3 || steps_ - start < min_steps) && (max_steps == 0 || steps_ - start < max_steps)) {
     double loose_share = 0;
     if (quenched) {
       loose_share = static_cast<double>(set_damping_touching(sp_.damping)) / static_cast<double>(e_.particles.size());
@@ -545,18 +547,30 @@ void Generator::settle_at_rest() {
       }
     }
     const double share = weight > 0 ? 1.0 / weight : 0.0;
+    st_.rest_loose_weight_share = w_loose * share;
+    st_.rest_creep_share = -w_damp * share;
     maybe_progress("settling at rest",
                    fmt::format("fines without contact {:.3f}, fell through {}, unbalanced force ratio {:.3e}, walls "
                                "carry {:.4f} of the weight (grains without contact {:.4f}; damping of creeping grains {:.4f}, coarse "
                                "{:.4f}), kinetic energy {:.3e} J",
-                               loose_share, st_.rest_fell_through, ufr, st_.rest_load_ratio, w_loose * share,
-                               -w_damp * share, -w_damp_c * share, e_.kinetic_energy()));
+                               loose_share, st_.rest_fell_through, ufr, st_.rest_load_ratio,
+                               st_.rest_loose_weight_share, st_.rest_creep_share, -w_damp_c * share,
+                               e_.kinetic_energy()));
     if (steady && ufr < sp_.rest_ufr && loose_share < sp_.rest_free_fines &&
         std::abs(st_.rest_load_ratio - 1.0) < kRestLoadTolerance) {
       st_.at_rest = true;
       break;
     }
   }
+  if (!st_.at_rest)
+    say(fmt::format("specimen: warning: the rest stage reached its budget (rest_max_steps = {}) before its criterion "
+                    "held: walls carry {:.4f} of the buoyant weight (criterion: within {:.0f} %; without contact "
+                    "{:.4f}, damping of creeping grains {:.4f}), fines without contact {:.3f} (rest_free_fines = "
+                    "{:.3g}); the run starts from this state (docs/specimen.md \"Rest stage\")",
+                    sp_.rest_max_steps, st_.rest_load_ratio, 100 * kRestLoadTolerance, st_.rest_loose_weight_share,
+                    st_.rest_creep_share,
+                    n_fines ? static_cast<double>(loose_fines().size()) / static_cast<double>(n_fines) : 0.0,
+                    sp_.rest_free_fines));
   // The top wall back, above the highest sphere if the specimen rose.
   for (std::size_t i = 0; i < P.size(); ++i) top = std::max(top, P.x[i].z + P.r[i]);
   const std::vector<Wall> full = sc_.container.walls(mats_.wall);
@@ -629,11 +643,15 @@ void Generator::consolidate() {
     while (st_.steps_consolidation < c.max_steps) {
       double axial = 0, lateral = 0;
       for (std::uint64_t k = 0; k < window; ++k) {
+        // A stop request ends the consolidation within a step (a window is
+        // thousands of them), as it ends every other phase.
+        if (const int sig = stop_signal(); sig != 0) throw SpecimenStopped(sig);
         const ServoReading r = servo->update(e_);
         axial += r.axial;
         lateral += r.lateral;
         e_.step();
       }
+      steps_ += window;  // in the progress lines; the budget is [confinement] max_steps
       st_.steps_consolidation += window;
       // The force balance of the window's last step, before grains that fell
       // through the base leave (after a removal the contact lists are stale
@@ -933,7 +951,15 @@ Specimen Generator::grow_method() {
   e_.settings.gravity = sp_.gravity ? sc_.dem.gravity : Vec3{0, 0, 0};
   prepare_generation(sp_.damping);
   st_.dt_relax = e_.settings.dt;
-  relax("relaxation", 2000, true);
+  // Where the rest stage follows, it releases every contact of the growth
+  // and lands each grain, so this relaxation only takes the growth's
+  // largest overlaps down (S4: the radii then shrink by 3e-4 at most) and
+  // stops after its minimum: its equilibrium would be discarded, and with
+  // the soft S4 material (contact forces 1/170 of the hard's) it never came,
+  // the fines falling through their pores keeping the ratio at 0.02 for
+  // 1,200 s.
+  constexpr std::uint64_t kRelaxSteps = 2000;
+  relax("relaxation", kRelaxSteps, true, sp_.rest ? kRelaxSteps : 0);
   if (sp_.rest) settle_at_rest();
   if (sc_.confinement.enabled) consolidate();
   finish_engine();

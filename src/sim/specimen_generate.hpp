@@ -83,6 +83,11 @@ struct GenerationStats {
   std::size_t rest_relanded = 0;      // landings of fines the dynamics shook loose
   double balance_fluid_density = 0;   // the rest stage or consolidation balanced the specimen with buoyancy in this fluid [kg/m3]
   double rest_load_ratio = 0;         // share of the buoyant weight the walls carried at the end [-]
+  // Where the rest of it was at the end (the sum of the grains' equations of
+  // motion): on grains without contact, and held by the viscous damping of
+  // grains creeping in contact [-].
+  double rest_loose_weight_share = 0;
+  double rest_creep_share = 0;
   double rest_radius_shrink = 0;      // largest relative radius reduction that released the growth overlaps [-]
   double rest_porosity_change = 0;    // porosity increase it made [-]
   bool at_rest = false;            // the rest criterion held within the budget

@@ -75,6 +75,8 @@ JsonObject specimen_summary(const SpecimenScenario& sc, const Specimen& s, const
       {"rest_grains_landed", static_cast<std::int64_t>(st.rest_dropped)},
       {"rest_radius_shrink", st.rest_radius_shrink},
       {"rest_load_ratio", st.rest_load_ratio},
+      {"rest_loose_weight_share", st.rest_loose_weight_share},
+      {"rest_creep_share", st.rest_creep_share},
       {"rest_relanded", static_cast<std::int64_t>(st.rest_relanded)},
       {"rest_fines_held", static_cast<std::int64_t>(st.rest_held)},
       {"rest_porosity_change", st.rest_porosity_change},
