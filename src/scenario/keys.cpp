@@ -671,10 +671,11 @@ const Key flow_schedule =
 const Key flow_gradient =
     number(kFlow, "gradient", "-", v(1.0), -1e4, 1e4,
            "hydraulic gradient i (constant: i; ramp: i at the start; cyclic: amplitude; "
-           "steps: i before the first step)");
+           "steps: i before the first step), over the container's height or, under [confinement], over the "
+           "platen's height above the base (dp = i rho_f g h)");
 const Key flow_dp =
     number(kFlow, "dp", "Pa", optional("gradient instead; not both"), 0, 1e9,
-           "pressure drop inlet -> outlet (i = dp / (rho_f g L), L = container height)");
+           "pressure drop inlet -> outlet, kept under [confinement] too (i = dp / (rho_f g L), L = container height)");
 const Key flow_step_times =
     numbers(kFlow, "step_times", "s", required("with schedule = \"steps\""), 0, 1e6,
             "steps: times (since the flow start) of the gradient steps, increasing");

@@ -77,6 +77,7 @@ void read_flow(Section s, const SpecimenScenario& sc, const FluidRunSpec& fluid,
     throw ScenarioError(
         fmt::format("{}: give either the hydraulic gradient or dp, not both", s.where(keys::flow_gradient)));
   if (s.has(keys::flow_dp)) {
+    out.dp_given = true;
     g.gradient = s.number(keys::flow_dp) / rho_g_l;
   } else {
     g.gradient = s.number(keys::flow_gradient);

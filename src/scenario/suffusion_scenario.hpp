@@ -40,6 +40,10 @@ struct FlowSpec {
   fluid::FlowDirection direction = fluid::FlowDirection::Downward;
   double start = 0;                  // time the flow starts [s]; before: i = 0 (settling in still water)
   double length = 0;                 // L of i = dp / (rho_f g L): the container height [m]
+  // The scenario gave dp: the pressure drop stays dp. Otherwise, under
+  // [confinement], the run takes the gradient over the platen's height
+  // (SuffusionRun::flow_length).
+  bool dp_given = false;
 };
 
 struct RegionSpec {

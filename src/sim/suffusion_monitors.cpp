@@ -139,7 +139,7 @@ const MonitorTable<SuffusionSample>& suffusion_monitors() {
        {"hydraulic_conductivity_m_s", [](const S& s) { return s.gradient != 0 ? s.darcy / std::abs(s.gradient) : kNaN; }},
        {"permeability_m2",
         [](const S& s) {
-          return s.dp > 0 ? s.spec.fluid.options.viscosity * s.q * s.spec.flow.length / (s.area * s.dp) : kNaN;
+          return s.dp > 0 ? s.spec.fluid.options.viscosity * s.q * s.length / (s.area * s.dp) : kNaN;
         }},
        {"eroded_mass_kg", [](const S& s) { return s.erosion.fines_mass(); }},
        {"m_e_fines", [](const S& s) { return s.m_e_fines; }},

@@ -72,6 +72,7 @@ struct SuffusionSample {
   const Erosion& erosion;
   const SpecimenOrigin& origin;
   double gradient = 0;  // [-]
+  double length = 0;    // the length the gradient is over (SuffusionRun::flow_length) [m]
   double wall_s = 0;    // wall time of the run [s]
 
   ContactStats contacts;

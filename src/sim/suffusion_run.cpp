@@ -119,8 +119,21 @@ class SuffusionRun final : public Run {
     if (gradient_override_) return *gradient_override_;
     return t < spec_.flow.start ? 0.0 : spec_.flow.schedule.at(t - spec_.flow.start);
   }
+  // The length the gradient is over [m]: the container's height, or where
+  // servo walls confine the specimen ([confinement]) the platen's height
+  // above the base now. A consolidated specimen is shorter than its
+  // container (S4 at 100 kPa: 2.5-7 %), and the water above the platen
+  // loses almost no head, so dp = i rho g H gave the specimen i H / h. A
+  // scenario that gives dp keeps it.
+  double flow_length() const {
+    if (sc().confinement.enabled && walls_ && !spec_.flow.dp_given) {
+      const double h = walls_->measure(*e_).height;
+      if (h > 0) return h;
+    }
+    return spec_.flow.length;
+  }
   fluid::BoundaryPressure boundary_at(double t) const {
-    return fluid::gradient_pressures(gradient_at(t), spec_.flow.length, spec_.flow.direction,
+    return fluid::gradient_pressures(gradient_at(t), flow_length(), spec_.flow.direction,
                                      spec_.fluid.options.density, spec_.fluid.options.gravity);
   }
 
@@ -193,6 +206,7 @@ void SuffusionRun::monitor() {
   const auto t0 = Clock::now();
   SuffusionSample s(*e_, *model_, spec_, erosion_, origin_, gradient_at(time()));
   s.walls = walls_->measure(*e_);
+  s.length = flow_length();
   measure(s, memory_);
   s.wall_s = wall_now();
   last_contacts_ = s.contacts;
@@ -422,7 +436,7 @@ JsonObject SuffusionRun::summary(const RunOutcome& out, std::size_t fines_left) 
       {"viscosity", spec_.fluid.options.viscosity},
       {"fluid_density", spec_.fluid.options.density},
       {"gradient_final", gradient_at(out.sim_time)},
-      {"specimen_length", spec_.flow.length},
+      {"specimen_length", flow_length()},
       {"flow_start", spec_.flow.start},
       {"mesh_cells", static_cast<I>(f.mesh().cell_count())},
       {"mesh_rebuilds", static_cast<I>(fs.rebuilds)},

@@ -245,6 +245,25 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   }
   std::printf("confined default: largest wall stress error over the run %.4f (volumetric strain at the end %.3e)\n",
               worst, ts["wall_volumetric_strain"].back());
+  // The gradient is over the consolidated specimen, platen to base: dp = i
+  // rho g h with h the platen's height, not the container's height H (2.5-7
+  // % more on S4 at 100 kPa; here h is 2.5e-6 below H, which the tolerance
+  // still tells apart). height_m is the skeleton's top, above the platen by
+  // the overlaps of its contacts (4e-7 of h here).
+  const std::string summary = slurp(out / "summary.json");
+  const double rho_g = json_number(summary, "fluid_density") * 9.81;
+  const auto& grad = ts["gradient"];
+  const auto& dp = ts["dp_Pa"];
+  const auto& h = ts["height_m"];
+  std::size_t flowing = 0;
+  for (std::size_t k = 0; k < dp.size(); ++k) {
+    if (grad[k] <= 0) continue;
+    ++flowing;
+    EXPECT_NEAR(dp[k] / (grad[k] * rho_g * h[k]), 1.0, 1e-6) << "row " << k;
+  }
+  EXPECT_GT(flowing, 2u);
+  EXPECT_GT(1.0 - h.back() / 0.012, 1e-6);  // the container's height: [container] size z
+  EXPECT_NEAR(json_number(summary, "specimen_length") / h.back(), 1.0, 1e-3);
   // Bad input names the key and its range.
   const Result bad = run(kCli + " run --set 'confinement.stress=\"-5 kPa\"' --out " + out.string());
   EXPECT_EQ(bad.code, 2) << bad.output;
