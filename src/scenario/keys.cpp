@@ -468,6 +468,11 @@ const Key confinement_ufr = number(
     "tolerance must lie below this (a stress reached while the grains still move is lost when they settle)");
 const Key confinement_hold = number(kConfinement, "hold", "s", v(1e-3), 1e-6, 10,
                                     "window over which the wall stresses are averaged to judge the consolidation");
+const Key confinement_settle = number(
+    kConfinement, "settle", "s", v(0), 0, 10,
+    "the consolidated specimen counts as at rest only after this long on target under the run's contact law "
+    "(successive `hold` windows, at least two): a loose specimen that reads p' for two windows and then "
+    "collapses is held until it stands (docs/specimen.md \"Confinement\")");
 const Key confinement_max_speed =
     number(kConfinement, "max_speed", "m/s", v(0.02), 1e-6, 10, "cap on the servo walls' speed");
 const Key confinement_max_strain_rate = number(
@@ -759,7 +764,7 @@ const std::vector<const Key*>& all() {
       &specimen_rest_ufr, &specimen_rest_max_drop, &specimen_rest_free_fines,
       &specimen_overlap_limit, &specimen_max_steps, &specimen_progress, &specimen_layers,
       &plate_hole, &plate_pitch, &plate_offset, &plate_material,
-      &confinement_stress, &confinement_mode, &confinement_tolerance, &confinement_ufr, &confinement_hold, &confinement_max_speed,
+      &confinement_stress, &confinement_mode, &confinement_tolerance, &confinement_ufr, &confinement_hold, &confinement_settle, &confinement_max_speed,
       &confinement_max_strain_rate, &confinement_alpha, &confinement_max_steps,
       &triaxial_strain_rate, &triaxial_max_axial_strain, &triaxial_record_strain, &triaxial_peak_window, &triaxial_vtk_strain,
       &triaxial_wall_friction, &triaxial_plots,

@@ -75,7 +75,7 @@ extern const Key specimen_method, specimen_porosity, specimen_porosity_tolerance
 // [plate]
 extern const Key plate_hole, plate_pitch, plate_offset, plate_material;
 // [confinement]
-extern const Key confinement_stress, confinement_mode, confinement_tolerance, confinement_ufr, confinement_hold,
+extern const Key confinement_stress, confinement_mode, confinement_tolerance, confinement_ufr, confinement_hold, confinement_settle,
     confinement_max_speed, confinement_max_strain_rate, confinement_alpha, confinement_max_steps;
 // [triaxial] (kind = "triaxial")
 extern const Key triaxial_strain_rate, triaxial_max_axial_strain, triaxial_record_strain, triaxial_peak_window, triaxial_vtk_strain,

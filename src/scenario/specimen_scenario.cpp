@@ -158,6 +158,7 @@ void read_confinement(Section s, SpecimenScenario& sc) {
   c.tolerance = s.number(keys::confinement_tolerance);
   c.ufr = s.number(keys::confinement_ufr);
   c.hold = s.number(keys::confinement_hold);
+  c.settle = s.number(keys::confinement_settle);
   c.max_speed = s.number(keys::confinement_max_speed);
   c.max_strain_rate = s.number(keys::confinement_max_strain_rate);
   c.alpha = s.number(keys::confinement_alpha);

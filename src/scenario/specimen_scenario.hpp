@@ -40,6 +40,7 @@ struct ConfinementSpec {
   double tolerance = 0.02;    // relative
   double ufr = 0.05;          // at rest: unbalanced force ratio below this [-]
   double hold = 1e-3;         // averaging window [s]
+  double settle = 0;          // at least this long on target under the run's contact law [s]
   double max_speed = 0.02;    // [m/s]
   double max_strain_rate = 0.5;  // [1/s]
   double alpha = 0.5;

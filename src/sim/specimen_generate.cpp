@@ -635,9 +635,10 @@ void Generator::consolidate() {
   const double V0 = servo->measure(e_).volume;
   say(fmt::format("specimen: consolidating to p' = {:.4g} kPa ({}), servo walls, hold window {:.3g} ms",
                   1e-3 * c.stress, c.isotropic ? "isotropic" : "K0: sides fixed", 1e3 * c.hold));
-  // Holds until two successive windows lie within the tolerance of p' with
-  // the forces balanced, or the budget ends; true: consolidated.
-  const auto hold = [&](const char* phase) {
+  // Holds until `need` successive windows lie within the tolerance of p'
+  // with the forces balanced at the last, or the budget ends; true:
+  // consolidated.
+  const auto hold = [&](const char* phase, int need) {
     const auto window = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(c.hold / e_.settings.dt)));
     int on_target = 0;
     while (st_.steps_consolidation < c.max_steps) {
@@ -664,6 +665,11 @@ void Generator::consolidate() {
           e_.remove_particle(i);
           ++st_.rest_fell_through;
         }
+      // Valid lists after a removal: the specimen's report reads its
+      // contacts from them (the soft S4, which lost fines in its last window,
+      // reported no contact at all, against a coordination of 3.75 in the
+      // run's first row).
+      e_.refresh_lists();
       st_.consolidation_axial = axial / static_cast<double>(window);
       st_.consolidation_lateral = lateral / static_cast<double>(window);
       const bool axial_ok = std::abs(st_.consolidation_axial / c.stress - 1.0) < c.tolerance;
@@ -676,7 +682,7 @@ void Generator::consolidate() {
                                         1e-3 * st_.consolidation_axial, 1e-3 * st_.consolidation_lateral,
                                         1e-3 * c.stress, st_.consolidation_volumetric_strain, ufr,
                                         e_.kinetic_energy()));
-      if (on_target >= 2 && ufr < c.ufr) return true;
+      if (on_target >= need && ufr < c.ufr) return true;
     }
     return false;
   };
@@ -687,14 +693,17 @@ void Generator::consolidate() {
   // consolidated in 1.7 ms at a volumetric strain of 1e-4, then in the run
   // the platen fell to 0.03 % of p' within 6 ms and took 90 ms and 10 %
   // volumetric strain to come back; S4 at 100 kPa fell to 7 % within 3 ms).
-  if (hold("consolidating")) {
+  if (hold("consolidating", 2)) {
     const std::size_t steps_loading = st_.steps_consolidation;
     use_run_contact_law(true);
     apply_buoyancy();
     ss.lead_guard = false;  // holding, as the run's servo does
     servo.emplace(e_, ss);
     step(1);
-    st_.consolidated = hold("consolidating (the run's contact law)");
+    // At least `settle` on target (S4 C100-FC25-1, consolidated after two
+    // windows, collapsed 2 ms into its run: the platen fell to 0.2 of p').
+    const int need = std::max(2, static_cast<int>(std::ceil(c.settle / c.hold - 1e-9)));
+    st_.consolidated = hold("consolidating (the run's contact law)", need);
     say(fmt::format("specimen: loaded to p' in {} steps, held under the run's contact law for {} more", steps_loading,
                     st_.steps_consolidation - steps_loading));
   }

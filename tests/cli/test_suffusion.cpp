@@ -234,6 +234,9 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   EXPECT_NEAR(json_number(spec, "consolidation_axial_stress_Pa") / p, 1.0, 0.02);
   EXPECT_NEAR(json_number(spec, "consolidation_lateral_stress_Pa") / p, 1.0, 0.02);
   Columns ts = read_csv(out / "timeseries.csv");
+  // The specimen's report counts the contacts the run starts with (its
+  // first row), also where fines fell through the plate in the last window.
+  EXPECT_NEAR(json_number(spec, "coordination_number"), ts["coordination"].front(), 1e-6);
   const auto& axial = ts["wall_stress_axial_Pa"];
   const auto& lateral = ts["wall_stress_lateral_Pa"];
   ASSERT_GT(axial.size(), 5u);
