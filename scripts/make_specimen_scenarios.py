@@ -273,6 +273,11 @@ stress = "{stress_kpa} kPa"
 # it consolidated by 7.1 % at rest and held p' within 0.6 % for 10 ms at i = 10 (docs/specimen.md).
 max_speed = "0.2 m/s"
 max_strain_rate = 5.0
+# At rest only after 5 ms on target under the run's contact law: C100-FC25-1, taken as
+# consolidated after two windows, collapsed 2 ms into its run (the platen at 0.20 of p');
+# held 5 ms, it collapsed there instead, was loaded again, and held p' within 1.1 % in
+# 10 ms at i = 10 (docs/specimen.md "Confinement").
+settle = "5 ms"
 """))
     tail = ("""
 # Axial strain rate 0.6 1/s: inertial number 8.5e-4 at 25 kPa (d50 = 4.33 mm), below the

@@ -149,6 +149,12 @@ TEST(BadInput, EveryFaultOfTheTableExitsAsTheContractSays) {
       {"signals", "SIGTERM while the specimen is built",
        "sh:(DFMDEM run --out {D}/sig1 & p=$!; sleep 1.5; kill -TERM $p; wait $p; echo exit=$?)", 143,
        "stopped by SIGTERM while building the specimen"},
+      {"signals", "SIGTERM while the specimen is consolidated",
+       "sh:(DFMDEM run --out {D}/sig3 --set 'confinement.stress=\"100 kPa\"' > {D}/sig3.log 2>&1 & p=$!; "
+       "for i in $(seq 600); do grep -q 'consolidating to' {D}/sig3.log && break; sleep 0.1; done; "
+       "s=$(date +%s); kill -TERM $p; wait $p; e=$?; [ $(( $(date +%s) - s )) -le 3 ] && echo 'stopped within 3 s'; "
+       "echo exit=$e; cat {D}/sig3.log)", 143,
+       "stopped within 3 s"},  // the consolidation alone takes several seconds more
       {"signals", "SIGINT during the run",
        "sh:(DFMDEM run --out {D}/sig2 --set 'run.duration=\"40 ms\"' & p=$!; sleep 12; kill -INT $p; wait $p; echo exit=$?)", 130,
        "stopped by SIGINT"},  // at a step, or while the specimen is built on a slow machine
