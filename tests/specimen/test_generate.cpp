@@ -417,6 +417,11 @@ TEST(Generate, RestStageReleasesStressAndLandsFines) {
               b.stats.rest_load_ratio, b.stats.at_rest ? 1 : 0);
   EXPECT_GT(b.stats.steps_rest, 0u);
   EXPECT_TRUE(b.stats.at_rest);
+  // The weight the walls do not carry is on grains without contact or held
+  // by the damping of creeping grains; what is left is inertia, small at rest.
+  std::printf("rest: walls %.4f + without contact %.4f + damping %.4f\n", b.stats.rest_load_ratio,
+              b.stats.rest_loose_weight_share, b.stats.rest_creep_share);
+  EXPECT_NEAR(b.stats.rest_load_ratio + b.stats.rest_loose_weight_share + b.stats.rest_creep_share, 1.0, 0.01);
   EXPECT_GT(ra.mean_stress_mid, 20 * ra.geostatic_stress_mid) << "the grown specimen holds locked-in stresses";
   EXPECT_GT(rb.mean_stress_mid, 0.5 * rb.geostatic_stress_mid);
   EXPECT_LT(rb.mean_stress_mid, 2.0 * rb.geostatic_stress_mid);
