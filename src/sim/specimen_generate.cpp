@@ -76,7 +76,7 @@ class Generator {
     if (const int sig = stop_signal(); sig != 0) throw SpecimenStopped(sig);
     e_.run(n);
     steps_ += n;
-    if (steps_ > sp_.max_steps)
+    if (steps_ - st_.steps_consolidation > sp_.max_steps)  // the consolidation has its own budget
       throw std::runtime_error(fmt::format(
           "specimen generation used its step budget ([specimen] max_steps = {}) without finishing; "
           "raise max_steps or grow_rate", sp_.max_steps));
