@@ -124,6 +124,7 @@ void CoupledModel::fluid_update(bool rebuild) {
   const std::vector<double>& fr = g.fr;
   const bool same_vertices = dfm_.mesh().particle_vertices == static_cast<int>(vx.size());
   if (rebuild || !same_vertices || dfm_.mesh().cell_count() == 0) {
+    if (container_of_) dfm_.set_container(container_of_());
     dfm_.rebuild(vx, vr, fx, fr);
     ++stats_.rebuilds;
   } else {

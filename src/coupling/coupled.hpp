@@ -12,6 +12,7 @@
 // re-book the fines, solve the pressure, refresh cell velocities and the
 // coarse pressure forces.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "coupling/drag.hpp"
@@ -78,6 +79,9 @@ class CoupledModel {
   void run(std::uint64_t dem_steps);
   // Fluid update now (mesh, fines, solve, velocities, coarse forces).
   void fluid_update(bool rebuild);
+  // Before every rebuild the fluid's container is set to what this returns
+  // (unset: the container stays as set up): the run's servo walls.
+  void follow_container(std::function<fluid::Container()> f) { container_of_ = std::move(f); }
 
   const fluid::DfmFluid& fluid() const { return dfm_; }
   fluid::DfmFluid& fluid() { return dfm_; }
@@ -135,6 +139,7 @@ class CoupledModel {
 
   DemEngine& dem_;
   fluid::DfmFluid dfm_;
+  std::function<fluid::Container()> container_of_;
   CouplingOptions opt_;
   fluid::BoundaryPressure bc_;
   std::uint64_t dem_steps_ = 0;

@@ -137,6 +137,11 @@ class DfmFluid {
   PressureSolver& solver() { return solver_; }
   const PressureSolver& solver() const { return solver_; }
   const DfmSetup& setup() const { return setup_; }
+  // The container of the next rebuild on (its virtual boundary vertices and
+  // boundary faces): walls that move, such as a servo-controlled platen and
+  // mantle, take the fluid's boundary with them. The current mesh keeps the
+  // container it was built with until then.
+  void set_container(const Container& c) { setup_.container = c; }
 
   // Checkpoints. export_state() is valid after the first rebuild and changes
   // nothing. restore() replays that rebuild (and move) on this object, which

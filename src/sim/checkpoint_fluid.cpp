@@ -125,7 +125,7 @@ void save_fluid(BinaryWriter& out, const fluid::DfmFluid& fluid) {
   ar.end();
 }
 
-void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
+void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid, bool container_follows) {
   LoadArchive ar(in);
   ar.begin("fluid");
   const auto format = in.get<std::uint32_t>();
@@ -138,7 +138,14 @@ void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid) {
           in.written_by(), kFluidFormat));
     in.fail(fmt::format("unsupported fluid section format {} (this dfmdem reads formats 2 to {})", format, kFluidFormat));
   }
-  check_container(ar, fluid.setup().container);
+  if (container_follows) {
+    fluid::Container k;
+    fields(ar, k);
+    if (k.shape != fluid.setup().container.shape) ar.fail("fluid container of another shape");
+    fluid.set_container(k);
+  } else {
+    check_container(ar, fluid.setup().container);
+  }
   fluid::DfmState s;
   fields(ar, s, format);
   ar.end();

@@ -18,6 +18,9 @@ void save_fluid(BinaryWriter& out, const fluid::DfmFluid& fluid);
 // triangulation and one factorization. Throws std::runtime_error naming the
 // file on a container mismatch, a file of fluid format 1 (written before the
 // solver state was kept), or when the replayed mesh or solver state differs.
-void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid);
+// container_follows: the run's fluid container follows its walls
+// (CoupledModel::follow_container), so the checkpoint's container, of the
+// same shape, is taken instead of checked.
+void load_fluid(BinaryReader& in, fluid::DfmFluid& fluid, bool container_follows = false);
 
 }  // namespace dfmdem

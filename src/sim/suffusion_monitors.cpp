@@ -100,6 +100,8 @@ void measure(SuffusionSample& s, MonitorMemory& memory) {
   s.dp = std::abs(bc.at(fluid::Surface::Top) - bc.at(fluid::Surface::Bottom));
   s.area = box.shape == ContainerSpec::Shape::Box ? box.size.x * box.size.y
                                                   : 0.25 * std::numbers::pi * box.diameter * box.diameter;
+  // Under servo walls the fluid's section is the one they enclose.
+  if (s.spec.specimen.confinement.enabled && s.walls.platen_area > 0) s.area = s.walls.platen_area;
   s.q = s.model.stats().last_solve.outflow;
   s.darcy = s.q / s.area;
   measure_particles(s);

@@ -108,6 +108,7 @@ class SuffusionRun final : public Run {
   void resume(BinaryReader& r);
   void build_specimen();
   void make_model();
+  fluid::Container walls_container(fluid::Container c) const;
   void open_outputs();
   void monitor();
   void snapshot();
@@ -180,6 +181,7 @@ void SuffusionRun::make_model() {
   walls_ = std::make_unique<WallServo>(*e_, ss);
   fluid::DfmSetup setup;
   setup.container = fluid_container(sc().container);
+  if (sc().confinement.enabled) setup.container = walls_container(setup.container);
   setup.options = spec_.fluid.options;
   CouplingOptions co;
   co.fluid_every = spec_.fluid.steps_per_update;
@@ -191,6 +193,35 @@ void SuffusionRun::make_model() {
   co.fluid = {spec_.fluid.options.density, spec_.fluid.options.viscosity};
   co.buoyancy = spec_.fluid.buoyancy;
   model_ = std::make_unique<CoupledModel>(*e_, setup, co);
+  // Under servo walls the fluid's boundary is theirs, rebuild by rebuild:
+  // with the container's, a gap of water between the specimen and a mantle
+  // drawn in by the consolidation carried the flow past it (S4 C100-FC25-1,
+  // mantle 0.19 mm in: a steady Darcy solve through the specimen gave 5.6x
+  // its permeability).
+  if (sc().confinement.enabled) {
+    const fluid::Container base = setup.container;
+    model_->follow_container([this, base] { return walls_container(base); });
+  }
+}
+
+// The container `c` with its top at the platen and its sides at the servo's
+// side walls (the mantle's radius, or the four box planes); the base stays.
+fluid::Container SuffusionRun::walls_container(fluid::Container c) const {
+  for (const Wall& w : e_->walls) {
+    if (const auto* p = std::get_if<PlaneGeom>(&w.geom)) {
+      if (w.name == "zmax") c.hi.z = p->point.z;
+      if (c.shape == fluid::Container::Shape::Box) {
+        if (w.name == "xmin") c.lo.x = p->point.x;
+        if (w.name == "xmax") c.hi.x = p->point.x;
+        if (w.name == "ymin") c.lo.y = p->point.y;
+        if (w.name == "ymax") c.hi.y = p->point.y;
+      }
+    } else if (const auto* m = std::get_if<CylinderGeom>(&w.geom); m && w.name == "mantle" &&
+                                                                   c.shape == fluid::Container::Shape::Cylinder) {
+      c = fluid::Container::cylinder(c.axis_xy.x, c.axis_xy.y, m->radius, c.lo.z, c.hi.z);
+    }
+  }
+  return c;
 }
 
 // The growing series (after out_->resume() on a restart: continued).
@@ -260,7 +291,7 @@ void SuffusionRun::resume(BinaryReader& r) {
   configure_engine(*e_, sc());
   load_engine(r, *e_);
   make_model();
-  load_fluid(r, model_->fluid());
+  load_fluid(r, model_->fluid(), sc().confinement.enabled);
   load_coupled(r, *model_);
   LoadArchive ar(r);
   fields(ar, *this);

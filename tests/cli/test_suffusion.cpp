@@ -226,8 +226,9 @@ TEST(SuffusionRun, BadOverridesAndRestartsAreNamed) {
 TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   const fs::path out = fresh_dir("suffusion_confined");
   const double p = 1e5;
-  const Result r = run(kCli + " run --set 'run.duration=\"3 ms\"' --set run.plots=false --set "
-                              "'confinement.stress=\"100 kPa\"' --out " + out.string());
+  const std::string confined = " run --set 'run.duration=\"3 ms\"' --set run.plots=false --set "
+                               "'confinement.stress=\"100 kPa\"' --set run.checkpoint_steps=20000";
+  const Result r = run(kCli + confined + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string spec = slurp(out / "specimen" / "summary.json");
   EXPECT_NE(spec.find("\"consolidated\": true"), std::string::npos) << spec;
@@ -267,6 +268,22 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   EXPECT_GT(flowing, 2u);
   EXPECT_GT(1.0 - h.back() / 0.012, 1e-6);  // the container's height: [container] size z
   EXPECT_NEAR(json_number(summary, "specimen_length") / h.back(), 1.0, 1e-3);
+  // A restart continues with the fluid boundary the walls had (the
+  // checkpoint's container, not the scenario's): the same rows, bit for bit.
+  const fs::path cut = fresh_dir("suffusion_confined_cut");
+  const Result c1 = run(kCli + confined + " --stop-after-steps 45000 --out " + cut.string());
+  ASSERT_EQ(c1.code, 0) << c1.output;
+  const std::string ck = newest_checkpoint(cut);
+  ASSERT_FALSE(ck.empty());
+  const Result c2 = run(kCli + " run --restart " + ck + " --out " + cut.string());
+  ASSERT_EQ(c2.code, 0) << c2.output;
+  Columns y = read_csv(cut / "timeseries.csv");
+  ASSERT_EQ(ts["time_s"].size(), y["time_s"].size());
+  for (const auto& [name, col] : ts) {
+    if (name == "wall_s") continue;
+    for (std::size_t k = 0; k < col.size(); ++k)
+      if (!(std::isnan(col[k]) && std::isnan(y[name][k]))) ASSERT_EQ(col[k], y[name][k]) << name << " row " << k;
+  }
   // Bad input names the key and its range.
   const Result bad = run(kCli + " run --set 'confinement.stress=\"-5 kPa\"' --out " + out.string());
   EXPECT_EQ(bad.code, 2) << bad.output;

@@ -64,5 +64,47 @@ TEST(CoupledModel, PressureForcesAndFineVelocitiesFollowTheFlow) {
   EXPECT_EQ(model.stats().fluid_steps, 2u);  // the next one at step 100
 }
 
+// Under servo walls the fluid's boundary is theirs (CoupledModel::
+// follow_container, SuffusionRun): each rebuild takes the container the
+// callback gives. A container 0.2 mm wider than the packing on each side,
+// as a consolidation that draws the side walls in leaves it, carries more
+// flow past the grains in its wall cells (here 1.29x the fitted box's).
+TEST(CoupledModel, FluidBoundaryFollowsTheWallsAtEachRebuild) {
+  ProtocolOptions p;
+  p.box = Vec3{0.01, 0.01, 0.02};
+  DemEngine e = make_protocol_engine(DFMDEM_BENCH_DIR "/packing-ch3.txt", p);
+  for (std::size_t i = 0; i < e.particles.size(); ++i) e.particles.set_flags(i, kFixed | kNoRotate);
+  fluid::DfmSetup setup;
+  const double gap = 2e-4;
+  setup.container = fluid::Container::box({0, 0, 0}, *p.box);
+  setup.options = fluid::fluid_preset("dfmdem");
+  setup.options.scheme = fluid::Scheme::Steady;
+  CoupledModel model(e, setup, CouplingOptions{});
+  model.set_boundary(fluid::BoundaryPressure::top_bottom(1e4, 0.0));
+  fluid::Container walls = fluid::Container::box({-gap, -gap, 0}, {0.01 + gap, 0.01 + gap, 0.02});
+  model.follow_container([&] { return walls; });
+  model.fluid_update(true);
+  const double q_gap = model.stats().last_solve.outflow;
+  const auto inside = [&](const fluid::Container& c) {
+    const fluid::TetMesh& m = model.fluid().mesh();
+    for (int v = 0; v < m.vertex_count(); ++v)
+      for (int a = 0; a < 3; ++a)
+        if (m.x[v][a] < c.lo[a] - 1e-12 || m.x[v][a] > c.hi[a] + 1e-12) return false;
+    return true;
+  };
+  EXPECT_TRUE(inside(walls));
+  EXPECT_FALSE(inside(setup.container)) << "the wider walls' virtual vertices lie outside the packing's box";
+  walls = setup.container;
+  model.fluid_update(true);
+  const double q_fit = model.stats().last_solve.outflow;
+  EXPECT_EQ(model.fluid().setup().container.lo.x, 0.0);
+  EXPECT_TRUE(inside(walls));
+  std::printf("outflow with a %.1f mm gap beside the walls / fitted: %.3f\n", 1e3 * gap, q_gap / q_fit);
+  // The gap carries flow through the wall cells (on S4 5.6x the specimen's,
+  // where an open slot of that width, w^2/12 over its 3 % of the section,
+  // would add about 4 %): following the walls is what removes it.
+  EXPECT_GT(q_gap, 1.05 * q_fit);
+}
+
 }  // namespace
 }  // namespace dfmdem
