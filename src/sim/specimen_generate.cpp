@@ -476,8 +476,8 @@ void Generator::settle_at_rest() {
   const Vec3 g = e_.settings.gravity;
   std::size_t n_fines = 0;
   for (std::size_t i = 0; i < P.size(); ++i) n_fines += P.kind[i] == Kind::Fine;
-  const auto loose_fines = [&]() {
-    const std::vector<std::uint8_t> touch = touching();
+  // The free fines without contact, from touching().
+  const auto loose_fines = [&](const std::vector<std::uint8_t>& touch) {
     std::vector<std::size_t> out;
     for (std::size_t i = 0; i < P.size(); ++i)
       if (P.kind[i] == Kind::Fine && !touch[i] && P.inv_m[i] != 0) out.push_back(i);
@@ -490,6 +490,7 @@ void Generator::settle_at_rest() {
   // and so halts the loading halfway (with it the walls of S4 carried 0.94
   // of the weight after 1e5 steps; without it 0.97 after 69,200).
   set_damping_touching(sp_.damping, false);
+  double loose_share = 0;
   while (st_.steps_rest < sp_.rest_max_steps) {
     step(kCheck);
     st_.steps_rest += kCheck;
@@ -500,7 +501,8 @@ void Generator::settle_at_rest() {
       }
     }
     e_.refresh_lists();
-    std::vector<std::size_t> loose = loose_fines();
+    std::vector<std::uint8_t> touch = touching();
+    std::vector<std::size_t> loose = loose_fines(touch);
     // Fines the dynamics shook off their pockets land again geometrically
     // (a pore-scale fall takes ~1e4-1e5 steps of dynamics); a fine that
     // another grain rests on stays, or that grain would drop in turn.
@@ -516,11 +518,12 @@ void Generator::settle_at_rest() {
       st_.rest_relanded += again.moved;
       e_.invalidate_neighbors();
       e_.refresh_lists();
-      loose = loose_fines();
+      touch = touching();
+      loose = loose_fines(touch);
     }
     history.push_back(loose.size() + st_.rest_fell_through);
     const double ufr = e_.unbalanced_force_ratio();
-    const double loose_share = n_fines ? static_cast<double>(loose.size()) / static_cast<double>(n_fines) : 0.0;
+    loose_share = n_fines ? static_cast<double>(loose.size()) / static_cast<double>(n_fines) : 0.0;
     const bool steady = history.size() > 5 &&
                         std::abs(static_cast<double>(history.back()) - static_cast<double>(history[history.size() - 6])) <=
                             std::max(2.0, 0.002 * static_cast<double>(n_fines));
@@ -535,16 +538,13 @@ void Generator::settle_at_rest() {
     // without contact, or held by the viscous damping of grains creeping
     // in contact (coarse and fines: the fines of a gap-graded soil sift).
     double w_loose = 0, w_damp = 0, w_damp_c = 0;
-    {
-      const std::vector<std::uint8_t> touch = touching();
-      for (std::size_t i = 0; i < P.size(); ++i) {
-        if (!touch[i]) {
-          w_loose -= (P.m[i] * g + P.f_ext[i]).z;
-          continue;
-        }
-        w_damp += P.eta[i] * P.v[i].z;
-        if (P.kind[i] == Kind::Coarse) w_damp_c += P.eta[i] * P.v[i].z;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (!touch[i]) {
+        w_loose -= (P.m[i] * g + P.f_ext[i]).z;
+        continue;
       }
+      w_damp += P.eta[i] * P.v[i].z;
+      if (P.kind[i] == Kind::Coarse) w_damp_c += P.eta[i] * P.v[i].z;
     }
     const double share = weight > 0 ? 1.0 / weight : 0.0;
     st_.rest_loose_weight_share = w_loose * share;
@@ -568,9 +568,7 @@ void Generator::settle_at_rest() {
                     "{:.4f}, damping of creeping grains {:.4f}), fines without contact {:.3f} (rest_free_fines = "
                     "{:.3g}); the run starts from this state (docs/specimen.md \"Rest stage\")",
                     sp_.rest_max_steps, st_.rest_load_ratio, 100 * kRestLoadTolerance, st_.rest_loose_weight_share,
-                    st_.rest_creep_share,
-                    n_fines ? static_cast<double>(loose_fines().size()) / static_cast<double>(n_fines) : 0.0,
-                    sp_.rest_free_fines));
+                    st_.rest_creep_share, loose_share, sp_.rest_free_fines));
   // The top wall back, above the highest sphere if the specimen rose.
   for (std::size_t i = 0; i < P.size(); ++i) top = std::max(top, P.x[i].z + P.r[i]);
   const std::vector<Wall> full = sc_.container.walls(mats_.wall);

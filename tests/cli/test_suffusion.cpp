@@ -19,6 +19,20 @@ const std::string kCli = DFMDEM_CLI;
 // 6 ms of the default: 2 ms of settling, 4 ms of flow at i = 5.
 const std::string kShort = " run --set 'run.duration=\"6 ms\"' --set run.plots=false";
 
+// Every column but the wall clock of b equals a's, row for row (NaN equals NaN).
+::testing::AssertionResult same_rows(const Columns& a, const Columns& b) {
+  for (const auto& [name, col] : a) {
+    if (name == "wall_s") continue;
+    const auto other = b.find(name);
+    if (other == b.end()) return ::testing::AssertionFailure() << "no column " << name;
+    if (other->second.size() != col.size()) return ::testing::AssertionFailure() << name << ": row counts differ";
+    for (std::size_t k = 0; k < col.size(); ++k)
+      if (!(std::isnan(col[k]) && std::isnan(other->second[k])) && col[k] != other->second[k])
+        return ::testing::AssertionFailure() << name << " row " << k << ": " << col[k] << " vs " << other->second[k];
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(SuffusionRun, DefaultCaseErodesFinesAndTheBooksAgree) {
   const fs::path out = fresh_dir("suffusion_default");
   const Result r = run(kCli + kShort + " --out " + out.string());
@@ -152,11 +166,7 @@ TEST(SuffusionRun, RestartFromACheckpointEndsInTheUninterruptedState) {
   // Everything but the wall-clock columns is identical.
   Columns x = read_csv(whole / "timeseries.csv"), y = read_csv(cut / "timeseries.csv");
   ASSERT_EQ(x["time_s"].size(), y["time_s"].size());
-  for (const auto& [name, col] : x) {
-    if (name == "wall_s") continue;
-    for (std::size_t k = 0; k < col.size(); ++k)
-      if (!(std::isnan(col[k]) && std::isnan(y[name][k]))) ASSERT_EQ(col[k], y[name][k]) << name << " row " << k;
-  }
+  ASSERT_TRUE(same_rows(x, y));
   for (const char* f : {"eroded.csv", "layers.csv", "vtk/particles.pvd", "vtk/fluid.pvd"})
     EXPECT_EQ(slurp(whole / f), slurp(cut / f)) << f;
   // The last snapshot: every particle array, bit for bit (as printed).
@@ -192,11 +202,7 @@ TEST(SuffusionRun, RestartFromACheckpointEndsInTheUninterruptedState) {
   EXPECT_NE(slurp(sig / "summary.json").find("\"complete\": true"), std::string::npos);
   Columns z = read_csv(sig / "timeseries.csv");
   ASSERT_EQ(x["time_s"].size(), z["time_s"].size());
-  for (const auto& [name, col] : x) {
-    if (name == "wall_s") continue;
-    for (std::size_t k = 0; k < col.size(); ++k)
-      if (!(std::isnan(col[k]) && std::isnan(z[name][k]))) ASSERT_EQ(col[k], z[name][k]) << name << " row " << k;
-  }
+  ASSERT_TRUE(same_rows(x, z));
   EXPECT_EQ(slurp(whole / "eroded.csv"), slurp(sig / "eroded.csv"));
 }
 
@@ -279,11 +285,7 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   ASSERT_EQ(c2.code, 0) << c2.output;
   Columns y = read_csv(cut / "timeseries.csv");
   ASSERT_EQ(ts["time_s"].size(), y["time_s"].size());
-  for (const auto& [name, col] : ts) {
-    if (name == "wall_s") continue;
-    for (std::size_t k = 0; k < col.size(); ++k)
-      if (!(std::isnan(col[k]) && std::isnan(y[name][k]))) ASSERT_EQ(col[k], y[name][k]) << name << " row " << k;
-  }
+  ASSERT_TRUE(same_rows(ts, y));
   // Bad input names the key and its range.
   const Result bad = run(kCli + " run --set 'confinement.stress=\"-5 kPa\"' --out " + out.string());
   EXPECT_EQ(bad.code, 2) << bad.output;

@@ -13,15 +13,29 @@
 namespace dfmdem {
 namespace {
 
-TEST(CoupledModel, PressureForcesAndFineVelocitiesFollowTheFlow) {
+// The frozen ch3 packing in its 10 x 10 x 20 mm box, and a steady fluid
+// set-up on that box.
+const Vec3 kCh3Box{0.01, 0.01, 0.02};
+
+DemEngine frozen_ch3() {
   ProtocolOptions p;
-  p.box = Vec3{0.01, 0.01, 0.02};
+  p.box = kCh3Box;
   DemEngine e = make_protocol_engine(DFMDEM_BENCH_DIR "/packing-ch3.txt", p);
   for (std::size_t i = 0; i < e.particles.size(); ++i) e.particles.set_flags(i, kFixed | kNoRotate);
+  return e;
+}
+
+fluid::DfmSetup steady_setup() {
   fluid::DfmSetup setup;
-  setup.container = fluid::Container::box({0, 0, 0}, *p.box);
+  setup.container = fluid::Container::box({0, 0, 0}, kCh3Box);
   setup.options = fluid::fluid_preset("dfmdem");
   setup.options.scheme = fluid::Scheme::Steady;
+  return setup;
+}
+
+TEST(CoupledModel, PressureForcesAndFineVelocitiesFollowTheFlow) {
+  DemEngine e = frozen_ch3();
+  const fluid::DfmSetup setup = steady_setup();
   CoupledModel model(e, setup, CouplingOptions{});
   const double dp = 1e4, L = 0.02;
   model.set_boundary(fluid::BoundaryPressure::top_bottom(dp, 0.0));
@@ -70,15 +84,9 @@ TEST(CoupledModel, PressureForcesAndFineVelocitiesFollowTheFlow) {
 // as a consolidation that draws the side walls in leaves it, carries more
 // flow past the grains in its wall cells (here 1.29x the fitted box's).
 TEST(CoupledModel, FluidBoundaryFollowsTheWallsAtEachRebuild) {
-  ProtocolOptions p;
-  p.box = Vec3{0.01, 0.01, 0.02};
-  DemEngine e = make_protocol_engine(DFMDEM_BENCH_DIR "/packing-ch3.txt", p);
-  for (std::size_t i = 0; i < e.particles.size(); ++i) e.particles.set_flags(i, kFixed | kNoRotate);
-  fluid::DfmSetup setup;
+  DemEngine e = frozen_ch3();
+  const fluid::DfmSetup setup = steady_setup();
   const double gap = 2e-4;
-  setup.container = fluid::Container::box({0, 0, 0}, *p.box);
-  setup.options = fluid::fluid_preset("dfmdem");
-  setup.options.scheme = fluid::Scheme::Steady;
   CoupledModel model(e, setup, CouplingOptions{});
   model.set_boundary(fluid::BoundaryPressure::top_bottom(1e4, 0.0));
   fluid::Container walls = fluid::Container::box({-gap, -gap, 0}, {0.01 + gap, 0.01 + gap, 0.02});
