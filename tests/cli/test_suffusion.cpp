@@ -273,6 +273,13 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   }
   EXPECT_GT(flowing, 2u);
   EXPECT_GT(1.0 - h.back() / 0.012, 1e-6);  // the container's height: [container] size z
+  // The water loses dp A over the walls' section and the grains take it
+  // (fluid following the walls): every flowing row within 2 % (measured:
+  // 0.9998-1.0006).
+  for (std::size_t k = 0; k < dp.size(); ++k)
+    if (ts["seepage_force_N"][k] > 0)
+      EXPECT_NEAR((ts["fluid_force_coarse_N"][k] + ts["fluid_force_fines_N"][k]) / ts["seepage_force_N"][k], 1.0, 0.02)
+          << "row " << k;
   EXPECT_NEAR(json_number(summary, "specimen_length") / h.back(), 1.0, 1e-3);
   // A restart continues with the fluid boundary the walls had (the
   // checkpoint's container, not the scenario's): the same rows, bit for bit.
