@@ -35,7 +35,8 @@ namespace dfmdem {
 inline constexpr char kCheckpointMagic[8] = {'D', 'F', 'M', 'D', 'E', 'M', 'C', 'K'};
 // 2: coupled state with resistance drag, fluid forces. 3: a suffusion run's
 // erosion in its own section, the outputs' record naming each series.
-inline constexpr std::uint32_t kCheckpointVersion = 5;  // 4: run.state keeps the first enclosed volume; 5: the run id
+inline constexpr std::uint32_t kCheckpointVersion = 6;  // 4: run.state keeps the first enclosed volume; 5: the run id;
+                                                         // 6: run.state keeps the wall-stress sums since the last row
 
 class BinaryWriter {
  public:

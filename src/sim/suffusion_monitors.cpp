@@ -166,6 +166,8 @@ const MonitorTable<SuffusionSample>& suffusion_monitors() {
        {"height_m", [](const S& s) { return s.height; }},
        {"wall_stress_axial_Pa", [](const S& s) { return s.walls.axial; }},
        {"wall_stress_lateral_Pa", [](const S& s) { return s.walls.lateral; }},
+       {"wall_stress_axial_mean_Pa", [](const S& s) { return s.wall_axial_mean; }},
+       {"wall_stress_lateral_mean_Pa", [](const S& s) { return s.wall_lateral_mean; }},
        {"wall_volumetric_strain",
         [](const S& s) { return s.wall_volume0 > 0 ? (s.wall_volume0 - s.walls.volume) / s.wall_volume0 : 0.0; }},
        {"fluid_velocity_mean_m_s", [](const S& s) { return s.vp_sum > 0 ? s.speed / s.vp_sum : 0.0; }},

@@ -36,6 +36,11 @@ struct MonitorMemory {
   double strain_energy = std::numeric_limits<double>::quiet_NaN();     // the last row's [J], and its time [s]
   double strain_time = 0;
   double wall_volume_initial = std::numeric_limits<double>::quiet_NaN();  // the first row's enclosed volume [m^3]
+  // The walls' stresses summed over the steps since the last row [Pa] and
+  // their count: the rows' means (a wall's stress rattles from step to step
+  // as fines hit it and the platen's contacts open and close).
+  double wall_axial_sum = 0, wall_lateral_sum = 0;
+  std::uint64_t wall_samples = 0;
   bool warned_darcy = false;  // the Darcy-law warning is printed once per process (not checkpointed)
 };
 
@@ -58,6 +63,9 @@ void fields(Ar& ar, S& m) {
   ar.pod(m.strain_energy);
   ar.pod(m.strain_time);
   ar.pod(m.wall_volume_initial);
+  ar.pod(m.wall_axial_sum);
+  ar.pod(m.wall_lateral_sum);
+  ar.pod(m.wall_samples);
 }
 
 // One row's worth of the coupled model: the inputs, then the aggregates
@@ -84,6 +92,7 @@ struct SuffusionSample {
   double dir = 1;                                       // +1: flow upward, -1: downward
   double strain_rate = 0, m_e_fines = 0;                // [W], [-]
   ServoReading walls;                                   // wall stresses and enclosed volume (set by the run)
+  double wall_axial_mean = 0, wall_lateral_mean = 0;    // over the steps since the last row [Pa] (set by the run)
   double wall_volume0 = 0;                              // the first row's enclosed volume [m^3]
 };
 

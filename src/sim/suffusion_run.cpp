@@ -237,6 +237,13 @@ void SuffusionRun::monitor() {
   const auto t0 = Clock::now();
   SuffusionSample s(*e_, *model_, spec_, erosion_, origin_, gradient_at(time()));
   s.walls = walls_->measure(*e_);
+  // The walls' stresses averaged over the steps since the last row (the
+  // first row: this step's).
+  const double n = static_cast<double>(memory_.wall_samples);
+  s.wall_axial_mean = n > 0 ? memory_.wall_axial_sum / n : s.walls.axial;
+  s.wall_lateral_mean = n > 0 ? memory_.wall_lateral_sum / n : s.walls.lateral;
+  memory_.wall_axial_sum = memory_.wall_lateral_sum = 0;
+  memory_.wall_samples = 0;
   s.length = flow_length();
   measure(s, memory_);
   s.wall_s = wall_now();
@@ -357,6 +364,10 @@ bool SuffusionRun::advance() {
   const auto ts0 = Clock::now();
   if (sc().confinement.enabled) walls_->update(*e_);
   model_->step();
+  const ServoReading w = walls_->measure(*e_);  // for the rows' mean wall stresses
+  memory_.wall_axial_sum += w.axial;
+  memory_.wall_lateral_sum += w.lateral;
+  ++memory_.wall_samples;
   prof_.step += seconds_since(ts0);
   const std::uint64_t k = model_->dem_steps();
   ++run_steps_;

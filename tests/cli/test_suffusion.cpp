@@ -232,8 +232,10 @@ TEST(SuffusionRun, BadOverridesAndRestartsAreNamed) {
 TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   const fs::path out = fresh_dir("suffusion_confined");
   const double p = 1e5;
+  const fs::path cache = fresh_dir("suffusion_confined_cache");  // the later runs take the consolidated specimen
   const std::string confined = " run --set 'run.duration=\"3 ms\"' --set run.plots=false --set "
-                               "'confinement.stress=\"100 kPa\"' --set run.checkpoint_steps=20000";
+                               "'confinement.stress=\"100 kPa\"' --set run.checkpoint_steps=20000 --specimen-cache " +
+                               cache.string();
   const Result r = run(kCli + confined + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string spec = slurp(out / "specimen" / "summary.json");
@@ -255,6 +257,17 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   }
   std::printf("confined default: largest wall stress error over the run %.4f (volumetric strain at the end %.3e)\n",
               worst, ts["wall_volumetric_strain"].back());
+  // V12's hold on the rows' means over the steps since the last row: within
+  // 2 %; the first row's is its own step's stress.
+  const auto& axial_mean = ts["wall_stress_axial_mean_Pa"];
+  const auto& lateral_mean = ts["wall_stress_lateral_mean_Pa"];
+  ASSERT_EQ(axial_mean.size(), axial.size());
+  EXPECT_EQ(axial_mean.front(), axial.front());
+  EXPECT_EQ(lateral_mean.front(), lateral.front());
+  for (std::size_t k = 1; k < axial_mean.size(); ++k) {
+    EXPECT_NEAR(axial_mean[k] / p, 1.0, 0.02) << "row " << k;
+    EXPECT_NEAR(lateral_mean[k] / p, 1.0, 0.02) << "row " << k;
+  }
   // The gradient is over the consolidated specimen, platen to base: dp = i
   // rho g h with h the platen's height, not the container's height H (2.5-7
   // % more on S4 at 100 kPa; here h is 2.5e-6 below H, which the tolerance
@@ -293,6 +306,18 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   Columns y = read_csv(cut / "timeseries.csv");
   ASSERT_EQ(ts["time_s"].size(), y["time_s"].size());
   ASSERT_TRUE(same_rows(ts, y));
+  // With a row after every step each row's mean is that step's stress: the
+  // sums start again after each row.
+  const fs::path every = fresh_dir("suffusion_confined_every");
+  const Result ev = run(kCli + confined + " --set 'run.monitor_interval=\"5e-8 s\"' --stop-after-steps 30 --out " +
+                        every.string());
+  ASSERT_EQ(ev.code, 0) << ev.output;
+  Columns w = read_csv(every / "timeseries.csv");
+  ASSERT_GE(w["time_s"].size(), 30u);
+  for (std::size_t k = 0; k < w["time_s"].size(); ++k) {
+    EXPECT_EQ(w["wall_stress_axial_mean_Pa"][k], w["wall_stress_axial_Pa"][k]) << "row " << k;
+    EXPECT_EQ(w["wall_stress_lateral_mean_Pa"][k], w["wall_stress_lateral_Pa"][k]) << "row " << k;
+  }
   // Bad input names the key and its range.
   const Result bad = run(kCli + " run --set 'confinement.stress=\"-5 kPa\"' --out " + out.string());
   EXPECT_EQ(bad.code, 2) << bad.output;
