@@ -298,6 +298,33 @@ def fig_volumetric_strain(run, out):
 
 
 @timeseries_figure
+def fig_wall_stress(run, out):
+    """Servo walls of a confined run: the rows' mean stresses (over the steps
+    since the last row) against p', with each row's own step faint."""
+    ts = run.timeseries
+    target = run.summary.get("confinement_stress_Pa")
+    if not target or not ts.has("wall_stress_axial_mean_Pa"):
+        return
+    rec = time_record(run, "wall_stress", "Wall stresses",
+                      "Stress on the servo walls over the confining stress p' (wall_stress_axial_mean_Pa and "
+                      "wall_stress_lateral_mean_Pa: means over the steps since the previous row; faint: "
+                      "wall_stress_axial_Pa and wall_stress_lateral_Pa, each row's own step); the band is "
+                      "+/- 5 %.", 1, panel_height=1.8)
+    ax = rec.axes[0]
+    ax.axhspan(0.95, 1.05, color="0.9", lw=0)
+    ax.axhline(1.0, color="0.5", lw=0.6)
+    for i, (wall, lb) in enumerate((("axial", "platen"), ("lateral", "sides"))):
+        if wall == "lateral" and run.summary.get("wall_stress_lateral_max_error") is None:   # K0: sides fixed
+            continue
+        ts_line(rec, ax, run, f"wall_stress_{wall}_Pa", 1.0 / target, label=f"_{lb}, one step",
+                color=f"C{i}", lw=0.5, alpha=0.4)
+        ts_line(rec, ax, run, f"wall_stress_{wall}_mean_Pa", 1.0 / target, label=f"{lb}, row mean",
+                color=f"C{i}")
+    ax.set_ylabel(r"$\sigma_{wall} / p'$ [-]")
+    finish_time(rec, run, out)
+
+
+@timeseries_figure
 def fig_flow(run, out):
     ts = run.timeseries
     k_row = first_flow_row(ts, "permeability_m2") if ts.has("permeability_m2") else None
@@ -444,4 +471,5 @@ def fig_seepage_profile(run, out):
 
 # In the order of plots/index.html.
 TIME_FIGURES = (fig_erosion, fig_eroded_mass, fig_layers, fig_fines_profile, fig_porosity, fig_fines_displacement,
-                fig_contacts, fig_strain_energy, fig_volumetric_strain, fig_flow, fig_force_balance, fig_dem_state)
+                fig_contacts, fig_strain_energy, fig_volumetric_strain, fig_wall_stress, fig_flow, fig_force_balance,
+                fig_dem_state)

@@ -41,6 +41,8 @@ struct MonitorMemory {
   // as fines hit it and the platen's contacts open and close).
   double wall_axial_sum = 0, wall_lateral_sum = 0;
   std::uint64_t wall_samples = 0;
+  // Under servo walls: the largest |mean / target - 1| of a row after the first [-].
+  double wall_axial_worst = 0, wall_lateral_worst = 0;
   bool warned_darcy = false;  // the Darcy-law warning is printed once per process (not checkpointed)
 };
 
@@ -66,6 +68,8 @@ void fields(Ar& ar, S& m) {
   ar.pod(m.wall_axial_sum);
   ar.pod(m.wall_lateral_sum);
   ar.pod(m.wall_samples);
+  ar.pod(m.wall_axial_worst);
+  ar.pod(m.wall_lateral_worst);
 }
 
 // One row's worth of the coupled model: the inputs, then the aggregates

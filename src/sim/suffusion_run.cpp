@@ -242,6 +242,13 @@ void SuffusionRun::monitor() {
   const double n = static_cast<double>(memory_.wall_samples);
   s.wall_axial_mean = n > 0 ? memory_.wall_axial_sum / n : s.walls.axial;
   s.wall_lateral_mean = n > 0 ? memory_.wall_lateral_sum / n : s.walls.lateral;
+  if (const ServoSettings& t = walls_->settings(); n > 0) {
+    if (t.axial_stress > 0)
+      memory_.wall_axial_worst = std::max(memory_.wall_axial_worst, std::abs(s.wall_axial_mean / t.axial_stress - 1));
+    if (t.lateral_stress > 0)
+      memory_.wall_lateral_worst =
+          std::max(memory_.wall_lateral_worst, std::abs(s.wall_lateral_mean / t.lateral_stress - 1));
+  }
   memory_.wall_axial_sum = memory_.wall_lateral_sum = 0;
   memory_.wall_samples = 0;
   s.length = flow_length();
@@ -512,6 +519,12 @@ JsonObject SuffusionRun::summary(const RunOutcome& out, std::size_t fines_left) 
       {"profile_drag_s", drag_s},
       {"profile_monitors_s", prof_.monitor},
       {"profile_output_s", prof_.output}};
+  // V12 on the run: how far the rows' mean wall stresses strayed from p'.
+  if (const ServoSettings& t = walls_->settings(); s.confinement.enabled) {
+    summary.push_back({"confinement_stress_Pa", t.axial_stress});
+    summary.push_back({"wall_stress_axial_max_error", memory_.wall_axial_worst});
+    if (t.lateral_stress > 0) summary.push_back({"wall_stress_lateral_max_error", memory_.wall_lateral_worst});
+  }
   const ParticleStore& P = e.particles;
   for (const auto& l : fines_by_layer(P.x, P.m, P.kind, s.container.lo().z, s.container.hi().z, spec_.run.run.layers,
                                       spec_.run.layers_top_down))

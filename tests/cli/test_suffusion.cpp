@@ -264,9 +264,12 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   ASSERT_EQ(axial_mean.size(), axial.size());
   EXPECT_EQ(axial_mean.front(), axial.front());
   EXPECT_EQ(lateral_mean.front(), lateral.front());
+  double worst_axial = 0, worst_lateral = 0;
   for (std::size_t k = 1; k < axial_mean.size(); ++k) {
     EXPECT_NEAR(axial_mean[k] / p, 1.0, 0.02) << "row " << k;
     EXPECT_NEAR(lateral_mean[k] / p, 1.0, 0.02) << "row " << k;
+    worst_axial = std::max(worst_axial, std::abs(axial_mean[k] / p - 1));
+    worst_lateral = std::max(worst_lateral, std::abs(lateral_mean[k] / p - 1));
   }
   // The gradient is over the consolidated specimen, platen to base: dp = i
   // rho g h with h the platen's height, not the container's height H (2.5-7
@@ -294,6 +297,10 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
       EXPECT_NEAR((ts["fluid_force_coarse_N"][k] + ts["fluid_force_fines_N"][k]) / ts["seepage_force_N"][k], 1.0, 0.02)
           << "row " << k;
   EXPECT_NEAR(json_number(summary, "specimen_length") / h.back(), 1.0, 1e-3);
+  // summary.json's V12 figures are the rows' (to the CSV's digits).
+  EXPECT_EQ(json_number(summary, "confinement_stress_Pa"), p);
+  EXPECT_NEAR(json_number(summary, "wall_stress_axial_max_error"), worst_axial, 1e-8);
+  EXPECT_NEAR(json_number(summary, "wall_stress_lateral_max_error"), worst_lateral, 1e-8);
   // A restart continues with the fluid boundary the walls had (the
   // checkpoint's container, not the scenario's): the same rows, bit for bit.
   const fs::path cut = fresh_dir("suffusion_confined_cut");
