@@ -26,7 +26,7 @@ const std::unordered_map<std::string, std::string>& unit_table() {
           "coordination_coarse", "unbalanced_force_ratio", "mass_balance_worst", "overlap_max_rel",
           "overlap_mean_rel", "fines_no_contact_share", "fines_under_two_contacts_share",
           "earth_pressure_coefficient_mid", "fines_share_layers_bottom_up", "rest_radius_shrink", "rest_load_ratio",
-          "rest_loose_weight_share", "rest_creep_share",
+          "rest_loose_weight_share", "rest_creep_share", "wall_stress_axial_max_error", "wall_stress_lateral_max_error",
           "consolidation_volumetric_strain", "radius_scale_start",
           // counts
           "count_coarse", "count_fine", "count_total", "fines_left", "eroded_count", "coarse_escaped", "steps",

@@ -301,6 +301,7 @@ TEST(SuffusionRun, ConfinedSpecimenIsConsolidatedAndTheServoHoldsTheStress) {
   EXPECT_EQ(json_number(summary, "confinement_stress_Pa"), p);
   EXPECT_NEAR(json_number(summary, "wall_stress_axial_max_error"), worst_axial, 1e-8);
   EXPECT_NEAR(json_number(summary, "wall_stress_lateral_max_error"), worst_lateral, 1e-8);
+  EXPECT_NE(summary.find("\"wall_stress_axial_max_error\": \"1\""), std::string::npos) << summary;  // its unit
   // A restart continues with the fluid boundary the walls had (the
   // checkpoint's container, not the scenario's): the same rows, bit for bit.
   const fs::path cut = fresh_dir("suffusion_confined_cut");
