@@ -58,6 +58,24 @@ std::size_t DemEngine::wall_contacts() const {
       std::count_if(wstate_.begin(), wstate_.end(), [](std::uint8_t s) { return s & kTouching; }));
 }
 
+double DemEngine::wall_contact_speed(std::size_t w) const {
+  if (w >= walls.size()) return 0.0;
+  const Wall& wall = walls[w];
+  const double dt = settings.dt;
+  double k_sum = 0, kv_sum = 0;
+  for (std::size_t e = 0; e < wl_i_.size(); ++e) {
+    if (wl_w_[e] != w) continue;
+    const std::uint32_t i = wl_i_[e];
+    const WallPoint p = wall_feature(wall, particles.x[i], wl_f_[e]);
+    if (p.dist >= particles.r[i]) continue;
+    const ContactParams& cp = table_(particles.mat[i], wall.material);
+    const double k = cp.kn + 2.0 * cp.zeta * std::sqrt(particles.m[i] * cp.kn) / dt;
+    k_sum += k;
+    kv_sum += k * dot(particles.v[i], p.n);
+  }
+  return k_sum > 0 ? kv_sum / k_sum : 0.0;
+}
+
 double DemEngine::kinetic_energy() const {
   double e = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {

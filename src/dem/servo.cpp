@@ -33,6 +33,7 @@ WallServo::WallServo(const DemEngine& e, ServoSettings s) : s_(s) {
     throw std::invalid_argument("servo: target stresses must be >= 0 Pa");
   if (!(s_.alpha > 0 && s_.alpha < 1)) throw std::invalid_argument("servo: alpha must lie in (0, 1)");
   if (!(s_.max_speed > 0)) throw std::invalid_argument("servo: max_speed must be > 0 m/s");
+  if (s_.feed_forward && s_.follow > 0) throw std::invalid_argument("servo: feed_forward and follow exclude each other");
   auto base = find_wall(e, "plate");
   if (!base) base = find_wall(e, "zmin");
   if (!base) throw std::invalid_argument("servo: no base wall (\"zmin\" or \"plate\")");
@@ -112,7 +113,8 @@ ServoReading WallServo::update(DemEngine& e) {
   const auto speed = [&](std::size_t wall, double area, double target, double measured, double cap) {
     const double G = gain(e, wall, area);
     if (!std::isfinite(G)) return cap;
-    return clamp_speed(G * (target - measured), cap);
+    const double with_grains = s_.feed_forward ? -e.wall_contact_speed(wall) : 0.0;  // grains moving away: follow
+    return clamp_speed(G * (target - measured) + with_grains, cap);
   };
   // Loading (lead_guard) with both the platen and the sides under control:
   // neither leads the other by more than kLead of its stress plus kFloor of

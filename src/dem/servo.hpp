@@ -52,6 +52,15 @@ struct ServoSettings {
   // integral action of time constant `follow`, stable while it is long
   // against the servo's own response, dt / alpha).
   double follow = 0;
+  // A controlled wall also moves with the grains it touches (their speed
+  // towards it, weighted by the contacts' stiffness: DemEngine::
+  // wall_contact_speed), so that the proportional law corrects only the
+  // stress error, not the specimen's own motion. Without it a wall lags a
+  // specimen that shortens at speed u by a stress error u / G: S4 at 25
+  // kPa, whose loose skeleton slips under seepage, read its platen 7.4 %
+  // low over half a millisecond. Not with `follow` (that mean would count
+  // the grains' motion twice).
+  bool feed_forward = false;
 };
 
 // The wall stresses and the enclosed geometry, as measured on the last step.

@@ -148,6 +148,59 @@ TEST(Servo, CylinderHoldsTopAndMantleOnARandomPacking) {
   EXPECT_LT(Rn, R);  // the mantle closed in
 }
 
+std::size_t wall_index(const DemEngine& e, const char* name) {
+  for (std::size_t k = 0; k < e.walls.size(); ++k)
+    if (e.walls[k].name == name) return k;
+  throw std::runtime_error(name);
+}
+
+// A specimen that moves away from its platen (the lattice on a base that
+// sinks at u, after the platen reached equilibrium): the proportional law
+// alone lags it by the stress error u / G, G = alpha A / (k_sum dt) from the
+// platen's contact stiffness (dem/servo.hpp); with the feed-forward the
+// platen moves with the grains it touches (DemEngine::wall_contact_speed
+// reads -u: they move away from it) and holds the target.
+TEST(Servo, FeedForwardHoldsTheStressOnASpecimenMovingAway) {
+  const double u = 1e-3;  // [m/s]
+  double error[2] = {0, 0};
+  for (int ff = 0; ff < 2; ++ff) {
+    DemEngine e = lattice(3, 4, 0.1e-3);
+    ServoSettings s;
+    s.axial_stress = kStress;
+    s.max_speed = 0.02;
+    s.feed_forward = ff == 1;
+    WallServo servo(e, s);
+    const std::size_t top = wall_index(e, "zmax"), base = wall_index(e, "zmin");
+    double axial = 0, grains = 0, stiffness = 0;
+    std::size_t n = 0;
+    const double t_sink = 0.03, t_end = 0.05, window = 0.005;
+    while (e.time() < t_end) {
+      if (e.time() >= t_sink) e.walls[base].velocity = {0, 0, -u};
+      const ServoReading r = servo.update(e);
+      if (e.time() > t_end - window) {
+        axial += r.axial;
+        grains += e.wall_contact_speed(top);
+        stiffness += e.walls[top].stiffness;
+        ++n;
+      }
+      e.step();
+    }
+    axial /= static_cast<double>(n);
+    grains /= static_cast<double>(n);
+    stiffness /= static_cast<double>(n);
+    const double area = 36 * kR * kR;
+    const double lag = u * stiffness * e.dt() / (s.alpha * area);  // u / G [Pa]
+    error[ff] = axial / kStress - 1;
+    std::printf("base sinking at %.3g m/s, feed-forward %s: axial %.6g Pa (target %.6g; u / G = %.6g Pa), grains' "
+                "speed towards the platen %.6g m/s\n",
+                u, ff ? "on" : "off", axial, kStress, lag, grains);
+    EXPECT_NEAR(grains, -u, 0.01 * u);
+    if (ff == 0) EXPECT_NEAR((kStress - axial) / lag, 1.0, 0.1);  // the proportional law's lag
+  }
+  EXPECT_LT(error[0], -0.05);               // without: more than 5 % low (u / G: 10 %)
+  EXPECT_NEAR(error[1], 0.0, 0.02);         // with: within V12's 2 %
+}
+
 TEST(Servo, MissingWallsAndBadSettingsAreNamed) {
   DemEngine e;
   e.materials = {test::material(kKn, 0.5 * kKn, 0.3)};
@@ -162,6 +215,10 @@ TEST(Servo, MissingWallsAndBadSettingsAreNamed) {
   }
   e.walls = make_box({0, 0, 0}, {1e-2, 1e-2, 1e-2}, 0);
   s.alpha = 1.5;
+  EXPECT_THROW(WallServo(e, s), std::invalid_argument);
+  s.alpha = 0.5;
+  s.follow = 1e-3;
+  s.feed_forward = true;  // the two would count the grains' motion twice
   EXPECT_THROW(WallServo(e, s), std::invalid_argument);
 }
 
