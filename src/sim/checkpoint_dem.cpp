@@ -191,20 +191,42 @@ void check_table(LoadArchive& ar, const ContactTable& table, const std::vector<C
     }
 }
 
-// The engine's walls as the checkpoint names them (same number, names, types
-// and materials), then their motion.
+// The engine's walls as the checkpoint names them (same number, and for each
+// a wall of the same name, type and material), then their motion, in the
+// checkpoint's order: the wall contacts are booked by wall index, and a
+// specimen's engine may list its walls in another order than the
+// container's (S4: the rest stage appends its platen after the plate and
+// the mantle, so an engine configured from the scenario alone, as a restart
+// or a cached specimen configures it, had them in another order and was
+// refused: "wall 'mantle' ... in the checkpoint, 'zmax' ... in this engine").
 void load_walls(LoadArchive& ar, std::vector<Wall>& walls) {
   const auto nw = ar.reader().get<std::uint64_t>();
   if (nw != walls.size()) ar.fail(fmt::format("the checkpoint has {} walls, this engine {}", nw, walls.size()));
-  for (Wall& w : walls) {
+  const auto describe = [](const Wall& w) {
+    return fmt::format("'{}' ({}, material {})", w.name, geom_name(w.geom.index()), w.material);
+  };
+  std::vector<Wall> ordered;
+  ordered.reserve(walls.size());
+  std::vector<bool> taken(walls.size(), false);
+  for (std::uint64_t n = 0; n < nw; ++n) {
     Wall k;
     identity(ar, k);
-    if (k.name != w.name || k.geom.index() != w.geom.index() || k.material != w.material)
-      ar.fail(fmt::format("wall '{}' ({}, material {}) in the checkpoint, '{}' ({}, material {}) in this engine",
-                          k.name, geom_name(k.geom.index()), k.material, w.name, geom_name(w.geom.index()),
-                          w.material));
+    std::size_t j = 0;
+    while (j < walls.size() && (taken[j] || k.name != walls[j].name || k.geom.index() != walls[j].geom.index() ||
+                                k.material != walls[j].material))
+      ++j;
+    if (j == walls.size()) {
+      std::string here;
+      for (const Wall& w : walls) here += (here.empty() ? "" : ", ") + describe(w);
+      ar.fail(fmt::format("wall {} in the checkpoint has no match in this engine, whose walls are {}", describe(k),
+                          here));
+    }
+    taken[j] = true;
+    Wall w = walls[j];
     motion(ar, w);
+    ordered.push_back(std::move(w));
   }
+  walls = std::move(ordered);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 // included.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstring>
 #include <tuple>
@@ -258,9 +260,32 @@ TEST(CheckpointDem, MismatchedWallsAreNamed) {
     DemEngine b = settling_box(1);
     b.walls[2] = make_cylinder("ymin", {0.006, 0.006, 0}, {0, 0, 1}, 0.006, 1);
     const std::string e = dem_load_error(path, b);
-    EXPECT_NE(e.find("'ymin' (plane, material 1) in the checkpoint, 'ymin' (cylinder, material 1)"),
-              std::string::npos) << e;
+    EXPECT_NE(e.find("'ymin' (plane, material 1) in the checkpoint has no match in this engine"), std::string::npos)
+        << e;
+    EXPECT_NE(e.find("'ymin' (cylinder, material 1)"), std::string::npos) << e;
   }
+}
+
+// An engine configured with the same walls in another order (a restart or a
+// cached specimen sets them up in the container's order; S4's specimen has
+// its platen last) takes the checkpoint's order and steps on bitwise.
+TEST(CheckpointDem, WallsInAnotherOrderTakeTheCheckpointsOrder) {
+  const std::string path = ::testing::TempDir() + "dfmdem_dem_wall_order.ckpt";
+  DemEngine a = settling_box(1);
+  a.run(2000);
+  save(a, path);
+  DemEngine b;
+  b.materials = a.materials;
+  b.walls = make_box({0, 0, 0}, {0.012, 0.012, 0.03}, 1);
+  b.walls[5].velocity = {0, 0, -0.05};
+  std::reverse(b.walls.begin(), b.walls.end());
+  b.settings.threads = 1;
+  BinaryReader r(path);
+  load_engine(r, b);
+  for (std::size_t k = 0; k < a.walls.size(); ++k) EXPECT_EQ(b.walls[k].name, a.walls[k].name) << k;
+  a.run(2000);
+  b.run(2000);
+  expect_same_state(a, b);
 }
 
 TEST(CheckpointDem, MismatchedContactTableIsNamed) {
