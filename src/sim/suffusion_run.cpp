@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -177,6 +178,10 @@ void SuffusionRun::make_model() {
     // The walls keep pace with a specimen that settles while its fines wash
     // out: the proportional law alone lagged S4's platen behind (dem/servo.hpp).
     ss.follow = c.hold;
+    if (const char* ff = std::getenv("DFMDEM_SERVO_FF"); ff && std::string(ff) == "1") {  // EXPERIMENT
+      ss.follow = 0;
+      ss.feed_forward = true;
+    }
   }
   walls_ = std::make_unique<WallServo>(*e_, ss);
   fluid::DfmSetup setup;
