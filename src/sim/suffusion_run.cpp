@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -175,13 +174,12 @@ void SuffusionRun::make_model() {
     ss.alpha = c.alpha;
     ss.max_speed = c.max_speed;
     ss.max_strain_rate = c.max_strain_rate;
-    // The walls keep pace with a specimen that settles while its fines wash
-    // out: the proportional law alone lagged S4's platen behind (dem/servo.hpp).
-    ss.follow = c.hold;
-    if (const char* ff = std::getenv("DFMDEM_SERVO_FF"); ff && std::string(ff) == "1") {  // EXPERIMENT
-      ss.follow = 0;
-      ss.feed_forward = true;
-    }
+    // The walls move with the grains they touch (dem/servo.hpp): the
+    // proportional law alone lags a specimen that settles or slips while its
+    // fines wash out by u / G. S4 at 25 kPa, 10 ms at i = 10: the platen's
+    // worst 0.5 ms mean 7.4 % below p' with the running mean of its own
+    // speed instead (ServoSettings::follow), 0.1 % with the feed-forward.
+    ss.feed_forward = true;
   }
   walls_ = std::make_unique<WallServo>(*e_, ss);
   fluid::DfmSetup setup;
