@@ -43,7 +43,7 @@ struct ServoSettings {
   double max_strain_rate = 0; // cap on speed / (the wall's distance from the centre) [1/s]; 0: none
   bool lead_guard = false;    // loading: neither the platen nor the sides aim far above the other's stress
   // Walls following a steadily moving specimen (a triaxial test's dilation
-  // or contraction, a specimen settling as its fines wash out): a
+  // or contraction; suffusion runs use feed_forward below): a
   // controlled wall's speed is the gain's plus a running mean of its own
   // speed over this time [s] (0: the proportional law alone).
   // The proportional law lags a wall that must keep moving by v / G: S5's
