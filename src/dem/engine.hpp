@@ -189,11 +189,10 @@ class DemEngine {
   std::size_t pair_contacts() const;
   std::size_t wall_contacts() const;
   double kinetic_energy() const;  // translational + rotational [J]
-  // The mean speed towards wall w of the grains that touched it in the last
-  // step (their speed at its start), each weighted by its contact's k_n +
-  // c_n / dt (the servo's stiffness, dem/servo.hpp) [m/s]; 0 without
-  // contacts. A wall moving at this speed keeps its contact forces: the
-  // servo's feed-forward.
+  // The mean speed towards wall w of the grains touching it now, each
+  // weighted by its contact's k_n + c_n / dt (the servo's stiffness, dem/
+  // servo.hpp) [m/s]; 0 without contacts. A wall moving at this speed keeps
+  // its contact forces: the servo's feed-forward.
   double wall_contact_speed(std::size_t w) const;
   // Mean |net force| on free particles over mean |contact force| [-]. With
   // buoyant_density > 0 each particle's weight is reduced by that of the
@@ -213,7 +212,7 @@ class DemEngine {
   void pair_kernel(std::size_t lo, std::size_t hi, std::vector<DeferredForce>* deferred);
   void hand_over_plate_spring(std::size_t e, const Vec3& x);
   void wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force, std::size_t* wall_contacts, double* wall_normal,
-                   double* wall_stiff, double* wall_speed);
+                   double* wall_stiff);
   void sum_wall_forces();
 
   ContactTable table_;
@@ -246,7 +245,6 @@ class DemEngine {
   std::vector<std::vector<std::size_t>> wall_count_buf_;
   std::vector<std::vector<double>> wall_normal_buf_;  // per thread: normal force sums per wall [N]
   std::vector<std::vector<double>> wall_stiff_buf_;   // per thread: contact stiffness sums per wall [N/m]
-  std::vector<std::vector<double>> wall_speed_buf_;   // per thread: stiffness-weighted speed sums per wall [N/s]
 };
 
 }  // namespace dfmdem

@@ -59,8 +59,21 @@ std::size_t DemEngine::wall_contacts() const {
 }
 
 double DemEngine::wall_contact_speed(std::size_t w) const {
-  if (w >= walls.size() || !(walls[w].stiffness > 0)) return 0.0;
-  return walls[w].speed_sum / walls[w].stiffness;
+  if (w >= walls.size()) return 0.0;
+  const Wall& wall = walls[w];
+  const double dt = settings.dt;
+  double k_sum = 0, kv_sum = 0;
+  for (std::size_t e = 0; e < wl_i_.size(); ++e) {
+    if (wl_w_[e] != w) continue;
+    const std::uint32_t i = wl_i_[e];
+    const WallPoint p = wall_feature(wall, particles.x[i], wl_f_[e]);
+    if (p.dist >= particles.r[i]) continue;
+    const ContactParams& cp = table_(particles.mat[i], wall.material);
+    const double k = cp.kn + 2.0 * cp.zeta * std::sqrt(particles.m[i] * cp.kn) / dt;
+    k_sum += k;
+    kv_sum += k * dot(particles.v[i], p.n);
+  }
+  return k_sum > 0 ? kv_sum / k_sum : 0.0;
 }
 
 double DemEngine::kinetic_energy() const {

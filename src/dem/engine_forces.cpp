@@ -107,7 +107,7 @@ void DemEngine::hand_over_plate_spring(std::size_t e, const Vec3& x) {
 }
 
 void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force,
-                            std::size_t* wall_count, double* wall_normal, double* wall_stiff, double* wall_speed) {
+                            std::size_t* wall_count, double* wall_normal, double* wall_stiff) {
   const double dt = settings.dt;
   Vec3* F = particles.f.data();
   Vec3* Tq = particles.t.data();
@@ -139,9 +139,7 @@ void DemEngine::wall_kernel(std::size_t lo, std::size_t hi, Vec3* wall_force,
     Tq[i] -= ri * cross(p.n, wft_[e]);
     wall_force[wl_w_[e]] += fb;
     wall_normal[wl_w_[e]] += dot(fb, p.n);
-    const double k = cp.kn + 2.0 * cp.zeta * std::sqrt(particles.m[i] * cp.kn) / dt;
-    wall_stiff[wl_w_[e]] += k;
-    wall_speed[wl_w_[e]] += k * dot(particles.v[i], p.n);
+    wall_stiff[wl_w_[e]] += cp.kn + 2.0 * cp.zeta * std::sqrt(particles.m[i] * cp.kn) / dt;
     ++wall_count[wl_w_[e]];
   }
 }
@@ -152,13 +150,11 @@ void DemEngine::sum_wall_forces() {
     walls[w].contacts = 0;
     walls[w].normal_force = 0;
     walls[w].stiffness = 0;
-    walls[w].speed_sum = 0;
     for (std::size_t t = 0; t < wall_force_buf_.size(); ++t) {
       walls[w].force += wall_force_buf_[t][w];
       walls[w].contacts += wall_count_buf_[t][w];
       walls[w].normal_force += wall_normal_buf_[t][w];
       walls[w].stiffness += wall_stiff_buf_[t][w];
-      walls[w].speed_sum += wall_speed_buf_[t][w];
     }
   }
 }
@@ -239,9 +235,8 @@ void DemEngine::forces_and_motion() {
     std::fill(wall_count_buf_[0].begin(), wall_count_buf_[0].end(), 0);
     std::fill(wall_normal_buf_[0].begin(), wall_normal_buf_[0].end(), 0.0);
     std::fill(wall_stiff_buf_[0].begin(), wall_stiff_buf_[0].end(), 0.0);
-    std::fill(wall_speed_buf_[0].begin(), wall_speed_buf_[0].end(), 0.0);
     wall_kernel(0, wl_i_.size(), wall_force_buf_[0].data(), wall_count_buf_[0].data(), wall_normal_buf_[0].data(),
-                wall_stiff_buf_[0].data(), wall_speed_buf_[0].data());
+                wall_stiff_buf_[0].data());
     if (dashpot)
       pair_kernel<true, false>(0, n, nullptr);
     else
@@ -264,11 +259,9 @@ void DemEngine::forces_and_motion() {
       std::fill(wall_count_buf_[t].begin(), wall_count_buf_[t].end(), 0);
       std::fill(wall_normal_buf_[t].begin(), wall_normal_buf_[t].end(), 0.0);
       std::fill(wall_stiff_buf_[t].begin(), wall_stiff_buf_[t].end(), 0.0);
-      std::fill(wall_speed_buf_[t].begin(), wall_speed_buf_[t].end(), 0.0);
       deferred_[t].clear();
       wall_kernel(wall_lo_[t], wall_lo_[t + 1], wall_force_buf_[t].data(),
-                  wall_count_buf_[t].data(), wall_normal_buf_[t].data(), wall_stiff_buf_[t].data(),
-                  wall_speed_buf_[t].data());
+                  wall_count_buf_[t].data(), wall_normal_buf_[t].data(), wall_stiff_buf_[t].data());
       if (dashpot)
         pair_kernel<true, true>(lo, hi, &deferred_[t]);
       else

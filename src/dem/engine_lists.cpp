@@ -285,7 +285,6 @@ void DemEngine::partition_rows() {
   wall_count_buf_.assign(T, std::vector<std::size_t>(walls.size()));
   wall_normal_buf_.assign(T, std::vector<double>(walls.size()));
   wall_stiff_buf_.assign(T, std::vector<double>(walls.size()));
-  wall_speed_buf_.assign(T, std::vector<double>(walls.size()));
 }
 
 }  // namespace dfmdem

@@ -47,7 +47,6 @@ struct Wall {
   std::size_t contacts = 0;    // touching particles, last step
   double normal_force = 0;     // sum of the contacts' normal forces on the wall, last step [N]
   double stiffness = 0;        // sum of the contacts' k_n + c_n / dt (spring and dashpot per step), last step [N/m]
-  double speed_sum = 0;        // sum of those stiffnesses times the grain's speed towards the wall, last step [N/s]
 };
 
 // Closest-point query of one wall for a sphere centre x.

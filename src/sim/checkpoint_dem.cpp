@@ -16,8 +16,7 @@ namespace {
 // Version of the "dem" section's layout, stored in its first sub-section
 // "dem.format". 1 (no "dem.format"): contact history keyed by ids, lists
 // rebuilt on load. 2: the neighbour lists exactly as they were.
-constexpr std::uint32_t kDemFormat = 5;  // 3: walls carry their normal force (servo walls); 4: wall contact features;
-                                         // 5: walls carry their contacts' stiffness-weighted speed (the servo's feed-forward)
+constexpr std::uint32_t kDemFormat = 4;  // 3: walls carry their normal force (servo walls); 4: wall contact features
 
 const char* geom_name(std::size_t index) {
   static const char* kNames[] = {"plane", "cylinder", "plate"};
@@ -135,7 +134,6 @@ void motion(Ar& ar, S& w) {
   ar.u64(w.contacts);
   ar.pod(w.normal_force);
   ar.pod(w.stiffness);
-  ar.pod(w.speed_sum);
 }
 
 // A list of whole walls (loading: replaces the list).

@@ -325,20 +325,20 @@ TEST(CheckpointDem, OtherDemFormatsAreRefused) {
     DemEngine b = settling_box(1);
     const std::string e = dem_load_error(path, b);
     EXPECT_NE(e.find("format 1"), std::string::npos) << e;
-    EXPECT_NE(e.find("reads format 5 only"), std::string::npos) << e;
+    EXPECT_NE(e.find("reads format 4 only"), std::string::npos) << e;
     EXPECT_NE(e.find(path), std::string::npos) << e;
   }
   {
     BinaryWriter w(path);
     w.begin_section("dem");
     w.begin_section("dem.format");
-    w.pod(std::uint32_t{6});
+    w.pod(std::uint32_t{5});
     w.end_section();
     w.end_section();
     w.commit();
     DemEngine b = settling_box(1);
     const std::string e = dem_load_error(path, b);
-    EXPECT_NE(e.find("format 6"), std::string::npos) << e;
+    EXPECT_NE(e.find("format 5"), std::string::npos) << e;
   }
 }
 
