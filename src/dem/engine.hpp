@@ -189,11 +189,13 @@ class DemEngine {
   std::size_t pair_contacts() const;
   std::size_t wall_contacts() const;
   double kinetic_energy() const;  // translational + rotational [J]
-  // The mean speed towards wall w of the grains touching it now, each
-  // weighted by its contact's k_n + c_n / dt (the servo's stiffness, dem/
-  // servo.hpp) [m/s]; 0 without contacts. A wall moving at this speed keeps
-  // its contact forces: the servo's feed-forward.
-  double wall_contact_speed(std::size_t w) const;
+  // For each wall with wanted[w] != 0: the mean speed towards it of the
+  // grains touching it now, each weighted by its contact's k_n + c_n / dt
+  // (the servo's stiffness, dem/servo.hpp) [m/s]; 0 without contacts and for
+  // the walls not wanted. A wall moving at this speed keeps its contact
+  // forces: the servo's feed-forward. One pass over the wall list for all of
+  // them.
+  std::vector<double> wall_contact_speeds(const std::vector<std::uint8_t>& wanted) const;
   // Mean |net force| on free particles over mean |contact force| [-]. With
   // buoyant_density > 0 each particle's weight is reduced by that of the
   // fluid it displaces (Archimedes), for a specimen that settled in water.

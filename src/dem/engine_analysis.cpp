@@ -58,22 +58,25 @@ std::size_t DemEngine::wall_contacts() const {
       std::count_if(wstate_.begin(), wstate_.end(), [](std::uint8_t s) { return s & kTouching; }));
 }
 
-double DemEngine::wall_contact_speed(std::size_t w) const {
-  if (w >= walls.size()) return 0.0;
-  const Wall& wall = walls[w];
+std::vector<double> DemEngine::wall_contact_speeds(const std::vector<std::uint8_t>& wanted) const {
   const double dt = settings.dt;
-  double k_sum = 0, kv_sum = 0;
+  std::vector<double> k_sum(walls.size(), 0.0), kv_sum(walls.size(), 0.0);
   for (std::size_t e = 0; e < wl_i_.size(); ++e) {
-    if (wl_w_[e] != w) continue;
+    const std::size_t w = wl_w_[e];
+    if (w >= wanted.size() || !wanted[w]) continue;
+    const Wall& wall = walls[w];
     const std::uint32_t i = wl_i_[e];
     const WallPoint p = wall_feature(wall, particles.x[i], wl_f_[e]);
     if (p.dist >= particles.r[i]) continue;
     const ContactParams& cp = table_(particles.mat[i], wall.material);
     const double k = cp.kn + 2.0 * cp.zeta * std::sqrt(particles.m[i] * cp.kn) / dt;
-    k_sum += k;
-    kv_sum += k * dot(particles.v[i], p.n);
+    k_sum[w] += k;
+    kv_sum[w] += k * dot(particles.v[i], p.n);
   }
-  return k_sum > 0 ? kv_sum / k_sum : 0.0;
+  std::vector<double> speed(walls.size(), 0.0);
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (k_sum[w] > 0) speed[w] = kv_sum[w] / k_sum[w];
+  return speed;
 }
 
 double DemEngine::kinetic_energy() const {

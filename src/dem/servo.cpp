@@ -50,6 +50,11 @@ WallServo::WallServo(const DemEngine& e, ServoSettings s) : s_(s) {
   if (!mantle_ && !box) throw std::invalid_argument("servo: no side walls (a cylinder \"mantle\" or four box planes)");
   if (mantle_ && !std::holds_alternative<CylinderGeom>(e.walls[*mantle_].geom))
     throw std::invalid_argument("servo: wall \"mantle\" is not a cylinder");
+  controlled_.assign(e.walls.size(), 0);
+  if (s_.axial_stress > 0) controlled_[*top_] = 1;
+  if (s_.lateral_stress > 0)
+    for (const auto& k : {mantle_, xmin_, xmax_, ymin_, ymax_})
+      if (k) controlled_[*k] = 1;
 }
 
 double WallServo::base_z(const DemEngine& e) const {
@@ -110,10 +115,12 @@ ServoReading WallServo::update(DemEngine& e) {
   };
   // Speed into the specimen for a stress error (target - measured) on a
   // wall of that area; a wall without contacts approaches at the cap.
+  // The grains' speeds towards the controlled walls, in one pass (feed_forward).
+  const std::vector<double> grains = s_.feed_forward ? e.wall_contact_speeds(controlled_) : std::vector<double>{};
   const auto speed = [&](std::size_t wall, double area, double target, double measured, double cap) {
     const double G = gain(e, wall, area);
     if (!std::isfinite(G)) return cap;
-    const double with_grains = s_.feed_forward ? -e.wall_contact_speed(wall) : 0.0;  // grains moving away: follow
+    const double with_grains = s_.feed_forward ? -grains[wall] : 0.0;  // grains moving away: follow
     return clamp_speed(G * (target - measured) + with_grains, cap);
   };
   // Loading (lead_guard) with both the platen and the sides under control:

@@ -27,6 +27,7 @@
 // fixed: the top alone under control with fixed sides is an oedometric (K0)
 // loading, top and sides under the same stress an isotropic one.
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,7 +55,7 @@ struct ServoSettings {
   double follow = 0;
   // A controlled wall also moves with the grains it touches (their speed
   // towards it, weighted by the contacts' stiffness: DemEngine::
-  // wall_contact_speed), so that the proportional law corrects only the
+  // wall_contact_speeds), so that the proportional law corrects only the
   // stress error, not the specimen's own motion. Without it a wall lags a
   // specimen that shortens at speed u by a stress error u / G: S4 at 25
   // kPa, whose loose skeleton slips under seepage, read its platen 7.4 %
@@ -104,6 +105,7 @@ class WallServo {
   FollowState follow_;
   std::size_t base_ = 0;
   std::optional<std::size_t> top_, mantle_, xmin_, xmax_, ymin_, ymax_;
+  std::vector<std::uint8_t> controlled_;  // by wall index: the walls this servo moves
 };
 
 }  // namespace dfmdem

@@ -158,7 +158,7 @@ std::size_t wall_index(const DemEngine& e, const char* name) {
 // sinks at u, after the platen reached equilibrium): the proportional law
 // alone lags it by the stress error u / G, G = alpha A / (k_sum dt) from the
 // platen's contact stiffness (dem/servo.hpp); with the feed-forward the
-// platen moves with the grains it touches (DemEngine::wall_contact_speed
+// platen moves with the grains it touches (DemEngine::wall_contact_speeds
 // reads -u: they move away from it) and holds the target.
 TEST(Servo, FeedForwardHoldsTheStressOnASpecimenMovingAway) {
   const double u = 1e-3;  // [m/s]
@@ -171,6 +171,8 @@ TEST(Servo, FeedForwardHoldsTheStressOnASpecimenMovingAway) {
     s.feed_forward = ff == 1;
     WallServo servo(e, s);
     const std::size_t top = wall_index(e, "zmax"), base = wall_index(e, "zmin");
+    std::vector<std::uint8_t> platen(e.walls.size(), 0);
+    platen[top] = 1;
     double axial = 0, grains = 0, stiffness = 0;
     std::size_t n = 0;
     const double t_sink = 0.03, t_end = 0.05, window = 0.005;
@@ -179,7 +181,7 @@ TEST(Servo, FeedForwardHoldsTheStressOnASpecimenMovingAway) {
       const ServoReading r = servo.update(e);
       if (e.time() > t_end - window) {
         axial += r.axial;
-        grains += e.wall_contact_speed(top);
+        grains += e.wall_contact_speeds(platen)[top];
         stiffness += e.walls[top].stiffness;
         ++n;
       }
