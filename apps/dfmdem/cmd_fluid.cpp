@@ -167,10 +167,10 @@ int bench_fluid(const BenchFluidArgs& a) {
   const UpdateTimings rt = fluid.timings();
   const auto rph = fluid.solver().last_times();
   fmt::print("second remesh in a running simulation (vertices moved {:g} radii each time) {:.4f} s: {}; triangulate {:.4f}, geometry "
-             "{:.4f}, fines {:.4f}, permeability+network {:.4f}, pressure {:.4f} (analyses {}, factorizations {}, "
+             "{:.4f}, fines {:.4f} ({} of {} fines' parts carried from the old cells), permeability+network {:.4f}, pressure {:.4f} (analyses {}, factorizations {}, "
              "{} stale-factor CG iterations; last call: analyze {:.4f}, factorize {:.4f}, solve {:.4f}); balance {:.1e}\n",
              a.remesh_move, running_s, fluid.rebuilds_kept() > kept0 ? "topology kept" : "new topology, state transferred",
-             rt.triangulate, rt.geometry, rt.fines, rt.network, rt.solve, fluid.solver().analyses() - an0,
+             rt.triangulate, rt.geometry, rt.fines, fluid.fines().reused, fx.size(), rt.network, rt.solve, fluid.solver().analyses() - an0,
              fluid.solver().factorizations() - fact0, r4.iterations, rph.analyze, rph.factorize, rph.solve,
              r4.balance_error);
   // The same full update once more in this process, after the first fluid is

@@ -112,13 +112,18 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     // The pore volumes of the last solve, so that the change since (the old
     // cells moved to the current positions) still feeds dV_p/dt.
     const std::vector<double> vp_solved = vp_previous_, vc_solved = vc_previous_;
-    if (mesh_.particle_vertices == static_cast<int>(vx.size())) {
+    const bool same_vertices = mesh_.particle_vertices == static_cast<int>(vx.size());
+    if (same_vertices) {
       // The old cells at the current positions: their geometry, fines and
       // pore volumes (no faces or network: the new mesh's follow).
       for (int i = 0; i < mesh_.particle_vertices; ++i) mesh_.x[i] = vx[i];
       refresh_medium(fx, fr, false, false, true);
     }
     t0 = std::chrono::steady_clock::now();
+    // The old cells the new mesh keeps (same vertices, same places): the
+    // fines met only there keep the parts just booked on the old cells.
+    const std::vector<int> kept_cells = same_vertices ? matching_cells(mesh_, fresh) : std::vector<int>{};
+    const FinesBooking old_fines = same_vertices ? std::move(fines_) : FinesBooking{};
     const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
     const std::vector<double> vc_old = coarse_pore_volume();
     const std::vector<Vec3> old_centroids = cells_.centroid;
@@ -145,7 +150,8 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     mesh_ = std::move(fresh);
     order_kept_ = false;
     timings_.geometry += seconds_since(t0);
-    refresh_medium(fx, fr, true, hinted);
+    const BookingReuse reuse{&old_fines, &kept_cells};
+    refresh_medium(fx, fr, true, hinted, false, same_vertices ? &reuse : nullptr);
     transfer_ = transfer_report(vp_old, p_old, medium_.pore_volume, p_, setup_.options.compressibility);
     // Storage across the rebuild: the pore volume change of each old cell
     // since the last solve (the old cells moved to the current positions)
@@ -327,7 +333,7 @@ void DfmFluid::reset_solver() {
 }
 
 void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology,
-                              bool keep_hints, bool pores_only) {
+                              bool keep_hints, bool pores_only, const BookingReuse* reuse) {
   const FluidOptions& o = setup_.options;
   auto t0 = std::chrono::steady_clock::now();
   cells_ = cell_geometry(mesh_, o.porosity_min);
@@ -336,7 +342,7 @@ void DfmFluid::refresh_medium(const std::vector<Vec3>& fx, const std::vector<dou
   t0 = std::chrono::steady_clock::now();
   if (new_topology && !keep_hints) fine_hint_.assign(fx.size(), -1);
   if (!fx.empty()) {
-    fines_ = book_fines(mesh_, fx, fr, fine_hint_, setup_.options.fines_booking);
+    fines_ = book_fines(mesh_, fx, fr, fine_hint_, setup_.options.fines_booking, reuse);
   } else {
     fines_ = {};
   }

@@ -167,9 +167,10 @@ class DfmFluid {
   // new_topology: cell arrays changed (network built anew; the fines are
   // located from scratch unless keep_hints: walks from fine_hint_, valid for
   // a kept cell order). pores_only: cell geometry, fines and medium only (the
-  // faces and the network are left as they were).
+  // faces and the network are left as they were). reuse: an earlier booking
+  // of the same fines the new one may take parts from (book_fines).
   void refresh_medium(const std::vector<Vec3>& fx, const std::vector<double>& fr, bool new_topology,
-                      bool keep_hints = false, bool pores_only = false);
+                      bool keep_hints = false, bool pores_only = false, const BookingReuse* reuse = nullptr);
   // True when `fresh` has the vertices of mesh_ (same particles, in order) and
   // the same cells, each positively oriented in mesh_'s vertex order at
   // fresh's positions.

@@ -127,17 +127,44 @@ BallPart ball_part(const TetMesh& m, int c, const Vec3& x, double r) {
 
 }  // namespace
 
+std::vector<int> matching_cells(const TetMesh& from, const TetMesh& to) {
+  const int nv = std::min(from.vertex_count(), to.vertex_count());
+  std::vector<char> same(nv);
+  for (int v = 0; v < nv; ++v) same[v] = from.x[v] == to.x[v];
+  std::vector<std::pair<std::array<int, 4>, int>> keys(to.cell_count());
+  for (int c = 0; c < to.cell_count(); ++c) keys[c] = {to.cells[c], c};
+  std::sort(keys.begin(), keys.end());
+  std::vector<int> out(from.cell_count(), -1);
+  for (int c = 0; c < from.cell_count(); ++c) {
+    const std::array<int, 4>& k = from.cells[c];
+    const bool placed = std::all_of(k.begin(), k.end(), [&](int v) { return v < nv && same[v]; });
+    if (!placed) continue;
+    const auto it = std::lower_bound(keys.begin(), keys.end(), std::pair{k, -1});
+    if (it == keys.end() || it->first != k) continue;
+    // The same hull faces (the hull moves with the vertices off it).
+    bool same_hull = true;
+    for (int f = 0; f < 4; ++f) same_hull = same_hull && (from.neighbour[c][f] < 0) == (to.neighbour[it->second][f] < 0);
+    if (same_hull) out[c] = it->second;
+  }
+  return out;
+}
+
 FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, const std::vector<double>& radii,
-                        std::vector<int>& hint, FinesBookingRule rule) {
+                        std::vector<int>& hint, FinesBookingRule rule, const BookingReuse* reuse) {
   FinesBooking b;
   b.volume.assign(m.cell_count(), 0.0);
   b.surface.assign(m.cell_count(), 0.0);
   b.outside = locate_all(m, centres, hint);
   const std::size_t n = centres.size();
+  const FinesBooking* earlier = reuse != nullptr && reuse->cell_map != nullptr && rule == FinesBookingRule::Overlap &&
+                                        reuse->earlier != nullptr && reuse->earlier->visit_start.size() == n + 1
+                                    ? reuse->earlier
+                                    : nullptr;
   // The parts of fines [lo, hi) in fine order (one list per thread).
   struct Parts {
-    std::vector<int> start, cell;
+    std::vector<int> start, cell, visit_start, visit_cell;
     std::vector<double> volume, surface;
+    int reused = 0;
   };
   const auto book_range = [&](std::size_t lo, std::size_t hi, Parts& out) {
     std::vector<int> cells;
@@ -151,8 +178,29 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
       out.volume.push_back(volume);
       out.surface.push_back(surface);
     };
+    // Fine i's parts from the earlier booking, where every cell its walk
+    // examined there is a cell of this mesh too (the same vertices in the
+    // same order, at the same places) and its centre lies in the same one:
+    // this mesh's walk would examine the same cells in the same order and
+    // compute the same parts to the bit, so they are copied.
+    const auto carry = [&](std::size_t i, int c) {
+      const std::vector<int>& map = *reuse->cell_map;
+      const int v0 = earlier->visit_start[i], v1 = earlier->visit_start[i + 1];
+      if (v1 <= v0) return false;
+      for (int q = v0; q < v1; ++q) {
+        const int e = earlier->visit_cell[q];
+        if (e < 0 || e >= static_cast<int>(map.size()) || map[e] < 0) return false;
+      }
+      if (map[earlier->visit_cell[v0]] != c) return false;
+      for (int q = v0; q < v1; ++q) out.visit_cell.push_back(map[earlier->visit_cell[q]]);
+      for (int q = earlier->part_start[i]; q < earlier->part_start[i + 1]; ++q)
+        book(map[earlier->part_cell[q]], earlier->part_volume[q], earlier->part_surface[q]);
+      ++out.reused;
+      return true;
+    };
     for (std::size_t i = lo; i < hi; ++i) {
       out.start.push_back(static_cast<int>(out.cell.size()));
+      out.visit_start.push_back(static_cast<int>(out.visit_cell.size()));
       const double r = radii[i];
       const double v = 4.0 / 3.0 * std::numbers::pi * r * r * r;
       const double s = 4.0 * std::numbers::pi * r * r;
@@ -162,6 +210,7 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
         book(c, v, s);
         continue;
       }
+      if (earlier != nullptr && carry(i, c)) continue;
       // By overlap: the cells reached from the centre's across faces whose
       // planes the ball crosses, each with its exact part. What lies beyond
       // the hull is outside the fluid (as for the coarse): a fine leaving
@@ -187,13 +236,15 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
           const auto loc = face_locals(k);
           const Vec3& a = m.x[cv[loc[0]]];
           const Vec3 nk = cross(m.x[cv[loc[1]]] - a, m.x[cv[loc[2]]] - a);
-          if (!(std::abs(dot(x - a, nk)) < r * norm(nk)) && norm(nk) > 0) continue;
+          const double side = dot(x - a, nk), n2 = norm2(nk);
+          if (!(side * side < r * r * n2) && n2 > 0) continue;  // |side| / |nk| >= r: the plane is out of reach
           if (nb >= 0)
             cells.push_back(nb);
           else
             reaches_hull = true;
         }
       }
+      out.visit_cell.insert(out.visit_cell.end(), cells.begin(), cells.end());
       if (reaches_hull) {
         parts[0] = ball_part(m, c, x, r);
       } else {
@@ -220,12 +271,19 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
     for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads())
       book_range(n * t / T, n * (t + 1) / T, by_thread[t]);
   }
-  std::size_t total = 0;
-  for (const Parts& p : by_thread) total += p.cell.size();
+  std::size_t total = 0, visits = 0;
+  for (const Parts& p : by_thread) {
+    total += p.cell.size();
+    visits += p.visit_cell.size();
+  }
   b.part_start.reserve(n + 1);
   b.part_cell.reserve(total);
   b.part_volume.reserve(total);
   b.part_surface.reserve(total);
+  if (rule == FinesBookingRule::Overlap) {
+    b.visit_start.reserve(n + 1);
+    b.visit_cell.reserve(visits);
+  }
   for (const Parts& p : by_thread) {
     const int offset = static_cast<int>(b.part_cell.size());
     for (int st : p.start) b.part_start.push_back(offset + st);
@@ -236,8 +294,15 @@ FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, cons
     b.part_cell.insert(b.part_cell.end(), p.cell.begin(), p.cell.end());
     b.part_volume.insert(b.part_volume.end(), p.volume.begin(), p.volume.end());
     b.part_surface.insert(b.part_surface.end(), p.surface.begin(), p.surface.end());
+    if (rule == FinesBookingRule::Overlap) {
+      const int voffset = static_cast<int>(b.visit_cell.size());
+      for (int st : p.visit_start) b.visit_start.push_back(voffset + st);
+      b.visit_cell.insert(b.visit_cell.end(), p.visit_cell.begin(), p.visit_cell.end());
+    }
+    b.reused += p.reused;
   }
   b.part_start.push_back(static_cast<int>(b.part_cell.size()));
+  if (rule == FinesBookingRule::Overlap) b.visit_start.push_back(static_cast<int>(b.visit_cell.size()));
   return b;
 }
 

@@ -26,11 +26,33 @@ struct FinesBooking {
   std::vector<int> part_cell;
   std::vector<double> part_volume, part_surface;
   int outside = 0;              // fines whose centre lies outside the hull (booked to the nearest hull cell)
+  // By overlap: the cells each fine's walk examined (CSR as the parts; its
+  // centre's cell first), and how many fines took their parts from an
+  // earlier booking (BookingReuse).
+  std::vector<int> visit_start, visit_cell;
+  int reused = 0;
 };
+
+// An earlier booking by overlap of the same fines at the same positions, on
+// another triangulation of the same vertices (the old cells of a rebuild that
+// changed the topology, moved to the current positions): a fine whose walk
+// there examined only cells this mesh holds too (cell_map, matching_cells),
+// from the cell its centre lies in here, takes its parts from it. The
+// booking is the same to the bit as without.
+struct BookingReuse {
+  const FinesBooking* earlier = nullptr;
+  const std::vector<int>* cell_map = nullptr;  // the earlier mesh's cell -> this mesh's, or -1
+};
+
+// Each cell of `from` -> the cell of `to` with the same vertices, listed in
+// the same order, at the same positions and with the same hull faces, or -1
+// (the cells a fine's walk and its exact parts see the same in both meshes).
+std::vector<int> matching_cells(const TetMesh& from, const TetMesh& to);
 
 // Locates each fine by walking from hint[i] (its previous cell; updated) and books it.
 FinesBooking book_fines(const TetMesh& m, const std::vector<Vec3>& centres, const std::vector<double>& radii,
-                        std::vector<int>& hint, FinesBookingRule rule = FinesBookingRule::Centre);
+                        std::vector<int>& hint, FinesBookingRule rule = FinesBookingRule::Centre,
+                        const BookingReuse* reuse = nullptr);
 
 
 struct Medium {

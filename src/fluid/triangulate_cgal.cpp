@@ -7,6 +7,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -85,6 +86,13 @@ void insert_vertices(Delaunay& dt, const TetMesh& m) {
 }
 
 // Cells (numbered in the triangulation's iteration order), neighbours, faces.
+// Each cell lists its vertices in one order fixed by the vertex ids alone:
+// ascending, with the last two swapped where that order is negatively
+// oriented (an even permutation of CGAL's, which keeps the orientation). So
+// a cell that two triangulations share has the same local order in both
+// (CGAL's own order depends on the cell's history), and its geometry and a
+// fine's walk through it are computed the same to the bit (book_fines,
+// BookingReuse).
 void export_cells(Delaunay& dt, TetMesh& m, const Container& container) {
   int id = 0;
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) c->info() = id++;
@@ -92,9 +100,15 @@ void export_cells(Delaunay& dt, TetMesh& m, const Container& container) {
   m.neighbour.resize(id);
   for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
     const int ci = c->info();
+    std::array<int, 4> local{0, 1, 2, 3};  // CGAL's index of each exported position
+    std::sort(local.begin(), local.end(), [&](int a, int b) { return c->vertex(a)->info() < c->vertex(b)->info(); });
+    int inversions = 0;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) inversions += local[a] > local[b];
+    if (inversions % 2 == 1) std::swap(local[2], local[3]);
     for (int i = 0; i < 4; ++i) {
-      m.cells[ci][i] = c->vertex(i)->info();
-      const auto nb = c->neighbor(i);
+      m.cells[ci][i] = c->vertex(local[i])->info();
+      const auto nb = c->neighbor(local[i]);
       m.neighbour[ci][i] = dt.is_infinite(nb) ? -1 : nb->info();
     }
   }

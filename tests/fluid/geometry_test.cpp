@@ -276,6 +276,62 @@ TEST(FluidLocate, FinesBookedByOverlapKeepTheirVolumeAndMoveItContinuously) {
   EXPECT_LT(jump[1], 0.08) << "largest share moved in one step of r/20, by overlap";
 }
 
+// A rebuild that changes the topology books the fines twice: on the old
+// cells at the current positions, then on the new mesh. Fines whose walk met
+// only cells the new mesh keeps take their parts from the first booking
+// (BookingReuse); the result must be the booking from scratch, to the bit.
+TEST(FluidLocate, FinesCarriedFromKeptCellsAreBookedAsFromScratch) {
+  const auto& pk = fluid_test::shared_packing("packing-ch3.txt");
+  const TetMesh old_mesh = ch3_coarse_mesh(pk);
+  // Every 10th coarse centre away from the walls (whose virtual vertices
+  // stay) moves by half its radius: the cells around it flip, the rest of
+  // the mesh is the same.
+  fluid_test::SplitPacking moved = pk;
+  for (std::size_t i = 0; i < moved.coarse_x.size(); i += 10) {
+    const Vec3& x = moved.coarse_x[i];
+    const double wall = std::min({x.x - pk.box.lo.x, pk.box.hi.x - x.x, x.y - pk.box.lo.y, pk.box.hi.y - x.y,
+                                  x.z - pk.box.lo.z, pk.box.hi.z - x.z});
+    if (wall > 3 * moved.coarse_r[i]) moved.coarse_x[i] += Vec3{0.3, -0.2, 0.4} * moved.coarse_r[i];
+  }
+  const TetMesh new_mesh = ch3_coarse_mesh(moved);
+  const std::vector<int> kept = matching_cells(old_mesh, new_mesh);
+  const long n_kept = std::count_if(kept.begin(), kept.end(), [](int c) { return c >= 0; });
+  ASSERT_GT(n_kept, old_mesh.cell_count() / 2);
+  ASSERT_LT(n_kept, old_mesh.cell_count());
+  for (int c = 0; c < old_mesh.cell_count(); ++c)
+    if (kept[c] >= 0) {
+      ASSERT_EQ(old_mesh.cells[c], new_mesh.cells[kept[c]]);
+      for (int v : old_mesh.cells[c]) ASSERT_TRUE(old_mesh.x[v] == new_mesh.x[v]);
+    }
+  std::vector<int> h_old, h_fresh, h_carried;
+  const FinesBooking earlier = book_fines(old_mesh, pk.fine_x, pk.fine_r, h_old, FinesBookingRule::Overlap);
+  const FinesBooking fresh = book_fines(new_mesh, pk.fine_x, pk.fine_r, h_fresh, FinesBookingRule::Overlap);
+  const BookingReuse reuse{&earlier, &kept};
+  const FinesBooking carried = book_fines(new_mesh, pk.fine_x, pk.fine_r, h_carried, FinesBookingRule::Overlap, &reuse);
+  const int n = static_cast<int>(pk.fine_x.size());
+  EXPECT_EQ(fresh.reused, 0);
+  EXPECT_GT(carried.reused, n / 2);
+  EXPECT_LT(carried.reused, n);
+  EXPECT_EQ(carried.part_start, fresh.part_start);
+  EXPECT_EQ(carried.part_cell, fresh.part_cell);
+  EXPECT_EQ(carried.part_volume, fresh.part_volume);
+  EXPECT_EQ(carried.part_surface, fresh.part_surface);
+  EXPECT_EQ(carried.visit_start, fresh.visit_start);
+  EXPECT_EQ(carried.visit_cell, fresh.visit_cell);
+  EXPECT_EQ(carried.volume, fresh.volume);
+  EXPECT_EQ(carried.surface, fresh.surface);
+  EXPECT_EQ(h_carried, h_fresh);
+  // A map that claims every cell was kept when the vertices moved would
+  // carry stale parts: matching_cells refuses a cell with a moved vertex.
+  for (int c = 0; c < old_mesh.cell_count(); ++c) {
+    bool moved_vertex = false;
+    for (int v : old_mesh.cells[c]) moved_vertex = moved_vertex || !(old_mesh.x[v] == new_mesh.x[v]);
+    if (moved_vertex) {
+      EXPECT_EQ(kept[c], -1) << "cell " << c;
+    }
+  }
+}
+
 TEST(FluidVelocity, UniformFluxGivesExactCellVelocity) {
   // Face fluxes of a uniform Darcy flux q: Q_f = q . n_f A_f; then every cell's
   // Darcy velocity is q and the interstitial one q / phi (divergence theorem).

@@ -548,3 +548,54 @@ TEST(SphereTet, BallAboutAnyPointMatchesIntegration) {
   EXPECT_LT(miss.volume, 1e-14);
   EXPECT_LT(miss.surface, 1e-14);
 }
+
+// ball_in_tet evaluates its four cones together (shared offsets, one
+// product of angles for their psi sums and one for the solid angles of the
+// cones that miss their face). Against the cones one by one
+// (vertex_ball_in_tet, its own atan2 per angle), on 20,000 random cases:
+// regular and sliver tetrahedra, centres inside and out, balls from a
+// fraction of the tet to beyond it. The two agree to round-off.
+TEST(SphereTet, FourConesTogetherEqualTheConesOneByOne) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const auto orient = [](const Vec3& x, const Vec3& y, const Vec3& z, const Vec3& w) {
+    return dot(y - x, cross(z - x, w - x));
+  };
+  double worst_v = 0, worst_s = 0;
+  int met = 0;
+  for (int k = 0; k < 20000; ++k) {
+    std::array<Vec3, 4> t;
+    for (auto& p : t) p = Vec3{U(rng), U(rng), U(rng)};
+    if (k % 4 == 0) {  // a sliver: the fourth vertex within 1e-3 of the others' plane
+      const Vec3 n = cross(t[1] - t[0], t[2] - t[0]);
+      const Vec3 nh = n / norm(n);
+      t[3] = t[3] - nh * (dot(t[3] - t[0], nh) - 1e-3 * U(rng));
+    }
+    const Vec3 a{1.2 * U(rng), 1.2 * U(rng), 1.2 * U(rng)};
+    const double r = 0.05 + 1.5 * (0.5 + 0.5 * U(rng));
+    const VertexBallPart got = ball_in_tet(a, r, t[0], t[1], t[2], t[3]);
+    VertexBallPart ref;
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 &x = t[(i + 1) % 4], &y = t[(i + 2) % 4], &z = t[(i + 3) % 4];
+      const double side_a = orient(x, y, z, a), side_in = orient(x, y, z, t[i]);
+      if (side_a == 0.0) continue;
+      const double sign = (side_a > 0) == (side_in > 0) ? 1.0 : -1.0;
+      const VertexBallPart cone = vertex_ball_in_tet(a, x, y, z, r);
+      ref.volume += sign * cone.volume;
+      ref.surface += sign * cone.surface;
+    }
+    const double vtet = std::abs(orient(t[0], t[1], t[2], t[3])) / 6.0;
+    ref.volume = std::clamp(ref.volume, 0.0, vtet);
+    ref.surface = std::clamp(ref.surface, 0.0, 4.0 * kPi * r * r);
+    const double ev = std::abs(got.volume - ref.volume) / (4.0 / 3.0 * kPi * r * r * r);
+    const double es = std::abs(got.surface - ref.surface) / (4.0 * kPi * r * r);
+    worst_v = std::max(worst_v, ev);
+    worst_s = std::max(worst_s, es);
+    met += ref.volume > 1e-6 * vtet && ref.volume < (1 - 1e-6) * vtet;
+    ASSERT_LE(ev, 1e-12) << "case " << k;
+    ASSERT_LE(es, 1e-12) << "case " << k;
+  }
+  EXPECT_GT(met, 5000);  // most cases cut the tetrahedron (neither empty nor whole)
+  std::printf("four cones together vs one by one: worst %.2e (volume), %.2e (surface), of the ball's; %d cutting\n",
+              worst_v, worst_s, met);
+}
