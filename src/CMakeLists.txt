@@ -13,16 +13,6 @@
 # directory" in dem. tests/layers checks that it does. Files are picked up
 # per folder, so a new source file needs no edit here.
 
-# The commit built (summary.json "git_commit"); "unknown" outside a git checkout.
-set(DFMDEM_GIT_COMMIT "unknown")
-find_program(GIT_EXECUTABLE git)
-if(GIT_EXECUTABLE)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE _commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _git_rc)
-  if(_git_rc EQUAL 0 AND _commit)
-    set(DFMDEM_GIT_COMMIT ${_commit})
-  endif()
-endif()
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dfmdem/version.hpp @ONLY)
 
 set(DFMDEM_LAYER_ROOT ${CMAKE_BINARY_DIR}/layers)
@@ -58,6 +48,17 @@ function(dfmdem_layer name)
 endfunction()
 
 dfmdem_layer(core)
+# The commit built (dfmdem::git_commit(), version.hpp), stamped at every
+# build, not at the last configure: a binary rebuilt from edited sources
+# names them ("-dirty-<hash>"), and the specimen cache keys on it.
+find_program(GIT_EXECUTABLE git)
+set(DFMDEM_GIT_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/git_commit.cpp)
+add_custom_target(dfmdem_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${DFMDEM_GIT_COMMIT_CPP} -DGIT=${GIT_EXECUTABLE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${DFMDEM_GIT_COMMIT_CPP} VERBATIM)
+target_sources(dfmdem_core PRIVATE ${DFMDEM_GIT_COMMIT_CPP})
+add_dependencies(dfmdem_core dfmdem_git_commit)
 dfmdem_layer(dem FOLDERS core LINKS dfmdem_core)
 dfmdem_layer(fluid FOLDERS core LINKS dfmdem_core)
 dfmdem_layer(specimen FOLDERS core LINKS dfmdem_core)

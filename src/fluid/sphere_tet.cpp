@@ -63,14 +63,16 @@ namespace {
 // numbers (conjugated where the sign is negative): one atan2 for the whole
 // sum instead of one per angle. The product's argument fixes the sum modulo
 // 2 pi; the whole turns come from a coarse sum of the same angles, each from
-// the rational pseudo-angle (pi/2)(1 - x/(|x| + y)) (within 0.07 rad of the
-// angle), so the branch is exact while the sum of at most 12 angles stays
-// within pi of the coarse one. Each factor is scaled to |x| + |y| = 1, so
-// its modulus lies in [1/sqrt(2), 1] and a product of up to 24 factors in
-// [2^-12, 1]: neither overflows nor underflows, whatever the lengths' unit.
+// the rational pseudo-angle (pi/2)(1 - x/(|x| + y)) (within 0.0711 rad of
+// the angle), so the branch is exact while fewer than 44 angles are summed
+// (44 x 0.0711 < pi; the sums below have at most 24). Each factor is scaled
+// to |x| + |y| = 1, so its modulus lies in [1/sqrt(2), 1] and a product of
+// 24 factors in [2^-12, 1]: neither overflows nor underflows, whatever the
+// lengths' unit. A factor (0, 0) (an angle lost to underflow) adds nothing.
 class AngleSum {
  public:
   void add(double x, double y, double sigma) {
+    if (!(std::abs(x) + y > 0)) return;
     const double w = 1.0 / (std::abs(x) + y);
     x *= w;
     y *= sigma * w;

@@ -337,7 +337,7 @@ std::string specimen_text(const std::string& scenario_text, const std::string& s
 }
 
 std::string specimen_key(const std::string& scenario_text, const std::string& source) {
-  const std::string t = specimen_text(scenario_text, source) + kVersion + "/" + kGitCommit;
+  const std::string t = specimen_text(scenario_text, source) + kVersion + "/" + git_commit();
   return fmt::format("{:016x}", fnv1a64(t));
 }
 

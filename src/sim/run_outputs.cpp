@@ -166,7 +166,7 @@ void RunOutputs::write_summary(const JsonObject& summary) const {
   s.emplace_back("written_utc", utc_now());
   s.emplace_back("host", host_name());
   s.emplace_back("command_line", command_line());
-  s.emplace_back("git_commit", std::string(kGitCommit));
+  s.emplace_back("git_commit", std::string(git_commit()));
   // The scenario as run (DIR/scenario.toml, overrides applied): its FNV-1a 64 hash, to tell runs of one scenario.
   if (const std::string p = dir_ + "/scenario.toml"; std::filesystem::exists(p)) {
     std::ifstream in(p, std::ios::binary);

@@ -45,6 +45,26 @@ TEST(Cli, DemRunWritesTheRunDirectory) {
                           "\"threads\"", "\"seed\": 3", "\"dfmdem_version\"", "\"run_id\"", "\"started_utc\"",
                           "\"written_utc\"", "\"host\"", "\"command_line\"", "\"git_commit\"", "\"scenario_fnv1a64\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key << " missing in\n" << summary;
+  // git_commit names the sources built (stamped at build time): HEAD, with
+  // -dirty-<8 hex digits of the SHA-1 of `git diff HEAD`, documentation
+  // aside> where tracked files differ from it; "unknown" outside a checkout.
+  {
+    const std::string tag = "\"git_commit\": \"";
+    const std::size_t at = summary.find(tag);
+    ASSERT_NE(at, std::string::npos);
+    const std::string got = summary.substr(at + tag.size(), summary.find('"', at + tag.size()) - at - tag.size());
+    const std::string git = "git -C " DFMDEM_SOURCE_DIR;
+    const Result head = run(git + " rev-parse --short=12 HEAD");
+    if (head.code != 0) {
+      EXPECT_EQ(got, "unknown");
+    } else {
+      std::string want = head.output.substr(0, head.output.find('\n'));
+      const std::string diff = git + " diff HEAD -- . ':(exclude)docs' ':(exclude)*.md'";
+      if (std::stol(run(diff + " | wc -c").output) > 0)
+        want += "-dirty-" + run(diff + " | sha1sum | cut -c1-8").output.substr(0, 8);
+      EXPECT_EQ(got, want);
+    }
+  }
   const std::string ts = slurp(out / "timeseries.csv");
   EXPECT_EQ(ts.rfind("time_s,step,", 0), 0u);
   EXPECT_GE(std::count(ts.begin(), ts.end(), '\n'),
