@@ -26,10 +26,5 @@ namespace dfmdem {
 const char* git_commit() { return \"${commit}\"; }
 }  // namespace dfmdem
 ")
-if(EXISTS "${OUT}")
-  file(READ "${OUT}" old)
-  if(old STREQUAL code)
-    return()
-  endif()
-endif()
-file(WRITE "${OUT}" "${code}")
+include(${CMAKE_CURRENT_LIST_DIR}/write_if_changed.cmake)
+write_if_changed("${OUT}" "${code}")

@@ -88,6 +88,7 @@ add_custom_command(OUTPUT ${DFMDEM_DEFAULT_SCENARIO_CPP}
   COMMAND ${CMAKE_COMMAND} -DIN=${DFMDEM_DEFAULT_SCENARIO} -DOUT=${DFMDEM_DEFAULT_SCENARIO_CPP}
           -DNAME=default_scenario_toml -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   DEPENDS ${DFMDEM_DEFAULT_SCENARIO} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+          ${PROJECT_SOURCE_DIR}/cmake/write_if_changed.cmake
   COMMENT "Embedding examples/03_short_suffusion/scenario.toml" VERBATIM)
 target_sources(dfmdem_scenario PRIVATE ${DFMDEM_DEFAULT_SCENARIO_CPP})
 target_compile_definitions(dfmdem_sim PRIVATE DFMDEM_PYTHON_EXE="${DFMDEM_PYTHON}")
