@@ -73,10 +73,8 @@ std::vector<double> DemEngine::wall_contact_speeds(const std::vector<std::uint8_
     k_sum[w] += k;
     kv_sum[w] += k * dot(particles.v[i], p.n);
   }
-  std::vector<double> speed(walls.size(), 0.0);
-  for (std::size_t w = 0; w < walls.size(); ++w)
-    if (k_sum[w] > 0) speed[w] = kv_sum[w] / k_sum[w];
-  return speed;
+  for (std::size_t w = 0; w < walls.size(); ++w) kv_sum[w] = k_sum[w] > 0 ? kv_sum[w] / k_sum[w] : 0.0;
+  return kv_sum;  // now the speeds
 }
 
 double DemEngine::kinetic_energy() const {

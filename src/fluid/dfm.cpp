@@ -121,9 +121,11 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     }
     t0 = std::chrono::steady_clock::now();
     // The old cells the new mesh keeps (same vertices, same places): the
-    // fines met only there keep the parts just booked on the old cells.
-    const std::vector<int> kept_cells = same_vertices ? matching_cells(mesh_, fresh) : std::vector<int>{};
-    const FinesBooking old_fines = same_vertices ? std::move(fines_) : FinesBooking{};
+    // fines met only there keep the parts just booked on the old cells
+    // (fines booked by overlap only; by centre there is nothing to carry).
+    const bool carry = same_vertices && !fx.empty() && setup_.options.fines_booking == FinesBookingRule::Overlap;
+    const std::vector<int> kept_cells = carry ? matching_cells(mesh_, fresh) : std::vector<int>{};
+    const FinesBooking old_fines = carry ? std::move(fines_) : FinesBooking{};
     const std::vector<double> vp_old = medium_.pore_volume, p_old = p_;
     const std::vector<double> vc_old = coarse_pore_volume();
     const std::vector<Vec3> old_centroids = cells_.centroid;
@@ -151,7 +153,7 @@ void DfmFluid::rebuild(const std::vector<Vec3>& vx, const std::vector<double>& v
     order_kept_ = false;
     timings_.geometry += seconds_since(t0);
     const BookingReuse reuse{&old_fines, &kept_cells};
-    refresh_medium(fx, fr, true, hinted, false, same_vertices ? &reuse : nullptr);
+    refresh_medium(fx, fr, true, hinted, false, carry ? &reuse : nullptr);
     transfer_ = transfer_report(vp_old, p_old, medium_.pore_volume, p_, setup_.options.compressibility);
     // Storage across the rebuild: the pore volume change of each old cell
     // since the last solve (the old cells moved to the current positions)
